@@ -1,0 +1,157 @@
+"""The interface every multi-joint motion shares: the Bezier trajectory and the baselines.
+
+A motion is rest-to-rest over ``[0, duration]`` seconds and has ``n_dof`` joints.
+Subclasses provide :meth:`Motion.at_time` and the certified peaks; sampling on a
+controller clock (:meth:`Motion.sample`) is written once, here.
+"""
+
+from __future__ import annotations
+
+import abc
+import math
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from beztraj.errors import InputError
+
+__all__ = ["Motion", "sample_times", "check_times"]
+
+FloatArray = NDArray[np.float64]
+
+#: Relative tolerance under which ``duration`` counts as a multiple of ``dt``
+#: (so no near-duplicate last row is appended by :func:`sample_times`).
+_GRID_RTOL = 1e-9
+
+
+def sample_times(duration: float, dt: float) -> FloatArray:
+    """Return the controller clock ``0, dt, 2 dt, ...`` closed by exactly ``duration``.
+
+    Parameters
+    ----------
+    duration : float
+        Motion duration, s, ``>= 0``.
+    dt : float
+        Sample period, s, ``> 0`` and finite.
+
+    Returns
+    -------
+    t : ndarray, shape (n,)
+        Times in s. ``t[0] == 0`` and ``t[-1] == duration`` exactly; a last sample
+        is appended when ``duration`` is not a multiple of ``dt``.
+
+    Raises
+    ------
+    InputError
+        If ``dt`` is not a finite positive number.
+
+    Examples
+    --------
+    >>> sample_times(1.0, 0.375).tolist()
+    [0.0, 0.375, 0.75, 1.0]
+    >>> sample_times(1.0, 0.25).tolist()
+    [0.0, 0.25, 0.5, 0.75, 1.0]
+    >>> sample_times(0.0, 0.001).tolist()
+    [0.0]
+    """
+    if isinstance(dt, bool) or not isinstance(dt, (int, float, np.floating, np.integer)):
+        raise InputError(f"dt: must be a number, got {type(dt).__name__}")
+    dt = float(dt)
+    if not math.isfinite(dt) or dt <= 0.0:
+        raise InputError(f"dt: must be a finite number > 0, got {dt!r}")
+    n_full = int(math.floor(duration / dt * (1.0 + _GRID_RTOL)))
+    if n_full > 50_000_000:
+        raise InputError(f"dt: {dt!r} s gives more than 50,000,000 samples over {duration} s")
+    t = np.arange(n_full + 1, dtype=np.float64) * dt
+    t = t[t < duration * (1.0 - _GRID_RTOL)] if duration > 0 else t[:1]
+    return np.append(t, duration) if duration > 0 else t
+
+
+def check_times(t: ArrayLike) -> FloatArray:
+    """Validate query times: finite numbers, any shape; returns a float array.
+
+    Raises
+    ------
+    InputError
+        If ``t`` holds non-numbers or non-finite values.
+
+    Examples
+    --------
+    >>> check_times([0.0, 0.5]).tolist()
+    [0.0, 0.5]
+    """
+    try:
+        arr = np.asarray(t, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise InputError("t: must be a number or an array of numbers") from None
+    if not np.all(np.isfinite(arr)):
+        raise InputError("t: must be finite")
+    return arr
+
+
+class Motion(abc.ABC):
+    """A rest-to-rest motion of ``n_dof`` joints over ``[0, duration]``.
+
+    Before ``t = 0`` the motion rests at its start, after ``duration`` at its goal.
+    """
+
+    __slots__ = ()
+
+    @property
+    @abc.abstractmethod
+    def duration(self) -> float:
+        """Total motion time, s."""
+
+    @property
+    @abc.abstractmethod
+    def n_dof(self) -> int:
+        """Number of joints."""
+
+    @property
+    @abc.abstractmethod
+    def peak_velocity(self) -> FloatArray:
+        """Certified supremum of ``|qd|`` per joint over the whole motion, shape (n_dof,)."""
+
+    @property
+    @abc.abstractmethod
+    def peak_acceleration(self) -> FloatArray:
+        """Certified supremum of ``|qdd|`` per joint, shape (n_dof,)."""
+
+    @property
+    @abc.abstractmethod
+    def peak_jerk(self) -> FloatArray:
+        """Certified supremum of ``|qddd|`` per joint, shape (n_dof,)."""
+
+    @abc.abstractmethod
+    def _evaluate(self, t: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+        """Return q, qd, qdd, qddd, each shape ``t.shape + (n_dof,)``, for trusted ``t``."""
+
+    def at_time(self, t: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+        """Position, velocity, acceleration and jerk at time ``t``.
+
+        Parameters
+        ----------
+        t : float or array_like, shape (n,)
+            Times, s. Values outside ``[0, duration]`` give the resting end state.
+
+        Returns
+        -------
+        q, qd, qdd, qddd : ndarray
+            Shape ``(n_dof,)`` for scalar ``t``, ``(n, n_dof)`` for an array; units of
+            position, per s, per s², per s³.
+        """
+        return self._evaluate(check_times(t))
+
+    def sample(self, dt: float) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
+        """Sample on a controller clock of period ``dt`` s (see :func:`sample_times`).
+
+        Returns
+        -------
+        t : ndarray, shape (n,)
+            Times, s; first exactly 0, last exactly ``duration``.
+        q, qd, qdd, qddd : ndarray, shape (n, n_dof)
+            Position, velocity, acceleration, jerk.
+        """
+        t = sample_times(self.duration, dt)
+        q, qd, qdd, qddd = self._evaluate(t)
+        return t, q, qd, qdd, qddd
