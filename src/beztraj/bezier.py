@@ -208,8 +208,9 @@ def derivatives(control: ArrayLike, x: ArrayLike, max_order: int) -> FloatArray:
     n = control.shape[-1] - 1
     x = np.asarray(x, dtype=np.float64)
     rows = [
-        evaluate(control, x, r) if r <= n else np.zeros(np.broadcast_shapes(
-            control.shape[:-1] + (1,), x.shape))
+        evaluate(control, x, r)
+        if r <= n
+        else np.zeros(np.broadcast_shapes(control.shape[:-1] + (1,), x.shape))
         for r in range(max_order + 1)
     ]
     return np.stack(np.broadcast_arrays(*rows))

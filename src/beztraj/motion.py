@@ -142,7 +142,9 @@ class Motion(abc.ABC):
         """
         return self._evaluate(check_times(t))
 
-    def sample(self, dt: float) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
+    def sample(
+        self, dt: float
+    ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
         """Sample on a controller clock of period ``dt`` s (see :func:`sample_times`).
 
         Returns

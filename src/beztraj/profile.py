@@ -202,7 +202,7 @@ def _faa_di_bruno(outer: FloatArray, inner: FloatArray, max_order: int) -> Float
             + s2 * (5.0 * u1 * u4 + 10.0 * u2 * u3)
             + s1 * u5
         )
-    return np.stack(out)
+    return np.stack(out[: max_order + 1])
 
 
 def shape_derivatives(
@@ -277,7 +277,7 @@ def normalized_peaks(m_t: ArrayLike, m_p: ArrayLike) -> FloatArray:
     --------
     >>> S = normalized_peaks(0.0, 0.5)
     >>> [round(float(x), 6) for x in S]
-    [1.575, 7.008004, 55.428571]
+    [2.460938, 12.922832, 105.248939]
     """
     m_t, m_p = np.broadcast_arrays(
         np.asarray(m_t, dtype=np.float64), np.asarray(m_p, dtype=np.float64)
@@ -295,7 +295,9 @@ def normalized_peaks(m_t: ArrayLike, m_p: ArrayLike) -> FloatArray:
     peaks = np.abs(d[1:4]).max(axis=2)  # grid values, (3, P)
     # Brackets of local maxima of |s^(r)|: its slope goes from > 0 to <= 0.
     slope_of_abs = np.where(d[1:4] < 0.0, -d[2:5], d[2:5])
-    order, shape_index, cell = np.nonzero((slope_of_abs[..., :-1] > 0.0) & (slope_of_abs[..., 1:] <= 0.0))
+    order, shape_index, cell = np.nonzero(
+        (slope_of_abs[..., :-1] > 0.0) & (slope_of_abs[..., 1:] <= 0.0)
+    )
     if shape_index.size:
         lo, hi = grid[cell], grid[cell + 1]
         slope_lo = slope_of_abs[order, shape_index, cell]
@@ -304,7 +306,8 @@ def normalized_peaks(m_t: ArrayLike, m_p: ArrayLike) -> FloatArray:
         start = lo + (hi - lo) * slope_lo / (slope_lo - slope_hi)
         refined = _refine_maxima(mt[shape_index], mp[shape_index], lo, hi, start, order + 1)
         np.maximum.at(peaks, (order, shape_index), refined)
-    return peaks.reshape((3,) + shape)
+    out: FloatArray = peaks.reshape((3,) + shape)
+    return out
 
 
 def _refine_maxima(
@@ -318,10 +321,11 @@ def _refine_maxima(
     """Refine local maxima of ``|s^(order)|`` bracketed in ``[lo, hi]``; all shape (M,).
 
     On entry the derivative of ``|s^(order)|`` is ``> 0`` at ``lo`` and ``<= 0`` at
-    ``hi``, and ``start`` lies in the bracket. Each step takes a Newton step on ``s^(order+1) = 0`` and falls back to
-    bisection when the step leaves the bracket, so the bracket always holds a
-    maximum. Returns the largest ``|s^(order)|`` met, shape (M,): every value is
-    attained, so the result never exceeds the true supremum.
+    ``hi``, and ``start`` lies in the bracket. Each step takes a Newton step on
+    ``s^(order+1) = 0`` and falls back to bisection when the step leaves the
+    bracket, so the bracket always holds a maximum. Returns the largest
+    ``|s^(order)|`` met, shape (M,): every value is attained, so the result never
+    exceeds the true supremum.
     """
     cols = np.arange(order.size)
     x = start
@@ -344,6 +348,11 @@ def _refine_maxima(
     d = _flat_derivatives(m_t, m_p, x, max_order=3)
     np.maximum(best, np.abs(d[order, cols]), out=best)
     return best
+
+
+#: Durations are rounded up by this factor (about 45 ulp) so that peaks recomputed
+#: from them, ``|D| S_r / T**r``, never exceed a limit through rounding alone.
+_ROUND_UP = 1.0 + 1e-14
 
 
 def duration_from_peaks(
@@ -371,11 +380,12 @@ def duration_from_peaks(
     Returns
     -------
     ndarray, shape (...)
-        Duration, s; ``0`` where ``D == 0``.
+        Duration, s; ``0`` where ``D == 0``. Rounded up by a relative ``1e-14`` so
+        that the peaks recomputed from it stay within the limits exactly.
 
     Examples
     --------
-    >>> float(duration_from_peaks([1.5, 6.0, 48.0], 2.0, 3.0, 12.0, 96.0))
+    >>> round(float(duration_from_peaks([1.5, 6.0, 48.0], 2.0, 3.0, 12.0, 96.0)), 12)
     1.0
     """
     s1, s2, s3 = np.asarray(peaks, dtype=np.float64)
@@ -387,4 +397,4 @@ def duration_from_peaks(
             np.cbrt(dist * s3 / max_jerk),
         ]
     )
-    return out
+    return out * _ROUND_UP

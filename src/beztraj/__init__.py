@@ -1,0 +1,35 @@
+"""beztraj: smooth, time-optimal, jerk-limited point-to-point trajectories.
+
+The method is Han, Song & Pak (2026), "New Trajectory Planning Based on Bezier
+Curve Using Particle Swarm Optimization", Journal of Climbing and Walking Robots,
+doi:10.47852/bonviewJCWR62026914: a 10th-order Bezier path, a 4th-order Bezier
+time law, two shape parameters tuned for minimal time, and time synchronization.
+
+>>> import beztraj
+>>> traj = beztraj.plan([0.0, 0.0], [1.0, -0.5], [1.0, 1.0], [2.0, 2.0], [5.0, 5.0])
+>>> traj.n_dof, bool(traj.peak_jerk.max() <= 5.0 * (1 + 1e-9))
+(2, True)
+"""
+
+from __future__ import annotations
+
+__version__ = "0.1.0"
+
+from beztraj.errors import InputError
+from beztraj.motion import Motion
+from beztraj.planner import plan, plan_problem
+from beztraj.problem import Problem, make_problem
+from beztraj.solvers import APSOSettings
+from beztraj.trajectory import Trajectory
+
+__all__ = [
+    "APSOSettings",
+    "InputError",
+    "Motion",
+    "Problem",
+    "Trajectory",
+    "__version__",
+    "make_problem",
+    "plan",
+    "plan_problem",
+]

@@ -1,0 +1,5 @@
+"""``python -m beztraj.cli``."""
+
+from beztraj.cli import main
+
+raise SystemExit(main())

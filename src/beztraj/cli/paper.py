@@ -1,0 +1,81 @@
+"""``beztraj paper``: reproduce the paper's 6-DOF case (Tables 1-3) with no arguments."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from typing import Any
+
+import numpy as np
+
+from beztraj import paper
+from beztraj.planner import plan_problem
+from beztraj.trajectory import Trajectory
+
+__all__ = ["register", "format_tables"]
+
+#: Joints whose peak jerk is within this fraction of the maximum are listed with it,
+#: as the paper lists "joint 1, 4".
+_MAX_JERK_SHARE = 0.01
+
+
+def register(sub: Any) -> None:
+    """Add the ``paper`` sub-command."""
+    p = sub.add_parser(
+        "paper",
+        help="reproduce the paper's Tables 2 and 3",
+        description="Run the paper's 6-DOF case (Table 1) and print Tables 2 and 3 "
+        "beside the printed values.",
+    )
+    p.add_argument("--seed", type=int, default=0, help="APSO seed (default 0)")
+    p.set_defaults(run=run)
+
+
+def _pct(ours: float, printed: float) -> str:
+    return f"{100.0 * (ours - printed) / printed:+6.2f}%"
+
+
+def format_tables(traj: Trajectory) -> str:
+    """Tables 2 and 3 of the paper, ours beside the printed values."""
+    before = traj.unsynchronized_peaks
+    after = np.stack([traj.peak_velocity, traj.peak_acceleration, traj.peak_jerk])
+    out = [
+        "beztraj paper: " + paper.CITATION,
+        f"solver {traj.solver}; Table 1 inputs (rad, rad/s, rad/s², rad/s³)",
+        "",
+        "Table 2: peaks before and after time synchronization (after / before in %)",
+        f"{'joint':<6}{'quantity':<14}{'before':>9}{'paper':>8}{'diff':>9}"
+        f"{'after':>10}{'(%)':>8}{'paper':>8}{'(%)':>8}{'diff':>9}",
+    ]
+    names = ("velocity", "acceleration", "jerk")
+    for k in range(traj.n_dof):
+        for r, name in enumerate(names):
+            pb = paper.TABLE2_PRINTED["before"][k][r]
+            pa = paper.TABLE2_PRINTED["after"][k][r]
+            b, a = before[r, k], after[r, k]
+            out.append(
+                f"{k + 1 if r == 0 else '':<6}{name:<14}{b:9.3f}{pb:8.2f}{_pct(b, pb):>9}"
+                f"{a:10.3f}{100 * a / b:7.1f}%{pa:8.2f}{100 * pa / pb:7.1f}%{_pct(a, pa):>9}"
+            )
+    jerk = after[2]
+    top = jerk.max()
+    joints = ", ".join(str(k + 1) for k in np.flatnonzero(jerk >= top * (1 - _MAX_JERK_SHARE)))
+    t_paper = paper.TABLE3_PRESENT["execution_time"]
+    j_paper = paper.TABLE3_PRESENT["max_jerk"]
+    out += [
+        "",
+        'Table 3, row "Present" (higher-order Bezier curve)',
+        f"{'':<22}{'beztraj':>12}{'paper':>10}{'diff':>10}",
+        f"{'execution time (s)':<22}{traj.duration:12.5f}{t_paper:10.4f}"
+        f"{_pct(traj.duration, t_paper):>10}",
+        f"{'maximum jerk (rad/s³)':<22}{top:12.2f}{j_paper:10.2f}{_pct(top, j_paper):>10}"
+        f"   (joints {joints}; paper: joints 1, 4)",
+    ]
+    return "\n".join(out)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run ``beztraj paper``."""
+    traj = plan_problem(paper.table1_problem(), solver="apso", seed=args.seed)
+    sys.stdout.write(format_tables(traj) + "\n")
+    return 0

@@ -1,0 +1,122 @@
+"""Read a planning problem from a TOML or JSON file.
+
+Keys: ``start``, ``goal``, ``max_velocity``, ``max_acceleration``, ``max_jerk``
+(equal-length lists of numbers), optional ``joint_names``, ``solver``, ``seed``.
+Unknown keys are an error, so a typo is never ignored silently.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from beztraj.errors import InputError
+from beztraj.problem import Problem, as_seed, make_problem
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover - Python 3.10
+    import tomli as tomllib  # type: ignore[import-not-found, no-redef, unused-ignore]
+
+__all__ = ["ProblemFile", "load_problem_file", "read_text_bounded", "problem_from_mapping"]
+
+#: Largest problem file read, bytes: far above any real problem, and a bound on
+#: what a hostile file can make the parser do.
+MAX_FILE_BYTES = 1 << 20
+
+_REQUIRED = ("start", "goal", "max_velocity", "max_acceleration", "max_jerk")
+_OPTIONAL = ("joint_names", "solver", "seed")
+
+
+@dataclass(frozen=True)
+class ProblemFile:
+    """A validated problem and the options the file set (``None`` when absent)."""
+
+    problem: Problem
+    solver: str | None
+    seed: int | None
+
+
+def read_text_bounded(path: str | Path, field: str = "PROBLEM") -> str:
+    """Read a UTF-8 text file of at most ``MAX_FILE_BYTES``; errors name ``field``."""
+    p = Path(path)
+    try:
+        with p.open("rb") as fh:
+            data = fh.read(MAX_FILE_BYTES + 1)
+    except FileNotFoundError:
+        raise InputError(f"{field}: no such file: {str(p)!r}") from None
+    except IsADirectoryError:
+        raise InputError(f"{field}: is a directory, not a file: {str(p)!r}") from None
+    except OSError as err:
+        raise InputError(f"{field}: cannot read {str(p)!r}: {err.strerror}") from None
+    if len(data) > MAX_FILE_BYTES:
+        raise InputError(f"{field}: file larger than {MAX_FILE_BYTES} bytes: {str(p)!r}")
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError:
+        raise InputError(f"{field}: not UTF-8 text: {str(p)!r}") from None
+
+
+def _reject_constant(name: str) -> Any:
+    raise InputError(f"PROBLEM: JSON constant {name} is not a finite number")
+
+
+def load_problem_file(path: str | Path) -> ProblemFile:
+    """Load and validate a ``.toml`` or ``.json`` problem file.
+
+    Raises
+    ------
+    InputError
+        For an unreadable or malformed file, a missing or unknown key, or any bad
+        value (the message names the key).
+    """
+    p = Path(path)
+    text = read_text_bounded(p)
+    suffix = p.suffix.lower()
+    try:
+        if suffix == ".toml":
+            data: Any = tomllib.loads(text)
+        elif suffix == ".json":
+            data = json.loads(text, parse_constant=_reject_constant)
+        else:
+            raise InputError(f"PROBLEM: unknown file type {suffix!r}; use .toml or .json")
+    except tomllib.TOMLDecodeError as err:
+        raise InputError(f"PROBLEM: invalid TOML: {str(err).splitlines()[0]}") from None
+    except json.JSONDecodeError as err:
+        raise InputError(f"PROBLEM: invalid JSON: {err.msg} at line {err.lineno}") from None
+    except RecursionError:
+        raise InputError("PROBLEM: nested too deeply") from None
+    return problem_from_mapping(data)
+
+
+def problem_from_mapping(data: Any) -> ProblemFile:
+    """Validate a parsed problem document (a mapping of the keys above)."""
+    if not isinstance(data, dict):
+        raise InputError("PROBLEM: top level must be a table/object of keys")
+    unknown = sorted(set(data) - set(_REQUIRED) - set(_OPTIONAL))
+    if unknown:
+        allowed = ", ".join(_REQUIRED + _OPTIONAL)
+        raise InputError(f"{unknown[0]}: unknown key (allowed: {allowed})")
+    for key in _REQUIRED:
+        if key not in data:
+            raise InputError(f"{key}: missing required key")
+    for key in _REQUIRED:
+        value = data[key]
+        if isinstance(value, float) and not math.isfinite(value):
+            raise InputError(f"{key}: must be a list of numbers")
+    problem = make_problem(
+        data["start"],
+        data["goal"],
+        data["max_velocity"],
+        data["max_acceleration"],
+        data["max_jerk"],
+        joint_names=data.get("joint_names"),
+    )
+    solver = data.get("solver")
+    if solver is not None and not isinstance(solver, str):
+        raise InputError(f"solver: must be a string, got {type(solver).__name__}")
+    return ProblemFile(problem, solver, as_seed(data.get("seed")))

@@ -1,0 +1,88 @@
+"""The paper's cases and its printed results (Han, Song & Pak 2026).
+
+Inputs are Table 1 (6-DOF robot) and Table 4 (single-axis stage); printed results
+are Table 2 (peaks before and after synchronization), Table 3 (the "Present" row)
+and the residual vibration of section 4.2. The printed values are kept here only
+to be shown beside what beztraj computes; nothing in the planner reads them.
+"""
+
+from __future__ import annotations
+
+import math
+
+from beztraj.problem import Problem, make_problem
+
+__all__ = [
+    "CITATION",
+    "table1_problem",
+    "TABLE2_PRINTED",
+    "TABLE3_PRESENT",
+    "TABLE4",
+    "VIBRATION_PRINTED_UM",
+]
+
+CITATION = (
+    'C. J. Han, K. R. Song, S.-G. Pak, "New Trajectory Planning Based on Bezier Curve '
+    'Using Particle Swarm Optimization", Journal of Climbing and Walking Robots, 2026, '
+    "doi:10.47852/bonviewJCWR62026914"
+)
+
+
+def table1_problem() -> Problem:
+    """Table 1: the 6-DOF case, radians.
+
+    Examples
+    --------
+    >>> p = table1_problem()
+    >>> p.n_dof, p.max_jerk.tolist()
+    (6, [30.0, 40.0, 40.0, 20.0, 20.0, 20.0])
+    """
+    pi = math.pi
+    return make_problem(
+        start=[0.0, -pi / 6, 0.0, -pi / 3, 0.0, 0.0],
+        goal=[2 * pi / 3, pi / 6, pi / 4, pi / 3, -pi / 4, pi / 6],
+        max_velocity=[8, 10, 10, 5, 5, 5],
+        max_acceleration=[10, 12, 12, 8, 8, 8],
+        max_jerk=[30, 40, 40, 20, 20, 20],
+        joint_names=[f"joint{i}" for i in range(1, 7)],
+    )
+
+
+#: Table 2 as printed: per joint, (velocity, acceleration, jerk) before and after
+#: synchronization, rad/s, rad/s², rad/s³.
+TABLE2_PRINTED: dict[str, tuple[tuple[float, float, float], ...]] = {
+    "before": (
+        (3.02, 7.02, 29.99),
+        (2.1, 6.74, 40.0),
+        (1.73, 6.15, 40.0),
+        (2.64, 5.34, 20.0),
+        (1.37, 3.85, 20.0),
+        (1.04, 3.37, 20.0),
+    ),
+    "after": (
+        (2.64, 5.36, 20.0),
+        (1.32, 2.67, 10.0),
+        (0.99, 2.02, 7.52),
+        (2.64, 5.34, 20.0),
+        (0.99, 2.00, 7.5),
+        (0.66, 1.33, 5.0),
+    ),
+}
+
+#: Table 3, row "Present": execution time (s) and maximum jerk (rad/s³, joints 1, 4).
+TABLE3_PRESENT = {"execution_time": 1.6594, "max_jerk": 20.0}
+
+#: Table 4 and section 4.2: the single-axis stage and its flexible base.
+TABLE4 = {
+    "distance": 0.8,  # m
+    "max_velocity": 1.24,  # m/s
+    "max_acceleration": 6.0,  # m/s^2
+    "max_jerk": 80.0,  # m/s^3
+    "mass_ratio": 0.1,  # m2 / m1
+    "natural_frequency": 150.8,  # rad/s (24 Hz)
+    "damping_ratio": 0.03,
+    "duration": 1.0,  # s, both profiles of Fig 7
+}
+
+#: Section 4.2: residual vibration peak-to-peak as printed, micrometres.
+VIBRATION_PRINTED_UM = {"bezier": 2.6, "asymmetric-sine-jerk": 4.8}

@@ -1,0 +1,97 @@
+"""The public planning entry point: problem -> shape solver -> synchronization -> trajectory."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from beztraj.errors import InputError
+from beztraj.problem import Problem, as_seed, make_problem
+from beztraj.solvers import SOLVERS, APSOSettings, JointLimits, ShapeSolution, solve_apso
+from beztraj.sync import time_synchronize
+from beztraj.trajectory import Trajectory
+
+__all__ = ["plan", "plan_problem"]
+
+
+def plan(
+    start: ArrayLike,
+    goal: ArrayLike,
+    max_velocity: ArrayLike,
+    max_acceleration: ArrayLike,
+    max_jerk: ArrayLike,
+    *,
+    solver: str = "apso",
+    seed: int | None = 0,
+    rng: np.random.Generator | None = None,
+    joint_names: Sequence[str] | None = None,
+    apso: APSOSettings | None = None,
+) -> Trajectory:
+    """Plan a smooth, time-optimal, time-synchronized rest-to-rest trajectory.
+
+    Parameters
+    ----------
+    start, goal : array_like, shape (n_dof,)
+        Joint positions (rad, m, ...).
+    max_velocity, max_acceleration, max_jerk : array_like, shape (n_dof,)
+        Limits > 0 (units/s, units/s², units/s³).
+    solver : {"apso"}
+        Shape solver: ``"apso"`` is the paper's accelerated PSO (eq 17).
+    seed : int or None
+        Seed of the solver's generator (ignored when ``rng`` is given).
+    rng : numpy.random.Generator, optional
+        Generator to draw from instead of ``default_rng(seed)``.
+    joint_names : sequence of str, optional
+        Names for tables and files; default ``j1 .. jN``.
+    apso : APSOSettings, optional
+        APSO settings; default the paper's (50 particles, 30 iterations).
+
+    Returns
+    -------
+    Trajectory
+        Certified: every reported peak is the supremum over the continuous motion
+        and is within the limits.
+
+    Raises
+    ------
+    ValueError
+        (:class:`~beztraj.errors.InputError`) naming the bad field.
+
+    Examples
+    --------
+    >>> traj = plan([0.0], [1.0], [1.0], [2.0], [5.0])
+    >>> round(traj.duration, 4)
+    2.0705
+    >>> q, qd, qdd, qddd = traj.at_time(traj.duration)
+    >>> q.tolist(), qd.tolist()
+    ([1.0], [0.0])
+    """
+    problem = make_problem(start, goal, max_velocity, max_acceleration, max_jerk, joint_names)
+    return plan_problem(problem, solver=solver, seed=seed, rng=rng, apso=apso)
+
+
+def plan_problem(
+    problem: Problem,
+    *,
+    solver: str = "apso",
+    seed: int | None = 0,
+    rng: np.random.Generator | None = None,
+    apso: APSOSettings | None = None,
+) -> Trajectory:
+    """:func:`plan` for an already validated :class:`~beztraj.problem.Problem`."""
+    if solver not in SOLVERS:
+        raise InputError(f"solver: unknown solver {solver!r}; choose one of {', '.join(SOLVERS)}")
+    if rng is not None and not isinstance(rng, np.random.Generator):
+        raise InputError(f"rng: must be a numpy.random.Generator, got {type(rng).__name__}")
+    generator = rng if rng is not None else np.random.default_rng(as_seed(seed))
+    limits = JointLimits(
+        distance=np.abs(problem.displacement),
+        max_velocity=problem.max_velocity,
+        max_acceleration=problem.max_acceleration,
+        max_jerk=problem.max_jerk,
+    )
+    solution: ShapeSolution = solve_apso(limits, generator, apso)
+    duration, factors = time_synchronize(solution.durations)
+    return Trajectory(problem, solution, duration, factors, solver)

@@ -1,0 +1,209 @@
+"""The planning problem: validated start, goal and limits of ``n_dof`` joints.
+
+Validation happens here, once, for every public entry point (Python API and
+command line); the solvers trust a :class:`Problem`. Every failure is an
+:class:`~beztraj.errors.InputError` whose one-line message names the field.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from beztraj.errors import InputError
+
+__all__ = ["Problem", "make_problem", "as_vector", "as_seed"]
+
+FloatArray = NDArray[np.float64]
+
+#: Most joints one problem may have; far above any machine, low enough that a
+#: hostile file cannot ask for gigabytes.
+MAX_DOF = 10_000
+
+
+@dataclass(frozen=True, eq=False)
+class Problem:
+    """A rest-to-rest move of ``n_dof`` joints under velocity, acceleration, jerk limits.
+
+    Build it with :func:`make_problem`, which validates; the arrays are read-only.
+
+    Attributes
+    ----------
+    start, goal : ndarray, shape (n_dof,)
+        Positions (rad, m or any unit).
+    max_velocity, max_acceleration, max_jerk : ndarray, shape (n_dof,)
+        Limits > 0, in units/s, units/s², units/s³.
+    joint_names : tuple of str, length n_dof
+        Names used in tables and files; default ``j1 .. jN``.
+    """
+
+    start: FloatArray
+    goal: FloatArray
+    max_velocity: FloatArray
+    max_acceleration: FloatArray
+    max_jerk: FloatArray
+    joint_names: tuple[str, ...]
+
+    @property
+    def n_dof(self) -> int:
+        """Number of joints."""
+        return int(self.start.shape[0])
+
+    @property
+    def displacement(self) -> FloatArray:
+        """``goal - start``, shape (n_dof,)."""
+        out: FloatArray = self.goal - self.start
+        return out
+
+
+def _is_number(value: Any) -> bool:
+    return isinstance(value, numbers.Real) and not isinstance(value, (bool, np.bool_))
+
+
+def as_vector(name: str, value: ArrayLike, n: int | None = None) -> FloatArray:
+    """Validate a 1-D vector of finite real numbers (booleans and strings refused).
+
+    Parameters
+    ----------
+    name : str
+        Field name used in the error message.
+    value : array_like, shape (n,)
+        A sequence of numbers or a 1-D numeric array.
+    n : int, optional
+        Required length.
+
+    Returns
+    -------
+    ndarray, shape (n,)
+        A read-only float64 copy.
+
+    Raises
+    ------
+    InputError
+        Naming ``name`` and the problem.
+
+    Examples
+    --------
+    >>> as_vector("start", [0, 1.5]).tolist()
+    [0.0, 1.5]
+    >>> as_vector("start", [0, True])
+    Traceback (most recent call last):
+    ...
+    beztraj.errors.InputError: start[1]: must be a number, got bool
+    """
+    if isinstance(value, np.ndarray):
+        if value.dtype.kind not in "iuf":
+            raise InputError(f"{name}: must hold real numbers, got dtype {value.dtype}")
+        items: Sequence[Any] = value.reshape(-1).tolist() if value.ndim == 1 else [value]
+        if value.ndim != 1:
+            raise InputError(f"{name}: must be a 1-D list of numbers, got shape {value.shape}")
+    elif isinstance(value, (str, bytes)) or not isinstance(value, Sequence):
+        raise InputError(f"{name}: must be a list of numbers, got {type(value).__name__}")
+    else:
+        items = value
+    if len(items) == 0:
+        raise InputError(f"{name}: must not be empty")
+    if len(items) > MAX_DOF:
+        raise InputError(f"{name}: has {len(items)} entries, more than the {MAX_DOF} allowed")
+    for i, item in enumerate(items):
+        if not _is_number(item):
+            raise InputError(f"{name}[{i}]: must be a number, got {type(item).__name__}")
+        if not math.isfinite(float(item)):
+            raise InputError(f"{name}[{i}]: must be finite, got {float(item)!r}")
+    if n is not None and len(items) != n:
+        raise InputError(f"{name}: has {len(items)} entries, expected {n} (one per joint)")
+    out = np.array([float(x) for x in items], dtype=np.float64)
+    out.setflags(write=False)
+    return out
+
+
+def as_seed(value: Any) -> int | None:
+    """Validate a random seed: a non-negative int, or ``None``.
+
+    Examples
+    --------
+    >>> as_seed(3)
+    3
+    """
+    if value is None:
+        return None
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Integral):
+        raise InputError(f"seed: must be a non-negative integer, got {type(value).__name__}")
+    if int(value) < 0:
+        raise InputError(f"seed: must be a non-negative integer, got {int(value)}")
+    return int(value)
+
+
+def make_problem(
+    start: ArrayLike,
+    goal: ArrayLike,
+    max_velocity: ArrayLike,
+    max_acceleration: ArrayLike,
+    max_jerk: ArrayLike,
+    joint_names: Sequence[str] | None = None,
+) -> Problem:
+    """Validate inputs and build a :class:`Problem`.
+
+    Parameters
+    ----------
+    start, goal : array_like, shape (n_dof,)
+        Positions; any finite numbers, ``start == goal`` allowed per joint.
+    max_velocity, max_acceleration, max_jerk : array_like, shape (n_dof,)
+        Limits, finite and > 0 (units/s, units/s², units/s³).
+    joint_names : sequence of str, optional
+        Unique, non-empty names; default ``j1 .. jN``.
+
+    Raises
+    ------
+    InputError
+        One line naming the field, e.g. ``max_jerk[1]: must be > 0, got 0.0``.
+
+    Examples
+    --------
+    >>> p = make_problem([0, 1], [1, 1], [1, 1], [2, 2], [3, 3])
+    >>> p.joint_names, p.displacement.tolist()
+    (('j1', 'j2'), [1.0, 0.0])
+    >>> make_problem([0], [1], [1], [0], [1])
+    Traceback (most recent call last):
+    ...
+    beztraj.errors.InputError: max_acceleration[0]: must be > 0, got 0.0
+    """
+    start_v = as_vector("start", start)
+    n = start_v.shape[0]
+    goal_v = as_vector("goal", goal, n)
+    limits = []
+    for name, value in (
+        ("max_velocity", max_velocity),
+        ("max_acceleration", max_acceleration),
+        ("max_jerk", max_jerk),
+    ):
+        vec = as_vector(name, value, n)
+        bad = np.flatnonzero(vec <= 0.0)
+        if bad.size:
+            raise InputError(f"{name}[{bad[0]}]: must be > 0, got {float(vec[bad[0]])!r}")
+        limits.append(vec)
+    names = _joint_names(joint_names, n)
+    return Problem(start_v, goal_v, limits[0], limits[1], limits[2], names)
+
+
+def _joint_names(joint_names: Sequence[str] | None, n: int) -> tuple[str, ...]:
+    if joint_names is None:
+        return tuple(f"j{i + 1}" for i in range(n))
+    if isinstance(joint_names, str) or not isinstance(joint_names, Sequence):
+        raise InputError("joint_names: must be a list of strings")
+    if len(joint_names) != n:
+        raise InputError(f"joint_names: has {len(joint_names)} entries, expected {n}")
+    for i, name in enumerate(joint_names):
+        if not isinstance(name, str) or not name.strip():
+            raise InputError(f"joint_names[{i}]: must be a non-empty string")
+        if any(c in name for c in ',"\n\r'):
+            raise InputError(f"joint_names[{i}]: must not contain commas, quotes or newlines")
+    if len(set(joint_names)) != n:
+        raise InputError("joint_names: names must be unique")
+    return tuple(joint_names)

@@ -1,0 +1,22 @@
+"""Shape solvers: each maps per-joint limits to the optimal ``(m_t, m_p)`` of each joint.
+
+Every solver returns a :class:`~beztraj.solvers.base.ShapeSolution` whose peaks are
+certified at the returned shapes. ``SOLVERS`` lists them by name.
+"""
+
+from __future__ import annotations
+
+from beztraj.solvers.apso import APSOSettings, solve_apso
+from beztraj.solvers.base import JointLimits, ShapeSolution, joint_durations
+
+__all__ = [
+    "APSOSettings",
+    "JointLimits",
+    "ShapeSolution",
+    "SOLVERS",
+    "joint_durations",
+    "solve_apso",
+]
+
+#: Names accepted by ``plan(..., solver=NAME)`` and ``--solver NAME``.
+SOLVERS = ("apso",)

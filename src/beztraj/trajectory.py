@@ -1,0 +1,178 @@
+"""The planned motion: an immutable, time-synchronized Bezier trajectory of ``n_dof`` joints."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from beztraj import profile
+from beztraj.motion import Motion
+
+if TYPE_CHECKING:
+    from beztraj.problem import Problem
+    from beztraj.solvers.base import ShapeSolution
+
+__all__ = ["Trajectory"]
+
+FloatArray = NDArray[np.float64]
+
+
+def _frozen(array: Any) -> FloatArray:
+    out = np.array(array, dtype=np.float64)
+    out.setflags(write=False)
+    return out
+
+
+class Trajectory(Motion):
+    r"""Time-synchronized rest-to-rest trajectory (eq 8-11, 18-20).
+
+    Joint ``k`` follows :math:`q_k(t) = q_{0,k} + D_k\, s_k(u_k(t / T))` with its own
+    shape :math:`(m_{t,k}, m_{p,k})` and the common duration ``T``. Build it with
+    :func:`beztraj.plan`; all arrays are read-only copies.
+
+    Attributes
+    ----------
+    problem : Problem
+        The validated input.
+    duration : float
+        Synchronized duration ``T``, s (eq 18).
+    joint_durations : ndarray, shape (n_dof,)
+        Minimal duration of each joint alone, s (eq 14).
+    sync_factors : ndarray, shape (n_dof,)
+        ``c_k = T_k / T`` (eq 19).
+    m_t, m_p : ndarray, shape (n_dof,)
+        Shape parameters per joint.
+    normalized_peaks : ndarray, shape (3, n_dof)
+        Certified ``S_1, S_2, S_3`` per joint.
+    solver : str
+        Name of the shape solver used.
+    solution : ShapeSolution
+        The solver's full output (cost history for plots, evaluations).
+    """
+
+    __slots__ = (
+        "_duration",
+        "joint_durations",
+        "m_p",
+        "m_t",
+        "normalized_peaks",
+        "problem",
+        "solution",
+        "solver",
+        "sync_factors",
+    )
+
+    _duration: float
+    problem: Problem
+    joint_durations: FloatArray
+    sync_factors: FloatArray
+    m_t: FloatArray
+    m_p: FloatArray
+    normalized_peaks: FloatArray
+    solver: str
+    solution: ShapeSolution
+
+    def __init__(
+        self,
+        problem: Problem,
+        solution: ShapeSolution,
+        duration: float,
+        sync_factors: FloatArray,
+        solver: str,
+    ) -> None:
+        setattr_ = object.__setattr__
+        setattr_(self, "problem", problem)
+        setattr_(self, "solution", solution)
+        setattr_(self, "_duration", float(duration))
+        setattr_(self, "joint_durations", _frozen(solution.durations))
+        setattr_(self, "sync_factors", _frozen(sync_factors))
+        setattr_(self, "m_t", _frozen(solution.m_t))
+        setattr_(self, "m_p", _frozen(solution.m_p))
+        setattr_(self, "normalized_peaks", _frozen(solution.normalized_peaks))
+        setattr_(self, "solver", str(solver))
+
+    def __setattr__(self, name: str, value: object) -> None:
+        raise AttributeError(f"Trajectory is immutable; cannot set {name!r}")
+
+    def __repr__(self) -> str:
+        return (
+            f"Trajectory(n_dof={self.n_dof}, duration={self.duration:.6g} s, "
+            f"solver={self.solver!r})"
+        )
+
+    @property
+    def duration(self) -> float:
+        """Synchronized duration, s."""
+        return float(self._duration)
+
+    @property
+    def n_dof(self) -> int:
+        """Number of joints."""
+        return self.problem.n_dof
+
+    @property
+    def joint_names(self) -> tuple[str, ...]:
+        """Joint names, length n_dof."""
+        return self.problem.joint_names
+
+    def _peaks(self, order: int, duration: FloatArray | float) -> FloatArray:
+        dist = np.abs(self.problem.displacement)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            out = dist * self.normalized_peaks[order - 1] / np.asarray(duration) ** order
+        return _frozen(np.where(dist > 0.0, out, 0.0))
+
+    @property
+    def peak_velocity(self) -> FloatArray:
+        """Certified peak ``|qd|`` per joint after synchronization, units/s, shape (n_dof,)."""
+        return self._peaks(1, self.duration)
+
+    @property
+    def peak_acceleration(self) -> FloatArray:
+        """Certified peak ``|qdd|`` per joint after synchronization, units/s², (n_dof,)."""
+        return self._peaks(2, self.duration)
+
+    @property
+    def peak_jerk(self) -> FloatArray:
+        """Certified peak ``|qddd|`` per joint after synchronization, units/s³, (n_dof,)."""
+        return self._peaks(3, self.duration)
+
+    @property
+    def unsynchronized_peaks(self) -> FloatArray:
+        """Peaks of each joint moving alone in its own minimal time, shape (3, n_dof).
+
+        Rows: velocity (units/s), acceleration (units/s²), jerk (units/s³): the
+        "before synchronization" columns of the paper's Table 2.
+        """
+        return _frozen([self._peaks(r, self.joint_durations) for r in (1, 2, 3)])
+
+    def _evaluate(self, t: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+        start = self.problem.start
+        goal = self.problem.goal
+        dist = self.problem.displacement
+        shape = t.shape + (self.n_dof,)
+        if self.duration <= 0.0:
+            zeros = np.zeros(shape)
+            return np.broadcast_to(start, shape).copy(), zeros, zeros.copy(), zeros.copy()
+        t_r = np.clip(t / self.duration, 0.0, 1.0)[..., None]
+        d = profile.shape_derivatives(self.m_t, self.m_p, t_r, max_order=3)
+        s = d[0]
+        # Two branches so that q is exactly start at s = 0 and exactly goal at s = 1.
+        q = np.where(s <= 0.5, start + dist * s, goal - dist * (1.0 - s))
+        # "+ 0.0" turns the -0.0 of negative moves at rest into 0.0.
+        qd = dist * d[1] / self.duration + 0.0
+        qdd = dist * d[2] / self.duration**2 + 0.0
+        qddd = dist * d[3] / self.duration**3 + 0.0
+        return q, qd, qdd, qddd
+
+    def plot(self, path: str | None = None, **kwargs: Any) -> Any:
+        """Plot position, velocity, acceleration and jerk with the limits (needs ``plot`` extra).
+
+        Imports matplotlib lazily; see :func:`beztraj.plots.plot_trajectory`.
+        """
+        import importlib
+
+        # Imported here so that matplotlib stays out of the core.
+        plots = importlib.import_module("beztraj.plots")
+        return plots.plot_trajectory(self, path=path, **kwargs)
