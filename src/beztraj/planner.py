@@ -13,7 +13,10 @@ from beztraj.solvers import SOLVERS, APSOSettings, JointLimits, ShapeSolution, s
 from beztraj.sync import time_synchronize
 from beztraj.trajectory import Trajectory
 
-__all__ = ["plan", "plan_problem"]
+__all__ = ["DEFAULT_SOLVER", "plan", "plan_problem"]
+
+#: Solver used when none is named (by ``plan``, ``beztraj plan`` and ``beztraj paper``).
+DEFAULT_SOLVER = "apso"
 
 
 def plan(
@@ -23,7 +26,7 @@ def plan(
     max_acceleration: ArrayLike,
     max_jerk: ArrayLike,
     *,
-    solver: str = "apso",
+    solver: str = DEFAULT_SOLVER,
     seed: int | None = 0,
     rng: np.random.Generator | None = None,
     joint_names: Sequence[str] | None = None,
@@ -75,7 +78,7 @@ def plan(
 def plan_problem(
     problem: Problem,
     *,
-    solver: str = "apso",
+    solver: str = DEFAULT_SOLVER,
     seed: int | None = 0,
     rng: np.random.Generator | None = None,
     apso: APSOSettings | None = None,

@@ -9,7 +9,7 @@ from typing import Any
 import numpy as np
 
 from beztraj import paper
-from beztraj.planner import plan_problem
+from beztraj.planner import DEFAULT_SOLVER, plan_problem
 from beztraj.trajectory import Trajectory
 
 __all__ = ["register", "format_tables"]
@@ -76,6 +76,6 @@ def format_tables(traj: Trajectory) -> str:
 
 def run(args: argparse.Namespace) -> int:
     """Run ``beztraj paper``."""
-    traj = plan_problem(paper.table1_problem(), solver="apso", seed=args.seed)
+    traj = plan_problem(paper.table1_problem(), solver=DEFAULT_SOLVER, seed=args.seed)
     sys.stdout.write(format_tables(traj) + "\n")
     return 0

@@ -12,14 +12,12 @@ from beztraj.errors import InputError
 from beztraj.io.export import write_samples_csv
 from beztraj.io.problem_file import load_problem_file
 from beztraj.motion import sample_times
-from beztraj.planner import plan_problem
+from beztraj.planner import DEFAULT_SOLVER, plan_problem
 from beztraj.problem import as_seed
 from beztraj.solvers import SOLVERS
 from beztraj.trajectory import Trajectory
 
 __all__ = ["register", "trajectory_summary", "format_table"]
-
-DEFAULT_SOLVER = "apso"
 
 
 def _seed(text: str) -> int:
