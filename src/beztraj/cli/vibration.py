@@ -1,0 +1,192 @@
+"""``beztraj vibration``: residual base vibration of the paper's §4.2 case, all profiles.
+
+Prints two tables, each profile at its own minimal time and every profile at the
+paper's common 1.0 s, with the paper's reported figures beside; ``--json`` prints
+the own-minimal-time table as ``{"profiles": [{"name", "duration", "peak_velocity",
+"peak_acceleration", "peak_jerk", "residual_p2p"}]}`` in SI units (m, s).
+``peak_jerk`` is ``null`` for the trapezoid, whose jerk is impulsive.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from dataclasses import dataclass
+from typing import Any
+
+from beztraj.baselines import BASELINE_NAMES, TimeScaled, make_baseline
+from beztraj.errors import InputError
+from beztraj.motion import Motion
+from beztraj.planner import plan
+from beztraj.shaping import ShapedTrajectory, plan_shaped
+from beztraj.vibration import BaseModel, residual_vibration
+
+__all__ = ["register", "run", "PROFILE_NAMES"]
+
+#: Every profile, in table order.
+PROFILE_NAMES = ("bezier", "bezier-zv", "bezier-zvd") + BASELINE_NAMES
+#: The paper's common duration for the comparison (§4.2, Figure 7), s.
+PAPER_DURATION = 1.0
+#: The paper's reported residual peak-to-peak, m (§4.2, Figure 8).
+PAPER_FIGURES = {"bezier": 2.6e-6, "sine-jerk": 4.8e-6}
+_MICRO = 1e6
+
+_STATEMENT = """\
+Paper (§4.2, Figure 8), both profiles at 1 s: Bezier about 2.6 µm, Wu et al.'s locally
+asymmetric 15-segment sine-jerk profile (alpha = 1, beta = 0.972) about 4.8 µm.
+Reproduced: the model (eq 22 with the damping term 2 xi omega_n x' the paper drops),
+the move and limits of Table 4, and the Bezier profile. Not reproduced: Wu et al.'s
+profile is not specified in the paper (its segment times are not given), so
+"sine-jerk" here is the symmetric sine-jerk S-curve, not the paper's comparison
+profile. Residual = peak-to-peak of x over [T, T + window]; "sim" is the exact
+first-order-hold simulation, "closed" the Duhamel integral with the exact free
+response; they agree to about 1e-5 relative, down to an absolute floor near
+1e-15 m (the simulation's rounding), which is where the shaped profiles sit."""
+
+
+@dataclass(frozen=True)
+class _Row:
+    name: str
+    motion: Motion
+    residual: float
+    residual_closed_form: float
+
+
+def register(sub: Any) -> None:
+    """Add the ``vibration`` sub-command."""
+    p = sub.add_parser(
+        "vibration",
+        help="residual base vibration of the paper's Table 4 case, all profiles",
+        description="Simulate the flexible base of the paper's §4.2 (eq 22, corrected) "
+        "under the Bezier profile, its ZV/ZVD-shaped variants and five baselines.",
+    )
+    p.add_argument("--natural-frequency", type=float, default=150.8,
+                   help="base natural frequency omega_n, rad/s (default 150.8 = 24 Hz)")
+    p.add_argument("--damping", type=float, default=0.03,
+                   help="base damping ratio xi, 0 <= xi < 1 (default 0.03)")
+    p.add_argument("--mass-ratio", type=float, default=0.1,
+                   help="moving mass over base mass m2/m1 (default 0.1)")
+    p.add_argument("--distance", type=float, default=0.8, help="move length, m (default 0.8)")
+    p.add_argument("--max-velocity", type=float, default=1.24, help="m/s (default 1.24)")
+    p.add_argument("--max-acceleration", type=float, default=6.0, help="m/s² (default 6)")
+    p.add_argument("--max-jerk", type=float, default=80.0, help="m/s³ (default 80)")
+    p.add_argument("--window", type=float, default=1.0,
+                   help="observation window after the motion, s (default 1)")
+    p.add_argument("--json", action="store_true", help="print JSON (own-minimal-time table)")
+    p.set_defaults(run=run)
+
+
+def _positive(name: str, value: float) -> float:
+    if not math.isfinite(value) or value <= 0.0:
+        raise InputError(f"{name}: must be a finite number > 0, got {value!r}")
+    return value
+
+
+def _build(args: argparse.Namespace) -> tuple[BaseModel, list[Motion], list[Motion]]:
+    """Validate the options; return the base, the own-time and the 1-s motions."""
+    distance = _positive("--distance", args.distance)
+    v = _positive("--max-velocity", args.max_velocity)
+    a = _positive("--max-acceleration", args.max_acceleration)
+    j = _positive("--max-jerk", args.max_jerk)
+    _positive("--window", args.window)
+    if args.window > 1e3:
+        raise InputError(f"--window: must be <= 1000 s, got {args.window!r}")
+    try:
+        base = BaseModel(args.mass_ratio, args.natural_frequency, args.damping)
+    except InputError as err:
+        flag = {"mass_ratio": "--mass-ratio", "natural_frequency": "--natural-frequency",
+                "damping_ratio": "--damping"}
+        message = str(err)
+        for field, option in flag.items():
+            message = message.replace(f"{field}:", f"{option}:", 1)
+        raise InputError(message) from None
+    move = ([0.0], [distance], [v], [a], [j])
+    own: list[Motion] = [plan(*move)]
+    for shaper in ("zv", "zvd"):
+        own.append(plan_shaped(*move, shaper=shaper, natural_frequency=base.natural_frequency,
+                               damping_ratio=base.damping_ratio))
+    own += [make_baseline(name, *move) for name in BASELINE_NAMES]
+    common: list[Motion] = []
+    for motion in own:
+        if isinstance(motion, ShapedTrajectory):
+            # Keep the shaper tuned: stretch the unshaped part, then shape.
+            inner = max(PAPER_DURATION - motion.shaper.delay, 1e-6)
+            common.append(ShapedTrajectory(TimeScaled(motion.inner, inner), motion.shaper))
+        else:
+            common.append(TimeScaled(motion, PAPER_DURATION))
+    return base, own, common
+
+
+def _rows(motions: list[Motion], base: BaseModel, window: float) -> list[_Row]:
+    rows = []
+    for name, motion in zip(PROFILE_NAMES, motions, strict=True):
+        r = residual_vibration(motion, base, window=window)
+        rows.append(_Row(name, motion, r.peak_to_peak, r.peak_to_peak_closed_form))
+    return rows
+
+
+def _jerk(motion: Motion) -> float | None:
+    if not getattr(motion, "jerk_is_bounded", True):
+        return None
+    return float(motion.peak_jerk[0])
+
+
+def _table(rows: list[_Row], limits: tuple[float, float, float], title: str) -> list[str]:
+    out = [title,
+           f"{'profile':<12}{'T (s)':>10}{'v (m/s)':>10}{'a (m/s²)':>10}{'j (m/s³)':>11}"
+           f"{'sim (µm)':>12}{'closed (µm)':>13}{'paper (µm)':>12}"]
+    flagged = False
+    for row in rows:
+        m = row.motion
+        cells = []
+        peaks = [float(m.peak_velocity[0]), float(m.peak_acceleration[0]), _jerk(m)]
+        for peak, limit, width in zip(peaks, limits, (10, 10, 11), strict=True):
+            if peak is None:
+                cells.append(f"{'impulsive':>{width}}")
+                continue
+            over = peak > limit * (1.0 + 1e-9)
+            flagged |= over
+            cells.append(f"{peak:{width - 1}.4f}{'*' if over else ' '}")
+        printed = PAPER_FIGURES.get(row.name)
+        paper_cell = f"{printed * _MICRO:12.1f}" if printed is not None else f"{'':12}"
+        out.append(f"{row.name:<12}{m.duration:10.5f}{''.join(cells)}"
+                   f"{row.residual * _MICRO:12.4g}{row.residual_closed_form * _MICRO:13.4g}"
+                   f"{paper_cell}")
+    if flagged:
+        out.append("* exceeds its limit (the profile is slower than 1 s at its own minimal time)")
+    return out
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run ``beztraj vibration``."""
+    base, own, common = _build(args)
+    own_rows = _rows(own, base, args.window)
+    if args.json:
+        doc = {"profiles": [
+            {"name": row.name, "duration": row.motion.duration,
+             "peak_velocity": float(row.motion.peak_velocity[0]),
+             "peak_acceleration": float(row.motion.peak_acceleration[0]),
+             "peak_jerk": _jerk(row.motion), "residual_p2p": row.residual}
+            for row in own_rows]}
+        sys.stdout.write(json.dumps(doc, indent=2, allow_nan=False) + "\n")
+        return 0
+    common_rows = _rows(common, base, args.window)
+    limits = (args.max_velocity, args.max_acceleration, args.max_jerk)
+    header = [
+        "beztraj vibration: residual vibration of a flexible base (Han et al. 2026, §4.2)",
+        f"move {args.distance:g} m; limits v {args.max_velocity:g} m/s, "
+        f"a {args.max_acceleration:g} m/s², j {args.max_jerk:g} m/s³; base m2/m1 "
+        f"{base.mass_ratio:g}, omega_n {base.natural_frequency:g} rad/s "
+        f"({base.natural_frequency / (2 * math.pi):.2f} Hz), xi {base.damping_ratio:g}; "
+        f"window {args.window:g} s",
+        "",
+    ]
+    body = _table(own_rows, limits, "Each profile at its own minimal time")
+    body += [""]
+    body += _table(common_rows, limits,
+                   f"Every profile stretched to the paper's {PAPER_DURATION:g} s "
+                   "(shaped: unshaped part stretched, then shaped)")
+    sys.stdout.write("\n".join(header + body + ["", _STATEMENT]) + "\n")
+    return 0
