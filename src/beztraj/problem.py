@@ -3,6 +3,30 @@
 Validation happens here, once, for every public entry point (Python API and
 command line); the solvers trust a :class:`Problem`. Every failure is an
 :class:`~beztraj.errors.InputError` whose one-line message names the field.
+
+Numerical range
+---------------
+Results are certified (finite, every reported peak the supremum to a relative
+``1e-12`` and within its limit) for every input that :func:`make_problem` accepts.
+Units do not matter, only magnitudes; the accepted range, found by experiment and
+by bounding every intermediate of eq 14 away from float overflow and underflow
+(see ``docs/numerical_range.md``), is:
+
+* positions: ``|start|, |goal| <= POSITION_MAX = 1e100`` (so ``goal - start`` is
+  finite);
+* limits: ``LIMIT_RANGE = [1e-100, 1e100]`` for ``max_velocity``,
+  ``max_acceleration`` and ``max_jerk``;
+* each moving joint (``goal != start``) has a time scale
+  ``tau = max(|D| / v_max, sqrt(|D| / a_max), cbrt(|D| / j_max))`` in
+  ``TIME_SCALE_RANGE = [1e-40, 1e40]`` s. Its minimal duration (eq 14) is between
+  ``tau`` and ``15 tau``, since ``S_1 <= 4.1``, ``S_2 <= 79.4``, ``S_3 <= 3288`` over
+  the parameter box, so ``T**3`` and every peak ``|D| S_r / T**r`` stay normal
+  floats: no overflow, no underflow, no NaN.
+
+A joint with ``start == goal`` exactly is stationary and needs no time scale.
+Outside the range :func:`make_problem` raises an
+:class:`~beztraj.errors.InputError` naming the field and the allowed range,
+rather than returning a wrong number.
 """
 
 from __future__ import annotations
@@ -18,13 +42,34 @@ from numpy.typing import ArrayLike, NDArray
 
 from beztraj.errors import InputError
 
-__all__ = ["Problem", "make_problem", "as_vector", "as_seed"]
+__all__ = [
+    "POSITION_MAX",
+    "LIMIT_RANGE",
+    "TIME_SCALE_RANGE",
+    "Problem",
+    "make_problem",
+    "as_vector",
+    "as_seed",
+]
 
 FloatArray = NDArray[np.float64]
 
 #: Most joints one problem may have; far above any machine, low enough that a
 #: hostile file cannot ask for gigabytes.
 MAX_DOF = 10_000
+
+#: Largest accepted ``|start|`` and ``|goal|``: ``goal - start`` then cannot overflow,
+#: and with :data:`LIMIT_RANGE` every ratio of eq 14 is a normal float.
+POSITION_MAX = 1e100
+#: Accepted range of every limit (units/s, units/s², units/s³), inclusive.
+LIMIT_RANGE: tuple[float, float] = (1e-100, 1e100)
+#: Accepted range of a moving joint's time scale
+#: ``max(|D|/v_max, sqrt(|D|/a_max), cbrt(|D|/j_max))``, s, inclusive. Durations
+#: are at most 15 times the time scale, so ``T**3`` lies in ``[1e-120, 4e123]`` and
+#: every peak ``|D| S_r / T**r`` is a normal float (``>= 1e-263``, see the docs).
+TIME_SCALE_RANGE: tuple[float, float] = (1e-40, 1e40)
+
+_LIMIT_NAMES = ("max_velocity", "max_acceleration", "max_jerk")
 
 
 @dataclass(frozen=True, eq=False)
@@ -188,8 +233,51 @@ def make_problem(
         if bad.size:
             raise InputError(f"{name}[{bad[0]}]: must be > 0, got {float(vec[bad[0]])!r}")
         limits.append(vec)
+    _check_range(start_v, goal_v, limits)
     names = _joint_names(joint_names, n)
     return Problem(start_v, goal_v, limits[0], limits[1], limits[2], names)
+
+
+def _check_range(start: FloatArray, goal: FloatArray, limits: list[FloatArray]) -> None:
+    """Refuse inputs outside the certified numerical range (see the module docstring)."""
+    for name, vec in (("start", start), ("goal", goal)):
+        bad = np.flatnonzero(np.abs(vec) > POSITION_MAX)
+        if bad.size:
+            raise InputError(
+                f"{name}[{bad[0]}]: |{name}| must be <= {POSITION_MAX:g} "
+                f"(certified numerical range), got {float(vec[bad[0]])!r}"
+            )
+    lo, hi = LIMIT_RANGE
+    for name, vec in zip(_LIMIT_NAMES, limits, strict=True):
+        bad = np.flatnonzero((vec < lo) | (vec > hi))
+        if bad.size:
+            raise InputError(
+                f"{name}[{bad[0]}]: must be in [{lo:g}, {hi:g}] "
+                f"(certified numerical range), got {float(vec[bad[0]])!r}"
+            )
+    dist = np.abs(goal - start)
+    # All three ratios are normal floats here: |D| <= 2e100 and limits >= 1e-100.
+    scales = np.stack([dist / limits[0], np.sqrt(dist / limits[1]), np.cbrt(dist / limits[2])])
+    tau = scales.max(axis=0)
+    t_lo, t_hi = TIME_SCALE_RANGE
+    too_long = np.flatnonzero(tau > t_hi)
+    if too_long.size:
+        k = int(too_long[0])
+        name = _LIMIT_NAMES[int(np.argmax(scales[:, k]))]
+        raise InputError(
+            f"{name}[{k}]: too small for |goal - start| = {float(dist[k]):g}: the time scale "
+            f"max(|D|/v, sqrt(|D|/a), cbrt(|D|/j)) = {float(tau[k]):g} s exceeds "
+            f"{t_hi:g} s (certified range [{t_lo:g}, {t_hi:g}] s)"
+        )
+    too_short = np.flatnonzero((dist > 0.0) & (tau < t_lo))
+    if too_short.size:
+        k = int(too_short[0])
+        raise InputError(
+            f"goal[{k}]: |goal - start| = {float(dist[k]):g} is too small for the limits: "
+            f"the time scale max(|D|/v, sqrt(|D|/a), cbrt(|D|/j)) = {float(tau[k]):g} s is "
+            f"below {t_lo:g} s (certified range [{t_lo:g}, {t_hi:g}] s; "
+            "use goal == start for a joint that does not move)"
+        )
 
 
 def _joint_names(joint_names: Sequence[str] | None, n: int) -> tuple[str, ...]:
