@@ -1,0 +1,66 @@
+"""``beztraj vibration`` through ``beztraj.cli.main``."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import pytest
+
+from beztraj.cli import main
+
+NAMES = ["bezier", "bezier-zv", "bezier-zvd", "scurve", "sine-jerk", "quintic", "septic",
+         "trapezoid"]
+
+
+@pytest.fixture(scope="module")
+def json_doc() -> dict[str, list[dict[str, object]]]:
+    import contextlib
+    import io
+
+    buf = io.StringIO()
+    with contextlib.redirect_stdout(buf):
+        assert main(["vibration", "--json"]) == 0
+    doc: dict[str, list[dict[str, object]]] = json.loads(buf.getvalue())
+    return doc
+
+
+def test_json_schema_and_values(json_doc: dict[str, list[dict[str, object]]]) -> None:
+    rows = json_doc["profiles"]
+    assert [r["name"] for r in rows] == NAMES
+    keys = {"name", "duration", "peak_velocity", "peak_acceleration", "peak_jerk",
+            "residual_p2p"}
+    by_name = {r["name"]: r for r in rows}
+    for r in rows:
+        assert set(r) == keys
+        for k in keys - {"name", "peak_jerk"}:
+            assert isinstance(r[k], float) and math.isfinite(r[k])  # type: ignore[arg-type]
+        assert r["peak_velocity"] <= 1.24 and r["peak_acceleration"] <= 6.0  # type: ignore[operator]
+    assert by_name["trapezoid"]["peak_jerk"] is None
+    assert all(isinstance(r["peak_jerk"], float) and r["peak_jerk"] <= 80.0  # type: ignore[operator]
+               for r in rows if r["name"] != "trapezoid")
+    # SI units: residuals in metres (micrometre scale), durations in seconds.
+    assert 1e-7 < by_name["bezier"]["residual_p2p"] < 1e-5  # type: ignore[operator]
+    assert by_name["bezier-zv"]["residual_p2p"] < 1e-8  # type: ignore[operator]
+    assert 0.9 < by_name["bezier"]["duration"] < 1.0  # type: ignore[operator]
+
+
+def test_text_tables(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["vibration", "--distance", "0.5", "--window", "0.5"]) == 0
+    out = capsys.readouterr().out
+    assert "Each profile at its own minimal time" in out
+    assert "stretched to the paper's 1 s" in out
+    assert "2.6" in out and "4.8" in out and "not specified" in out
+    for name in NAMES:
+        assert out.count(f"\n{name} ") == 2
+
+
+@pytest.mark.parametrize(
+    ("option", "value"),
+    [("--natural-frequency", "-3"), ("--damping", "1.5"), ("--mass-ratio", "nan"),
+     ("--distance", "0"), ("--max-jerk", "inf"), ("--window", "-1")],
+)
+def test_bad_options_exit_2(option: str, value: str, capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["vibration", option, value]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and option in err
