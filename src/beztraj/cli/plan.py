@@ -1,23 +1,47 @@
-"""``beztraj plan PROBLEM``: plan a problem file, print a table or JSON, write samples."""
+"""``beztraj plan PROBLEM``: plan a problem file, print a table or JSON, write files.
+
+Outputs: ``--samples FILE.csv|.json|.npz`` (see :mod:`beztraj.io.export`) and
+``--ros FILE.yaml|.json`` (see :mod:`beztraj.io.ros`), both sampled every ``--dt``
+s. Limits and joint names may come from ``--joint-limits joint_limits.yaml``
+(MoveIt) and ``--urdf robot.urdf`` (velocity only); those override the problem
+file, ``--joint-limits`` before ``--urdf``. Everything is validated before
+planning, and the files are written only once every output is ready, each
+atomically, so a failure leaves no file, complete or partial.
+"""
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import sys
 from pathlib import Path
 from typing import Any
 
 from beztraj.errors import InputError
-from beztraj.io.export import write_samples_csv
-from beztraj.io.problem_file import load_problem_file
+from beztraj.io.atomic import atomic_write
+from beztraj.io.export import SAMPLE_SUFFIXES, check_output_path, encode_samples, sample_motion
+from beztraj.io.moveit import LimitsFile, load_joint_limits, merge_limits
+from beztraj.io.problem_file import (
+    ProblemFile,
+    load_problem_file,
+    problem_from_mapping,
+    read_text_bounded,
+)
+from beztraj.io.ros import ROS_SUFFIXES, encode_joint_trajectory, joint_trajectory_from_samples
+from beztraj.io.urdf import load_urdf_limits
 from beztraj.motion import sample_times
 from beztraj.planner import DEFAULT_SOLVER, plan_problem
 from beztraj.problem import as_seed
 from beztraj.solvers import SOLVERS
 from beztraj.trajectory import Trajectory
 
-__all__ = ["register", "trajectory_summary", "format_table"]
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover - Python 3.10
+    import tomli as tomllib  # type: ignore[import-not-found, no-redef, unused-ignore]
+
+__all__ = ["register", "trajectory_summary", "format_table", "load_problem_with_limits"]
 
 
 def _seed(text: str) -> int:
@@ -51,9 +75,32 @@ def register(sub: Any) -> None:
     p.add_argument("--solver", choices=SOLVERS, help="shape solver (overrides the file)")
     p.add_argument("--seed", type=_seed, help="random seed (overrides the file)")
     p.add_argument("--json", action="store_true", help="print one JSON object instead of a table")
-    p.add_argument("--samples", metavar="FILE.csv", help="write the sampled trajectory")
     p.add_argument(
-        "--dt", type=_positive_float, default=0.001, help="sample period, s (default 0.001)"
+        "--samples",
+        metavar="FILE",
+        help="write the sampled trajectory: .csv, .json or .npz (by extension)",
+    )
+    p.add_argument(
+        "--ros",
+        metavar="FILE",
+        help="write a ROS 2 trajectory_msgs/JointTrajectory document: .yaml or .json",
+    )
+    p.add_argument(
+        "--dt",
+        type=_positive_float,
+        default=0.001,
+        help="sample period of --samples and --ros, s (default 0.001)",
+    )
+    p.add_argument(
+        "--joint-limits",
+        metavar="YAML",
+        help="MoveIt joint_limits.yaml: limits and joint names (override PROBLEM)",
+    )
+    p.add_argument(
+        "--urdf",
+        metavar="URDF",
+        help="URDF: velocity limits and joint names (acceleration and jerk from "
+        "PROBLEM or --joint-limits)",
     )
     p.set_defaults(run=run)
 
@@ -100,19 +147,122 @@ def format_table(traj: Trajectory) -> str:
     return "\n".join(lines)
 
 
+def _read_problem_document(path: str | Path) -> Any:
+    # The parsing half of load_problem_file, for documents whose limits come from
+    # other files; same bounds, same messages.
+    p = Path(path)
+    text = read_text_bounded(p)
+    suffix = p.suffix.lower()
+    try:
+        if suffix == ".toml":
+            return tomllib.loads(text)
+        if suffix == ".json":
+            return json.loads(text, parse_constant=_reject_constant)
+    except tomllib.TOMLDecodeError as err:
+        raise InputError(f"PROBLEM: invalid TOML: {str(err).splitlines()[0]}") from None
+    except json.JSONDecodeError as err:
+        raise InputError(f"PROBLEM: invalid JSON: {err.msg} at line {err.lineno}") from None
+    except RecursionError:
+        raise InputError("PROBLEM: nested too deeply") from None
+    raise InputError(f"PROBLEM: unknown file type {suffix!r}; use .toml or .json")
+
+
+def _reject_constant(name: str) -> Any:
+    raise InputError(f"PROBLEM: JSON constant {name} is not a finite number")
+
+
+def load_problem_with_limits(
+    path: str | Path,
+    joint_limits: str | Path | None = None,
+    urdf: str | Path | None = None,
+) -> ProblemFile:
+    """Load a problem file whose limits and joint names may come from limit files.
+
+    Parameters
+    ----------
+    path : str or Path
+        Problem file (.toml or .json); with limit files, its ``max_*`` keys may be
+        absent for the joints and limits the files cover.
+    joint_limits : str or Path, optional
+        MoveIt ``joint_limits.yaml``; wins over ``urdf`` and the problem file.
+    urdf : str or Path, optional
+        URDF; gives velocity limits only.
+
+    Raises
+    ------
+    InputError
+        Naming the file and field.
+    """
+    if joint_limits is None and urdf is None:
+        return load_problem_file(path)
+    files: list[LimitsFile] = []
+    if joint_limits is not None:
+        files.append(load_joint_limits(joint_limits))
+    if urdf is not None:
+        files.append(load_urdf_limits(urdf))
+    document = _read_problem_document(path)
+    if not isinstance(document, dict):
+        raise InputError("PROBLEM: top level must be a table/object of keys")
+    return problem_from_mapping(merge_limits(document, files))
+
+
+def _check_outputs(args: argparse.Namespace) -> dict[str, str]:
+    """Validate output names before any work; returns ``{option: suffix}``."""
+    suffixes: dict[str, str] = {}
+    if args.samples is not None:
+        suffixes["--samples"] = check_output_path(args.samples, SAMPLE_SUFFIXES, "--samples")
+    if args.ros is not None:
+        suffixes["--ros"] = check_output_path(args.ros, ROS_SUFFIXES, "--ros")
+        if suffixes["--ros"] != ".json":
+            encode_joint_trajectory({}, suffixes["--ros"])  # fails now if PyYAML is missing
+    if args.samples is not None and args.ros is not None:
+        if Path(args.samples).resolve() == Path(args.ros).resolve():
+            raise InputError("--ros: same file as --samples")
+    if suffixes:
+        sample_times(0.0, args.dt)
+        if args.dt < 1e-9 and "--ros" in suffixes:
+            raise InputError(f"--dt: {args.dt!r} s is below the 1 ns resolution of ROS time")
+    return suffixes
+
+
+def _write_all(outputs: dict[str, tuple[str, bytes]]) -> None:
+    """Write every output atomically; if one fails, none is left behind.
+
+    An ``OSError`` (disk full, permissions) becomes a one-line :class:`InputError`
+    naming the options, not an internal error.
+    """
+    try:
+        with contextlib.ExitStack() as stack:
+            handles = [
+                (stack.enter_context(atomic_write(path, "wb", field=field)), data)
+                for field, (path, data) in outputs.items()
+            ]
+            for fh, data in handles:
+                fh.write(data)  # type: ignore[arg-type]  # binary mode: the handle takes bytes
+    except OSError as err:
+        fields = "/".join(outputs)
+        names = ", ".join(repr(str(path)) for path, _ in outputs.values())
+        raise InputError(f"{fields}: cannot write {names}: {err.strerror or err}") from None
+
+
 def run(args: argparse.Namespace) -> int:
     """Run ``beztraj plan``."""
-    if args.samples is not None and Path(args.samples).suffix.lower() != ".csv":
-        raise InputError(f"--samples: unknown file type {Path(args.samples).suffix!r}; use .csv")
-    loaded = load_problem_file(args.problem)
+    suffixes = _check_outputs(args)
+    loaded = load_problem_with_limits(args.problem, args.joint_limits, args.urdf)
     solver = args.solver or loaded.solver or DEFAULT_SOLVER
     if solver not in SOLVERS:
         raise InputError(f"solver: unknown solver {solver!r}; choose one of {', '.join(SOLVERS)}")
     seed = as_seed(args.seed if args.seed is not None else loaded.seed)
     traj = plan_problem(loaded.problem, solver=solver, seed=0 if seed is None else seed)
-    if args.samples is not None:
-        sample_times(traj.duration, args.dt)  # validate dt before writing anything
-        write_samples_csv(args.samples, traj, args.dt, traj.joint_names)
+    if suffixes:
+        samples = sample_motion(traj, args.dt, traj.joint_names)
+        outputs: dict[str, tuple[str, bytes]] = {}
+        if "--samples" in suffixes:
+            outputs["--samples"] = (args.samples, encode_samples(samples, suffixes["--samples"]))
+        if "--ros" in suffixes:
+            doc = joint_trajectory_from_samples(samples)
+            outputs["--ros"] = (args.ros, encode_joint_trajectory(doc, suffixes["--ros"]))
+        _write_all(outputs)
     if args.json:
         sys.stdout.write(json.dumps(trajectory_summary(traj), allow_nan=False) + "\n")
     else:
