@@ -174,3 +174,24 @@ def test_scaling_by_distance_and_limits():
     assert b.duration == pytest.approx(a.duration, rel=1e-12)
     assert b.peak_jerk[0] == pytest.approx(1000 * a.peak_jerk[0], rel=1e-12)
     assert math.isfinite(b.duration)
+
+
+def test_plan_routes_shaper():
+    from beztraj.shaping import ShapedTrajectory
+
+    m = beztraj.plan(
+        [0.0],
+        [0.8],
+        [1.24],
+        [6.0],
+        [80.0],
+        shaper="zv",
+        natural_frequency=150.8,
+        damping_ratio=0.03,
+    )
+    assert isinstance(m, ShapedTrajectory)
+    plain = beztraj.plan([0.0], [0.8], [1.24], [6.0], [80.0])
+    assert plain.duration < m.duration < plain.duration + np.pi / 150.8
+    assert m.peak_jerk[0] <= 80.0 * (1 + LIMIT_RTOL)
+    with pytest.raises(ValueError, match="natural_frequency: required"):
+        beztraj.plan([0.0], [0.8], [1.24], [6.0], [80.0], shaper="zv")

@@ -11,6 +11,7 @@ from beztraj.errors import InputError
 from beztraj.problem import Problem, as_seed, make_problem
 from beztraj.solvers import SOLVERS, APSOSettings, JointLimits, ShapeSolution, solve_apso
 from beztraj.sync import time_synchronize
+from beztraj.shaping import ShapedTrajectory, plan_shaped
 from beztraj.trajectory import Trajectory
 
 __all__ = ["DEFAULT_SOLVER", "plan", "plan_problem"]
@@ -31,7 +32,10 @@ def plan(
     rng: np.random.Generator | None = None,
     joint_names: Sequence[str] | None = None,
     apso: APSOSettings | None = None,
-) -> Trajectory:
+    shaper: str | None = None,
+    natural_frequency: float | None = None,
+    damping_ratio: float = 0.0,
+) -> Trajectory | ShapedTrajectory:
     """Plan a smooth, time-optimal, time-synchronized rest-to-rest trajectory.
 
     Parameters
@@ -50,12 +54,22 @@ def plan(
         Names for tables and files; default ``j1 .. jN``.
     apso : APSOSettings, optional
         APSO settings; default the paper's (50 particles, 30 iterations).
+    shaper : {None, "zv", "zvd"}
+        Beyond the paper: convolve the motion with a ZV or ZVD input shaper
+        (Singer & Seering 1990) for the mode ``natural_frequency``, re-optimized so
+        that the *shaped* motion is time-minimal within the limits
+        (see :func:`beztraj.shaping.plan_shaped`).
+    natural_frequency : float, optional
+        The mode's undamped natural frequency, rad/s; required with ``shaper``.
+    damping_ratio : float
+        The mode's damping ratio, ``0 <= xi < 1``.
 
     Returns
     -------
-    Trajectory
+    Trajectory or ShapedTrajectory
         Certified: every reported peak is the supremum over the continuous motion
-        and is within the limits.
+        and is within the limits. With ``shaper``, a
+        :class:`~beztraj.shaping.ShapedTrajectory`.
 
     Raises
     ------
@@ -71,6 +85,19 @@ def plan(
     >>> q.tolist(), qd.tolist()
     ([1.0], [0.0])
     """
+    if shaper is not None:
+        if natural_frequency is None:
+            raise InputError("natural_frequency: required with shaper (rad/s)")
+        return plan_shaped(
+            start,
+            goal,
+            max_velocity,
+            max_acceleration,
+            max_jerk,
+            shaper=shaper,
+            natural_frequency=natural_frequency,
+            damping_ratio=damping_ratio,
+        )
     problem = make_problem(start, goal, max_velocity, max_acceleration, max_jerk, joint_names)
     return plan_problem(problem, solver=solver, seed=seed, rng=rng, apso=apso)
 
