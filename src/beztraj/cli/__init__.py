@@ -20,7 +20,7 @@ from beztraj.errors import InputError
 __all__ = ["main"]
 
 #: Sub-command modules, in the order ``beztraj --help`` lists them.
-_COMMANDS = ("plan", "paper", "vibration")
+_COMMANDS = ("plan", "paper", "plot", "vibration")
 
 EXIT_OK = 0
 EXIT_INTERNAL = 1
