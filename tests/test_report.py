@@ -17,8 +17,13 @@ PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 
 @pytest.fixture(scope="module")
 def outputs(tmp_path_factory):
-    out = tmp_path_factory.mktemp("paper")
-    return out, write_paper_outputs(out, seed=0)
+    """One run of ``beztraj paper --out DIR``, shared by the tests of this module."""
+    from beztraj.cli import main
+
+    out = tmp_path_factory.mktemp("paper") / "out"
+    assert main(["paper", "--out", str(out)]) == 0
+    names = [name for name, _ in FIGURES] + ["report.html"]
+    return out, [out / name for name in names]
 
 
 def test_at_least_eight_pngs_and_a_report(outputs):

@@ -9,6 +9,7 @@ from typing import Any
 import numpy as np
 
 from beztraj import paper
+from beztraj.errors import InputError
 from beztraj.planner import DEFAULT_SOLVER, plan_problem
 from beztraj.trajectory import Trajectory
 
@@ -28,6 +29,12 @@ def register(sub: Any) -> None:
         "beside the printed values.",
     )
     p.add_argument("--seed", type=int, default=0, help="APSO seed (default 0)")
+    p.add_argument(
+        "--out",
+        metavar="DIR",
+        help="also write the paper's figures (PNG) and a self-contained report.html "
+        "into DIR (needs the 'plot' extra)",
+    )
     p.set_defaults(run=run)
 
 
@@ -78,4 +85,19 @@ def run(args: argparse.Namespace) -> int:
     """Run ``beztraj paper``."""
     traj = plan_problem(paper.table1_problem(), solver=DEFAULT_SOLVER, seed=args.seed)
     sys.stdout.write(format_tables(traj) + "\n")
+    if getattr(args, "out", None) is not None:
+        _write_outputs(args.out, args.seed)
     return 0
+
+
+def _write_outputs(out: str, seed: int) -> None:
+    """``--out DIR``: figures and report (see :func:`beztraj.report.write_paper_outputs`)."""
+    from beztraj.report import write_paper_outputs
+
+    try:
+        written = write_paper_outputs(out, seed=seed)
+    except ImportError as err:
+        raise InputError(f"--out: {err}") from None
+    sys.stdout.write(
+        f"\nwrote {len(written)} files to {out}: " + ", ".join(p.name for p in written) + "\n"
+    )
