@@ -329,13 +329,15 @@ def plot_duration_map(
             )
             ax.plot(bp[0, 0], bp[0, 1], "s", color="tab:red", ms=7, label="APSO start")
         if optimum is not None:
+            at = joint_durations(np.array([[optimum[0]]]), np.array([[optimum[1]]]), limits)
             ax.plot(
                 *optimum,
                 "*",
                 color="gold",
                 mec="black",
                 ms=16,
-                label=f"optimum m_t = {optimum[0]:.4f}, m_p = {optimum[1]:.4f}",
+                label=f"planner's optimum m_t = {optimum[0]:.4f}, m_p = {optimum[1]:.4f}: "
+                f"T = {float(at[0, 0]):.5f} s",
             )
         ax.set_xlabel("time-law parameter m_t [-]")
         ax.set_ylabel("path parameter m_p [-]")
@@ -486,6 +488,7 @@ def plot_convergence(
     *,
     joint_names: Sequence[str] | None = None,
     reference: FloatArray | None = None,
+    reference_label: str = "reference optimum",
     title: str = "APSO convergence: best duration per iteration",
 ) -> Figure:
     """APSO cost history: each joint's best duration against the iteration.
@@ -501,6 +504,8 @@ def plot_convergence(
     reference : ndarray, shape (n,), optional
         Reference optimum per joint, s (e.g. the exact solver's, or the final
         value); the right panel shows ``T - reference`` on a log scale.
+    reference_label : str
+        What ``reference`` is, for the panel title.
     title : str
         Figure title.
     """
@@ -523,7 +528,7 @@ def plot_convergence(
         left.set_title("best duration of each joint")
         right.set_xlabel("iteration [-]")
         right.set_ylabel("relative excess (T − T_ref) / T_ref [-]")
-        label = "final value" if reference is None else "reference optimum"
+        label = "final value" if reference is None else reference_label
         right.set_title(f"excess over the {label} (floor 1e-16)")
         left.legend(fontsize=8, ncol=2)
         fig.suptitle(title)

@@ -248,6 +248,7 @@ def _figure_makers(r: PaperResults) -> dict[str, Callable[[], Figure]]:
             np.asarray(history),
             joint_names=traj.joint_names,
             reference=reference,
+            reference_label=f"{traj.solver} solver's optimum",
             title=f"APSO convergence, Table 1 case (seed {r.seed}, 50 particles)",
         ),
         "vibration_sensitivity.png": lambda: plots.plot_sensitivity(
