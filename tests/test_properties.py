@@ -13,7 +13,6 @@ import math
 
 import numpy as np
 import oracle
-import pytest
 from _profiles import profile
 from hypothesis import example, given
 from hypothesis import strategies as st
@@ -252,26 +251,42 @@ def check_certified(traj, start, goal, vmax, amax, jmax):
         assert np.all(q[:, ~moving] == p.start[~moving])
 
 
-@pytest.mark.parametrize("solver", SOLVERS)
-@profile(max_examples=60)
-@given(problem=problems(), seed=st.integers(0, 2**32 - 1))
-@example(problem=PAPER, seed=0)
-@example(problem=ALL_STILL, seed=1)
-@example(problem=EXTREME, seed=2)
-def test_plan_is_certified(solver, problem, seed):
-    traj = beztraj.plan(*problem, solver=solver, seed=seed)
-    assert traj.solver == solver
-    check_certified(traj, *problem)
+def examples(solver, n):
+    """``n`` examples, a third of them for APSO, whose 1550 shape evaluations per joint
+    make it ~4x slower than the exact solver; keeps CI's share fast."""
+    return n if solver != "apso" else max(1, n // 3)
 
 
-@pytest.mark.parametrize("solver", SOLVERS)
-@profile(max_examples=8)
-@given(problem=problems(max_dof=4), seed=st.integers(0, 2**32 - 1))
-def test_plan_is_deterministic(solver, problem, seed):
-    first = beztraj.plan(*problem, solver=solver, seed=seed)
-    again = beztraj.plan(*problem, solver=solver, seed=seed)
-    with_rng = beztraj.plan(*problem, solver=solver, rng=np.random.default_rng(seed))
-    for other in (again, with_rng):
-        assert other.duration == first.duration
-        for name in ("m_t", "m_p", "joint_durations", "peak_jerk"):
-            assert np.array_equal(getattr(other, name), getattr(first, name))
+def _certified(solver):
+    @profile(max_examples=examples(solver, 60))
+    @given(problem=problems(), seed=st.integers(0, 2**32 - 1))
+    @example(problem=PAPER, seed=0)
+    @example(problem=ALL_STILL, seed=1)
+    @example(problem=EXTREME, seed=2)
+    def test(problem, seed):
+        traj = beztraj.plan(*problem, solver=solver, seed=seed)
+        assert traj.solver == solver
+        check_certified(traj, *problem)
+
+    return test
+
+
+def _deterministic(solver):
+    @profile(max_examples=examples(solver, 12))
+    @given(problem=problems(max_dof=4), seed=st.integers(0, 2**32 - 1))
+    def test(problem, seed):
+        first = beztraj.plan(*problem, solver=solver, seed=seed)
+        again = beztraj.plan(*problem, solver=solver, seed=seed)
+        with_rng = beztraj.plan(*problem, solver=solver, rng=np.random.default_rng(seed))
+        for other in (again, with_rng):
+            assert other.duration == first.duration
+            for name in ("m_t", "m_p", "joint_durations", "peak_jerk"):
+                assert np.array_equal(getattr(other, name), getattr(first, name))
+
+    return test
+
+
+# One test function per solver, so each gets its own example budget.
+for _solver in SOLVERS:
+    globals()[f"test_plan_is_certified_{_solver}"] = _certified(_solver)
+    globals()[f"test_plan_is_deterministic_{_solver}"] = _deterministic(_solver)

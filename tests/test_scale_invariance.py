@@ -12,11 +12,10 @@ agree to a stated rounding tolerance.
 from __future__ import annotations
 
 import numpy as np
-import pytest
 from _profiles import profile
 from hypothesis import given
 from hypothesis import strategies as st
-from test_properties import problems
+from test_properties import examples, problems
 
 import beztraj
 from beztraj.solvers import SOLVERS
@@ -39,15 +38,21 @@ def scaled(problem, k, s):
     )
 
 
-@pytest.mark.parametrize("solver", SOLVERS)
-@profile(max_examples=25)
-@given(
-    problem=problems(max_dof=6),
-    k_exp=st.integers(-30, 30),
-    s_exp=st.integers(-12, 12),
-    seed=st.integers(0, 2**32 - 1),
-)
-def test_power_of_two_scaling_is_exact(solver, problem, k_exp, s_exp, seed):
+def _power_of_two(solver):
+    @profile(max_examples=examples(solver, 25))
+    @given(
+        problem=problems(max_dof=6),
+        k_exp=st.integers(-30, 30),
+        s_exp=st.integers(-12, 12),
+        seed=st.integers(0, 2**32 - 1),
+    )
+    def test(problem, k_exp, s_exp, seed):
+        power_of_two_case(solver, problem, k_exp, s_exp, seed)
+
+    return test
+
+
+def power_of_two_case(solver, problem, k_exp, s_exp, seed):
     k, s = 2.0**k_exp, 2.0**s_exp
     base = beztraj.plan(*problem, solver=solver, seed=seed)
     big = beztraj.plan(*scaled(problem, k, s), solver=solver, seed=seed)
@@ -64,15 +69,21 @@ def test_power_of_two_scaling_is_exact(solver, problem, k_exp, s_exp, seed):
         assert np.array_equal(y, x * (k / s**r)), r
 
 
-@pytest.mark.parametrize("solver", SOLVERS)
-@profile(max_examples=25)
-@given(
-    problem=problems(max_dof=6),
-    k=st.floats(-3.0, 3.0).map(lambda e: 10.0**e),
-    s=st.floats(-2.0, 2.0).map(lambda e: 10.0**e),
-    seed=st.integers(0, 2**32 - 1),
-)
-def test_real_scaling_transforms_the_answer(solver, problem, k, s, seed):
+def _real(solver):
+    @profile(max_examples=examples(solver, 25))
+    @given(
+        problem=problems(max_dof=6),
+        k=st.floats(-3.0, 3.0).map(lambda e: 10.0**e),
+        s=st.floats(-2.0, 2.0).map(lambda e: 10.0**e),
+        seed=st.integers(0, 2**32 - 1),
+    )
+    def test(problem, k, s, seed):
+        real_case(solver, problem, k, s, seed)
+
+    return test
+
+
+def real_case(solver, problem, k, s, seed):
     base = beztraj.plan(*problem, solver=solver, seed=seed)
     other = beztraj.plan(*scaled(problem, k, s), solver=solver, seed=seed)
     # goal - start cancels: scaling the positions scales the displacement only up
@@ -117,3 +128,8 @@ def test_units_do_not_matter_for_the_paper_case():
         other = beztraj.plan(*scaled(problem, k, s), solver=solver)
         np.testing.assert_allclose(other.duration, 1000.0 * base.duration, rtol=REAL_RTOL)
         np.testing.assert_allclose(other.peak_jerk, base.peak_jerk * k / s**3, rtol=REAL_RTOL)
+
+
+for _solver in SOLVERS:
+    globals()[f"test_power_of_two_scaling_is_exact_{_solver}"] = _power_of_two(_solver)
+    globals()[f"test_real_scaling_transforms_the_answer_{_solver}"] = _real(_solver)
