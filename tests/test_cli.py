@@ -158,3 +158,16 @@ def test_paper_prints_tables(capsys):
     assert "Table 2" in out and "Table 3" in out
     assert f"{traj.duration:.5f}" in out
     assert "1.6594" in out and "20.00" in out
+
+
+def test_written_file_has_the_umask_mode(tmp_path, capsys):
+    import os
+
+    target = tmp_path / "traj.csv"
+    old = os.umask(0o022)
+    try:
+        code, _, _ = run(capsys, "plan", str(PAPER_TOML), "--samples", str(target), "--dt", "0.1")
+    finally:
+        os.umask(old)
+    assert code == 0
+    assert target.stat().st_mode & 0o777 == 0o644  # readable by a ROS node of another user

@@ -97,9 +97,9 @@ def test_derivatives_consistent_with_finite_differences(table1):
 
 
 def test_apso_deterministic_for_a_seed():
-    a = beztraj.plan_problem(TABLE1, seed=5)
-    b = beztraj.plan_problem(TABLE1, rng=np.random.default_rng(5))
-    c = beztraj.plan_problem(TABLE1, seed=6)
+    a = beztraj.plan_problem(TABLE1, solver="apso", seed=5)
+    b = beztraj.plan_problem(TABLE1, solver="apso", rng=np.random.default_rng(5))
+    c = beztraj.plan_problem(TABLE1, solver="apso", seed=6)
     assert a.duration == b.duration
     assert np.array_equal(a.m_t, b.m_t) and np.array_equal(a.m_p, b.m_p)
     assert not np.array_equal(a.m_t, c.m_t)

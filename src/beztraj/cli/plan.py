@@ -26,7 +26,7 @@ from beztraj.io.problem_file import (
     ProblemFile,
     load_problem_file,
     problem_from_mapping,
-    read_text_bounded,
+    read_problem_document,
 )
 from beztraj.io.ros import ROS_SUFFIXES, encode_joint_trajectory, joint_trajectory_from_samples
 from beztraj.io.urdf import load_urdf_limits
@@ -35,11 +35,6 @@ from beztraj.planner import DEFAULT_SOLVER, plan_problem
 from beztraj.problem import as_seed
 from beztraj.solvers import SOLVERS
 from beztraj.trajectory import Trajectory
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover - Python 3.10
-    import tomli as tomllib  # type: ignore[import-not-found, no-redef, unused-ignore]
 
 __all__ = ["register", "trajectory_summary", "format_table", "load_problem_with_limits"]
 
@@ -147,30 +142,6 @@ def format_table(traj: Trajectory) -> str:
     return "\n".join(lines)
 
 
-def _read_problem_document(path: str | Path) -> Any:
-    # The parsing half of load_problem_file, for documents whose limits come from
-    # other files; same bounds, same messages.
-    p = Path(path)
-    text = read_text_bounded(p)
-    suffix = p.suffix.lower()
-    try:
-        if suffix == ".toml":
-            return tomllib.loads(text)
-        if suffix == ".json":
-            return json.loads(text, parse_constant=_reject_constant)
-    except tomllib.TOMLDecodeError as err:
-        raise InputError(f"PROBLEM: invalid TOML: {str(err).splitlines()[0]}") from None
-    except json.JSONDecodeError as err:
-        raise InputError(f"PROBLEM: invalid JSON: {err.msg} at line {err.lineno}") from None
-    except RecursionError:
-        raise InputError("PROBLEM: nested too deeply") from None
-    raise InputError(f"PROBLEM: unknown file type {suffix!r}; use .toml or .json")
-
-
-def _reject_constant(name: str) -> Any:
-    raise InputError(f"PROBLEM: JSON constant {name} is not a finite number")
-
-
 def load_problem_with_limits(
     path: str | Path,
     joint_limits: str | Path | None = None,
@@ -200,7 +171,7 @@ def load_problem_with_limits(
         files.append(load_joint_limits(joint_limits))
     if urdf is not None:
         files.append(load_urdf_limits(urdf))
-    document = _read_problem_document(path)
+    document = read_problem_document(path)
     if not isinstance(document, dict):
         raise InputError("PROBLEM: top level must be a table/object of keys")
     return problem_from_mapping(merge_limits(document, files))

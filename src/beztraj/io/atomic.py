@@ -18,6 +18,12 @@ from beztraj.errors import InputError
 __all__ = ["atomic_write"]
 
 
+def _current_umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
 @contextlib.contextmanager
 def atomic_write(path: str | Path, mode: str = "w", field: str = "output") -> Iterator[IO[str]]:
     """Open a temporary file beside ``path``; rename it onto ``path`` on success.
@@ -45,6 +51,8 @@ def atomic_write(path: str | Path, mode: str = "w", field: str = "output") -> It
         with os.fdopen(fd, mode, encoding=encoding, newline=newline) as fh:
             yield fh
             fh.flush()
+            # mkstemp creates the file 0600; give it the mode a plain open() would.
+            os.chmod(fh.fileno(), 0o666 & ~_current_umask())
             os.fsync(fh.fileno())
         os.replace(tmp, target)
     except BaseException:

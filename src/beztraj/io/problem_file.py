@@ -22,7 +22,13 @@ if sys.version_info >= (3, 11):
 else:  # pragma: no cover - Python 3.10
     import tomli as tomllib  # type: ignore[import-not-found, no-redef, unused-ignore]
 
-__all__ = ["ProblemFile", "load_problem_file", "read_text_bounded", "problem_from_mapping"]
+__all__ = [
+    "ProblemFile",
+    "load_problem_file",
+    "problem_from_mapping",
+    "read_problem_document",
+    "read_text_bounded",
+]
 
 #: Largest problem file read, bytes: far above any real problem, and a bound on
 #: what a hostile file can make the parser do.
@@ -65,6 +71,31 @@ def _reject_constant(name: str) -> Any:
     raise InputError(f"PROBLEM: JSON constant {name} is not a finite number")
 
 
+def read_problem_document(path: str | Path) -> Any:
+    """Parse a ``.toml`` or ``.json`` problem file into its document, unvalidated.
+
+    Raises
+    ------
+    InputError
+        For an unreadable, oversized or malformed file, or an unknown suffix.
+    """
+    p = Path(path)
+    text = read_text_bounded(p)
+    suffix = p.suffix.lower()
+    try:
+        if suffix == ".toml":
+            return tomllib.loads(text)
+        if suffix == ".json":
+            return json.loads(text, parse_constant=_reject_constant)
+    except tomllib.TOMLDecodeError as err:
+        raise InputError(f"PROBLEM: invalid TOML: {str(err).splitlines()[0]}") from None
+    except json.JSONDecodeError as err:
+        raise InputError(f"PROBLEM: invalid JSON: {err.msg} at line {err.lineno}") from None
+    except RecursionError:
+        raise InputError("PROBLEM: nested too deeply") from None
+    raise InputError(f"PROBLEM: unknown file type {suffix!r}; use .toml or .json")
+
+
 def load_problem_file(path: str | Path) -> ProblemFile:
     """Load and validate a ``.toml`` or ``.json`` problem file.
 
@@ -74,23 +105,7 @@ def load_problem_file(path: str | Path) -> ProblemFile:
         For an unreadable or malformed file, a missing or unknown key, or any bad
         value (the message names the key).
     """
-    p = Path(path)
-    text = read_text_bounded(p)
-    suffix = p.suffix.lower()
-    try:
-        if suffix == ".toml":
-            data: Any = tomllib.loads(text)
-        elif suffix == ".json":
-            data = json.loads(text, parse_constant=_reject_constant)
-        else:
-            raise InputError(f"PROBLEM: unknown file type {suffix!r}; use .toml or .json")
-    except tomllib.TOMLDecodeError as err:
-        raise InputError(f"PROBLEM: invalid TOML: {str(err).splitlines()[0]}") from None
-    except json.JSONDecodeError as err:
-        raise InputError(f"PROBLEM: invalid JSON: {err.msg} at line {err.lineno}") from None
-    except RecursionError:
-        raise InputError("PROBLEM: nested too deeply") from None
-    return problem_from_mapping(data)
+    return problem_from_mapping(read_problem_document(path))
 
 
 def problem_from_mapping(data: Any) -> ProblemFile:
