@@ -573,14 +573,13 @@ def plan_shaped(
     >>> bool(m.peak_jerk[0] <= 80.0), round(m.duration - m.inner.duration, 6)
     (True, 0.020842)
     """
-    from beztraj.planner import plan  # noqa: PLC0415 - avoid an import cycle
+    from beztraj.planner import plan_problem  # noqa: PLC0415 - avoid an import cycle
 
     problem = make_problem(start, goal, max_velocity, max_acceleration, max_jerk)
     if not isinstance(reoptimize, bool):
         raise InputError(f"reoptimize: must be True or False, got {reoptimize!r}")
     impulses = make_shaper(shaper, natural_frequency, damping_ratio)
-    plain = plan(problem.start, problem.goal, problem.max_velocity, problem.max_acceleration,
-                 problem.max_jerk)
+    plain = plan_problem(problem)
     m_t = np.array(plain.m_t, dtype=np.float64)
     m_p = np.array(plain.m_p, dtype=np.float64)
     limits = np.stack([problem.max_velocity, problem.max_acceleration, problem.max_jerk])
