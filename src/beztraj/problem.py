@@ -159,8 +159,14 @@ def as_vector(name: str, value: ArrayLike, n: int | None = None) -> FloatArray:
     for i, item in enumerate(items):
         if not _is_number(item):
             raise InputError(f"{name}[{i}]: must be a number, got {type(item).__name__}")
-        if not math.isfinite(float(item)):
-            raise InputError(f"{name}[{i}]: must be finite, got {float(item)!r}")
+        try:
+            as_float = float(item)
+        except OverflowError:  # an int beyond 1.8e308, e.g. from a JSON or TOML file
+            raise InputError(
+                f"{name}[{i}]: must be finite, got an integer too large for a float"
+            ) from None
+        if not math.isfinite(as_float):
+            raise InputError(f"{name}[{i}]: must be finite, got {as_float!r}")
     if n is not None and len(items) != n:
         raise InputError(f"{name}: has {len(items)} entries, expected {n} (one per joint)")
     out = np.array([float(x) for x in items], dtype=np.float64)
