@@ -45,12 +45,25 @@ def _ruckig_duration(d: float, v: float, a: float, j: float) -> float:
 
 # Cases in each regime: cruise with plateau, cruise without plateau, plateau only,
 # neither; plus the Table 4 move and random ones.
-_CASES = [(0.8, 1.24, 6.0, 80.0), (5.0, 1.0, 10.0, 5.0), (0.8, 10.0, 2.0, 80.0),
-          (0.01, 10.0, 6.0, 80.0), (-2.0, 1.5, 3.0, 7.0)]
+_CASES = [
+    (0.8, 1.24, 6.0, 80.0),
+    (5.0, 1.0, 10.0, 5.0),
+    (0.8, 10.0, 2.0, 80.0),
+    (0.01, 10.0, 6.0, 80.0),
+    (-2.0, 1.5, 3.0, 7.0),
+]
 _RNG = np.random.default_rng(11)
-_CASES += [tuple(x) for x in np.column_stack([_RNG.uniform(-3, 3, 20), _RNG.uniform(0.1, 5, 20),
-                                              _RNG.uniform(0.1, 20, 20),
-                                              _RNG.uniform(0.5, 200, 20)])]
+_CASES += [
+    tuple(x)
+    for x in np.column_stack(
+        [
+            _RNG.uniform(-3, 3, 20),
+            _RNG.uniform(0.1, 5, 20),
+            _RNG.uniform(0.1, 20, 20),
+            _RNG.uniform(0.5, 200, 20),
+        ]
+    )
+]
 
 
 @pytest.mark.parametrize("case", _CASES)
@@ -68,8 +81,15 @@ def _oracle_peaks(motion: object, n: int = 40_001) -> np.ndarray:
     to sqrt(eps) relative.
     """
     cuts = np.asarray(motion.breakpoints)  # type: ignore[attr-defined]
-    t = np.sort(np.concatenate([np.linspace(0.0, motion.duration, n),  # type: ignore[attr-defined]
-                                np.nextafter(cuts, -np.inf), np.nextafter(cuts, np.inf)]))
+    t = np.sort(
+        np.concatenate(
+            [
+                np.linspace(0.0, motion.duration, n),  # type: ignore[attr-defined]
+                np.nextafter(cuts, -np.inf),
+                np.nextafter(cuts, np.inf),
+            ]
+        )
+    )
     t = np.clip(t, 0.0, motion.duration)  # type: ignore[attr-defined]
     derivs = np.abs(np.stack(motion.at_time(t)[1:]))[:, :, 0]  # type: ignore[attr-defined]
     out = derivs.max(axis=1)
@@ -79,7 +99,10 @@ def _oracle_peaks(motion: object, n: int = 40_001) -> np.ndarray:
         for i in idx[:50]:
             res = minimize_scalar(
                 lambda x, r=r: -abs(float(motion.at_time(x)[r + 1][0])),  # type: ignore[attr-defined]
-                bounds=(t[i - 1], t[i + 1]), method="bounded", options={"xatol": 1e-13})
+                bounds=(t[i - 1], t[i + 1]),
+                method="bounded",
+                options={"xatol": 1e-13},
+            )
             out[r] = max(out[r], -res.fun)
     return out
 
@@ -128,8 +151,10 @@ def test_trapezoid_peaks_and_impulsive_jerk() -> None:
     assert m.duration == pytest.approx(0.8 / 1.24 + 1.24 / 6.0, rel=1e-14)
 
 
-@pytest.mark.parametrize("peaks,coefficients", [
-    (QUINTIC_PEAKS, [0, 0, 0, 10, -15, 6]), (SEPTIC_PEAKS, [0, 0, 0, 0, 35, -84, 70, -20])])
+@pytest.mark.parametrize(
+    "peaks,coefficients",
+    [(QUINTIC_PEAKS, [0, 0, 0, 10, -15, 6]), (SEPTIC_PEAKS, [0, 0, 0, 0, 35, -84, 70, -20])],
+)
 def test_polynomial_peak_constants(peaks: tuple[float, ...], coefficients: list[float]) -> None:
     poly = np.polynomial.Polynomial(coefficients)
     for r in range(1, 4):
@@ -153,18 +178,22 @@ def test_rest_to_rest_and_derivative_consistency(name: str) -> None:
     # Central differences of position and velocity (error O(h^2) ~ 1e-7 relative).
     assert np.abs(np.gradient(q, h, axis=0)[1:-1] - qd[1:-1]).max() <= 1e-4 * np.abs(qd).max()
     if name != "trapezoid":
-        assert np.abs(np.gradient(qd, h, axis=0)[1:-1] - qdd[1:-1]).max() <= 1e-3 * np.abs(
-            qdd).max()
+        assert (
+            np.abs(np.gradient(qd, h, axis=0)[1:-1] - qdd[1:-1]).max() <= 1e-3 * np.abs(qdd).max()
+        )
     # Synchronization: common duration, the slowest joint at its own minimal time.
     assert m.duration == pytest.approx(m.joint_durations.max(), rel=1e-15)
     assert np.all(m.peak_velocity <= np.array([1.24, 2.0]) * (1 + 1e-12))
     c = m.sync_factors
-    alone = [make_baseline(name, [0.2], [1.0], [1.24], [6.0], [80.0]),
-             make_baseline(name, [-1.0], [-3.0], [2.0], [5.0], [30.0])]
+    alone = [
+        make_baseline(name, [0.2], [1.0], [1.24], [6.0], [80.0]),
+        make_baseline(name, [-1.0], [-3.0], [2.0], [5.0], [30.0]),
+    ]
     for k in range(2):
         assert m.peak_velocity[k] == pytest.approx(alone[k].peak_velocity[0] * c[k], rel=1e-12)
         assert m.peak_acceleration[k] == pytest.approx(
-            alone[k].peak_acceleration[0] * c[k] ** 2, rel=1e-12)
+            alone[k].peak_acceleration[0] * c[k] ** 2, rel=1e-12
+        )
 
 
 def test_zero_displacement_joint_stays() -> None:

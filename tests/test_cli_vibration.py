@@ -9,8 +9,16 @@ import pytest
 
 from beztraj.cli import main
 
-NAMES = ["bezier", "bezier-zv", "bezier-zvd", "scurve", "sine-jerk", "quintic", "septic",
-         "trapezoid"]
+NAMES = [
+    "bezier",
+    "bezier-zv",
+    "bezier-zvd",
+    "scurve",
+    "sine-jerk",
+    "quintic",
+    "septic",
+    "trapezoid",
+]
 
 
 @pytest.fixture(scope="module")
@@ -28,8 +36,7 @@ def json_doc() -> dict[str, list[dict[str, object]]]:
 def test_json_schema_and_values(json_doc: dict[str, list[dict[str, object]]]) -> None:
     rows = json_doc["profiles"]
     assert [r["name"] for r in rows] == NAMES
-    keys = {"name", "duration", "peak_velocity", "peak_acceleration", "peak_jerk",
-            "residual_p2p"}
+    keys = {"name", "duration", "peak_velocity", "peak_acceleration", "peak_jerk", "residual_p2p"}
     by_name = {r["name"]: r for r in rows}
     for r in rows:
         assert set(r) == keys
@@ -37,8 +44,11 @@ def test_json_schema_and_values(json_doc: dict[str, list[dict[str, object]]]) ->
             assert isinstance(r[k], float) and math.isfinite(r[k])  # type: ignore[arg-type]
         assert r["peak_velocity"] <= 1.24 and r["peak_acceleration"] <= 6.0  # type: ignore[operator]
     assert by_name["trapezoid"]["peak_jerk"] is None
-    assert all(isinstance(r["peak_jerk"], float) and r["peak_jerk"] <= 80.0  # type: ignore[operator]
-               for r in rows if r["name"] != "trapezoid")
+    assert all(
+        isinstance(r["peak_jerk"], float) and r["peak_jerk"] <= 80.0  # type: ignore[operator]
+        for r in rows
+        if r["name"] != "trapezoid"
+    )
     # SI units: residuals in metres (micrometre scale), durations in seconds.
     assert 1e-7 < by_name["bezier"]["residual_p2p"] < 1e-5  # type: ignore[operator]
     assert by_name["bezier-zv"]["residual_p2p"] < 1e-8  # type: ignore[operator]
@@ -57,8 +67,14 @@ def test_text_tables(capsys: pytest.CaptureFixture[str]) -> None:
 
 @pytest.mark.parametrize(
     ("option", "value"),
-    [("--natural-frequency", "-3"), ("--damping", "1.5"), ("--mass-ratio", "nan"),
-     ("--distance", "0"), ("--max-jerk", "inf"), ("--window", "-1")],
+    [
+        ("--natural-frequency", "-3"),
+        ("--damping", "1.5"),
+        ("--mass-ratio", "nan"),
+        ("--distance", "0"),
+        ("--max-jerk", "inf"),
+        ("--window", "-1"),
+    ],
 )
 def test_bad_options_exit_2(option: str, value: str, capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["vibration", option, value]) == 2

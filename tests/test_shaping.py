@@ -56,10 +56,12 @@ def _dense_peaks(m: beztraj.Motion, n: int = 200_001) -> np.ndarray:
 
 @pytest.mark.parametrize("inner_kind", ["bezier", "scurve", "sine-jerk"])
 @pytest.mark.parametrize("name", ["zv", "zvd"])
-def test_shaped_keeps_limits_and_rest(inner_kind: str, name: str,
-                                      plain: beztraj.Trajectory) -> None:
+def test_shaped_keeps_limits_and_rest(
+    inner_kind: str, name: str, plain: beztraj.Trajectory
+) -> None:
     inner = {"bezier": plain, "scurve": SCurve(*MOVE), "sine-jerk": SineJerkSCurve(*MOVE)}[
-        inner_kind]
+        inner_kind
+    ]
     shaper = make_shaper(name, 150.8, 0.03)
     m = ShapedTrajectory(inner, shaper)
     assert m.duration == inner.duration + (0.5 if name == "zv" else 1.0) * BASE.damped_period
@@ -85,7 +87,8 @@ def test_certified_peaks_find_maxima_between_samples(plain: beztraj.Trajectory) 
     dense = _dense_peaks(m, 400_001)
     # The refined peaks equal the dense maxima to the dense grid's own error.
     assert np.stack([m.peak_velocity, m.peak_acceleration, m.peak_jerk]) == pytest.approx(
-        dense, rel=1e-8)
+        dense, rel=1e-8
+    )
 
 
 def test_zv_at_nominal_leaves_no_residual(plain: beztraj.Trajectory) -> None:
@@ -115,9 +118,16 @@ def test_table4_zvd_robust_target(zvd: ShapedTrajectory, factor: float) -> None:
 
 
 def test_multi_joint_plan_shaped() -> None:
-    m = plan_shaped([0.0, 1.0, 2.0], [0.8, 0.2, 2.0], [1.24, 2.0, 1.0], [6.0, 8.0, 1.0],
-                    [80.0, 50.0, 1.0], shaper="zv", natural_frequency=100.0,
-                    reoptimize=False)
+    m = plan_shaped(
+        [0.0, 1.0, 2.0],
+        [0.8, 0.2, 2.0],
+        [1.24, 2.0, 1.0],
+        [6.0, 8.0, 1.0],
+        [80.0, 50.0, 1.0],
+        shaper="zv",
+        natural_frequency=100.0,
+        reoptimize=False,
+    )
     assert m.n_dof == 3
     peaks = np.stack([m.peak_velocity, m.peak_acceleration, m.peak_jerk])
     assert np.all(peaks <= np.array([[1.24, 2.0, 1.0], [6.0, 8.0, 1.0], [80.0, 50.0, 1.0]]))

@@ -42,11 +42,24 @@ def _ivp_x(motion: beztraj.Motion, model: BaseModel, t_eval: np.ndarray) -> np.n
     # Integrate piece by piece so that acceleration kinks and jumps are stepped on.
     for lo, hi in zip(cuts[:-1], cuts[1:], strict=True):
         sel = (t_eval >= lo) & (t_eval <= hi)
-        sol = solve_ivp(rhs, (lo, hi), y, method="DOP853", rtol=1e-11, atol=1e-16,
-                        t_eval=t_eval[sel], max_step=1e-3)
+        sol = solve_ivp(
+            rhs,
+            (lo, hi),
+            y,
+            method="DOP853",
+            rtol=1e-11,
+            atol=1e-16,
+            t_eval=t_eval[sel],
+            max_step=1e-3,
+        )
         out[sel] = sol.y[0]
-        y = sol.y[:, -1] if sol.t.size and sol.t[-1] == hi else solve_ivp(
-            rhs, (lo, hi), y, method="DOP853", rtol=1e-11, atol=1e-16, max_step=1e-3).y[:, -1]
+        y = (
+            sol.y[:, -1]
+            if sol.t.size and sol.t[-1] == hi
+            else solve_ivp(
+                rhs, (lo, hi), y, method="DOP853", rtol=1e-11, atol=1e-16, max_step=1e-3
+            ).y[:, -1]
+        )
     return out
 
 
@@ -125,15 +138,20 @@ def test_second_joint_drives_the_base() -> None:
     two = TrapezoidalVelocity([0.0, 0.0], [0.0, 0.8], [1.0, 1.24], [1.0, 6.0])
     one = TrapezoidalVelocity([0.0], [0.8], [1.24], [6.0])
     assert residual_vibration(two, joint=1).peak_to_peak == pytest.approx(
-        residual_vibration(one).peak_to_peak, rel=1e-12)
+        residual_vibration(one).peak_to_peak, rel=1e-12
+    )
     assert residual_vibration(two, joint=0).peak_to_peak == 0.0
 
 
 @pytest.mark.parametrize(
     ("kwargs", "field"),
-    [({"mass_ratio": -1.0}, "mass_ratio"), ({"natural_frequency": 0.0}, "natural_frequency"),
-     ({"natural_frequency": math.inf}, "natural_frequency"),
-     ({"damping_ratio": 1.0}, "damping_ratio"), ({"damping_ratio": "x"}, "damping_ratio")],
+    [
+        ({"mass_ratio": -1.0}, "mass_ratio"),
+        ({"natural_frequency": 0.0}, "natural_frequency"),
+        ({"natural_frequency": math.inf}, "natural_frequency"),
+        ({"damping_ratio": 1.0}, "damping_ratio"),
+        ({"damping_ratio": "x"}, "damping_ratio"),
+    ],
 )
 def test_base_model_validation(kwargs: dict[str, object], field: str) -> None:
     with pytest.raises(InputError, match=f"^{field}:"):

@@ -155,8 +155,9 @@ def _segment_state(
     j_sine = amplitude * np.sin(kt)
     a_sine = a0 + amplitude * one_minus_cos / k
     v_sine = v0 + a0 * tau + amplitude * (tau - np.sin(kt) / k) / k
-    p_sine = (p0 + v0 * tau + a0 * tau**2 / 2.0
-              + amplitude * (tau**2 / 2.0 - one_minus_cos / k**2) / k)
+    p_sine = (
+        p0 + v0 * tau + a0 * tau**2 / 2.0 + amplitude * (tau**2 / 2.0 - one_minus_cos / k**2) / k
+    )
     return (
         np.where(sine, p_sine, p_const),
         np.where(sine, v_sine, v_const),
@@ -201,8 +202,15 @@ class _JointProfile:
         i = np.clip(np.searchsorted(self.starts, tau, side="right") - 1, 0, self.starts.size - 1)
         local = tau - self.starts[i]
         return np.stack(
-            _segment_state(self.kinds[i], self.amplitudes[i], self.lengths[i], local,
-                           self.p0[i], self.v0[i], self.a0[i])
+            _segment_state(
+                self.kinds[i],
+                self.amplitudes[i],
+                self.lengths[i],
+                local,
+                self.p0[i],
+                self.v0[i],
+                self.a0[i],
+            )
         )
 
 
@@ -226,19 +234,39 @@ def _from_segments(
     p, v, a = 0.0, 0.0, 0.0
     for i in range(length.size):
         p0[i], v0[i], a0[i] = p, v, a + jumps[i]
-        end = _segment_state(kind[i : i + 1], amp[i : i + 1], length[i : i + 1],
-                             length[i : i + 1], p0[i : i + 1], v0[i : i + 1], a0[i : i + 1])
+        end = _segment_state(
+            kind[i : i + 1],
+            amp[i : i + 1],
+            length[i : i + 1],
+            length[i : i + 1],
+            p0[i : i + 1],
+            v0[i : i + 1],
+            a0[i : i + 1],
+        )
         p, v, a = float(end[0][0]), float(end[1][0]), float(end[2][0])
     duration = float(length.sum())
     cuts = tuple(sorted({float(x) for x in np.concatenate([starts, [duration]])}))
-    return _JointProfile(duration, peaks, cuts, starts, length, kind, amp, p0, v0, a0,
-                         0.0, np.zeros(0))
+    return _JointProfile(
+        duration, peaks, cuts, starts, length, kind, amp, p0, v0, a0, 0.0, np.zeros(0)
+    )
 
 
 def _rest_profile() -> _JointProfile:
     empty = np.zeros(0)
-    return _JointProfile(0.0, (0.0, 0.0, 0.0), (), empty, empty, np.zeros(0, dtype=np.intp),
-                         empty, empty, empty, empty, 0.0, empty)
+    return _JointProfile(
+        0.0,
+        (0.0, 0.0, 0.0),
+        (),
+        empty,
+        empty,
+        np.zeros(0, dtype=np.intp),
+        empty,
+        empty,
+        empty,
+        empty,
+        0.0,
+        empty,
+    )
 
 
 def _s_curve_joint(d: float, v: float, a: float, j: float, *, sine: bool) -> _JointProfile:
@@ -250,8 +278,9 @@ def _s_curve_joint(d: float, v: float, a: float, j: float, *, sine: bool) -> _Jo
     lengths = [t_j, t_a, t_j, t_c, t_j, t_a, t_j]
     kinds = [kind, _CONSTANT, kind, _CONSTANT, kind, _CONSTANT, kind]
     amplitudes = [j, 0.0, -j, 0.0, -j, 0.0, j]
-    return _from_segments(math.copysign(1.0, d), lengths, kinds, amplitudes, [0.0] * 7,
-                          (v_p, a_p, j))
+    return _from_segments(
+        math.copysign(1.0, d), lengths, kinds, amplitudes, [0.0] * 7, (v_p, a_p, j)
+    )
 
 
 def _trapezoid_joint(d: float, v: float, a: float) -> _JointProfile:
@@ -261,24 +290,48 @@ def _trapezoid_joint(d: float, v: float, a: float) -> _JointProfile:
     v_p = min(v, math.sqrt(dist * a))
     t_a = v_p / a
     t_c = max(0.0, dist / v_p - t_a)
-    return _from_segments(math.copysign(1.0, d), [t_a, t_c, t_a], [_CONSTANT] * 3,
-                          [0.0] * 3, [a, -a, -a], (v_p, a, math.nan))
+    return _from_segments(
+        math.copysign(1.0, d),
+        [t_a, t_c, t_a],
+        [_CONSTANT] * 3,
+        [0.0] * 3,
+        [a, -a, -a],
+        (v_p, a, math.nan),
+    )
 
 
 def _polynomial_joint(
-    d: float, v: float, a: float, j: float, coefficients: FloatArray,
+    d: float,
+    v: float,
+    a: float,
+    j: float,
+    coefficients: FloatArray,
     peaks: tuple[float, float, float],
 ) -> _JointProfile:
     if d == 0.0:
         return _rest_profile()
     duration = float(profile.duration_from_peaks(np.array(peaks), d, v, a, j))
     scale = abs(d)
-    joint_peaks = (scale * peaks[0] / duration, scale * peaks[1] / duration**2,
-                   scale * peaks[2] / duration**3)
+    joint_peaks = (
+        scale * peaks[0] / duration,
+        scale * peaks[1] / duration**2,
+        scale * peaks[2] / duration**3,
+    )
     empty = np.zeros(0)
-    return _JointProfile(duration, joint_peaks, (0.0, duration), empty, empty,
-                         np.zeros(0, dtype=np.intp), empty, empty, empty, empty, d,
-                         np.asarray(coefficients, dtype=np.float64))
+    return _JointProfile(
+        duration,
+        joint_peaks,
+        (0.0, duration),
+        empty,
+        empty,
+        np.zeros(0, dtype=np.intp),
+        empty,
+        empty,
+        empty,
+        empty,
+        d,
+        np.asarray(coefficients, dtype=np.float64),
+    )
 
 
 # ------------------------------------------------------------------ the motions
@@ -374,13 +427,20 @@ class _SynchronizedBaseline(Motion):
             scale = np.array([1.0, c, c * c, c**3])[:, None]
             out[:, :, k] = np.where(moving, own * scale, 0.0)
         dist = self.goal - self.start
-        q = np.where(moving[:, None], self.start + out[0], np.where(flat[:, None] < 0.0,
-                                                                     self.start, self.goal))
+        q = np.where(
+            moving[:, None],
+            self.start + out[0],
+            np.where(flat[:, None] < 0.0, self.start, self.goal),
+        )
         # A zero displacement stays exactly at the start.
         q = np.where(dist == 0.0, self.start, q)
         shape = t.shape + (self.n_dof,)
-        return (q.reshape(shape), out[1].reshape(shape) + 0.0, out[2].reshape(shape) + 0.0,
-                out[3].reshape(shape) + 0.0)
+        return (
+            q.reshape(shape),
+            out[1].reshape(shape) + 0.0,
+            out[2].reshape(shape) + 0.0,
+            out[3].reshape(shape) + 0.0,
+        )
 
 
 class SCurve(_SynchronizedBaseline):
@@ -403,12 +463,21 @@ class SCurve(_SynchronizedBaseline):
     __slots__ = ()
     name = "scurve"
 
-    def __init__(self, start: ArrayLike, goal: ArrayLike, max_velocity: ArrayLike,
-                 max_acceleration: ArrayLike, max_jerk: ArrayLike) -> None:
+    def __init__(
+        self,
+        start: ArrayLike,
+        goal: ArrayLike,
+        max_velocity: ArrayLike,
+        max_acceleration: ArrayLike,
+        max_jerk: ArrayLike,
+    ) -> None:
         p = make_problem(start, goal, max_velocity, max_acceleration, max_jerk)
-        joints = [_s_curve_joint(float(d), float(v), float(a), float(j), sine=False)
-                  for d, v, a, j in zip(p.displacement, p.max_velocity, p.max_acceleration,
-                                        p.max_jerk, strict=False)]
+        joints = [
+            _s_curve_joint(float(d), float(v), float(a), float(j), sine=False)
+            for d, v, a, j in zip(
+                p.displacement, p.max_velocity, p.max_acceleration, p.max_jerk, strict=False
+            )
+        ]
         self._init(p.start, p.goal, joints)
 
 
@@ -437,12 +506,21 @@ class SineJerkSCurve(_SynchronizedBaseline):
     __slots__ = ()
     name = "sine-jerk"
 
-    def __init__(self, start: ArrayLike, goal: ArrayLike, max_velocity: ArrayLike,
-                 max_acceleration: ArrayLike, max_jerk: ArrayLike) -> None:
+    def __init__(
+        self,
+        start: ArrayLike,
+        goal: ArrayLike,
+        max_velocity: ArrayLike,
+        max_acceleration: ArrayLike,
+        max_jerk: ArrayLike,
+    ) -> None:
         p = make_problem(start, goal, max_velocity, max_acceleration, max_jerk)
-        joints = [_s_curve_joint(float(d), float(v), float(a), float(j), sine=True)
-                  for d, v, a, j in zip(p.displacement, p.max_velocity, p.max_acceleration,
-                                        p.max_jerk, strict=False)]
+        joints = [
+            _s_curve_joint(float(d), float(v), float(a), float(j), sine=True)
+            for d, v, a, j in zip(
+                p.displacement, p.max_velocity, p.max_acceleration, p.max_jerk, strict=False
+            )
+        ]
         self._init(p.start, p.goal, joints)
 
 
@@ -451,13 +529,23 @@ class _PolynomialBaseline(_SynchronizedBaseline):
     _coefficients: FloatArray = _QUINTIC
     _peaks: tuple[float, float, float] = QUINTIC_PEAKS
 
-    def __init__(self, start: ArrayLike, goal: ArrayLike, max_velocity: ArrayLike,
-                 max_acceleration: ArrayLike, max_jerk: ArrayLike) -> None:
+    def __init__(
+        self,
+        start: ArrayLike,
+        goal: ArrayLike,
+        max_velocity: ArrayLike,
+        max_acceleration: ArrayLike,
+        max_jerk: ArrayLike,
+    ) -> None:
         p = make_problem(start, goal, max_velocity, max_acceleration, max_jerk)
-        joints = [_polynomial_joint(float(d), float(v), float(a), float(j),
-                                    self._coefficients, self._peaks)
-                  for d, v, a, j in zip(p.displacement, p.max_velocity, p.max_acceleration,
-                                        p.max_jerk, strict=False)]
+        joints = [
+            _polynomial_joint(
+                float(d), float(v), float(a), float(j), self._coefficients, self._peaks
+            )
+            for d, v, a, j in zip(
+                p.displacement, p.max_velocity, p.max_acceleration, p.max_jerk, strict=False
+            )
+        ]
         self._init(p.start, p.goal, joints)
 
 
@@ -522,21 +610,30 @@ class TrapezoidalVelocity(_SynchronizedBaseline):
     name = "trapezoid"
     jerk_is_bounded = False
 
-    def __init__(self, start: ArrayLike, goal: ArrayLike, max_velocity: ArrayLike,
-                 max_acceleration: ArrayLike) -> None:
+    def __init__(
+        self,
+        start: ArrayLike,
+        goal: ArrayLike,
+        max_velocity: ArrayLike,
+        max_acceleration: ArrayLike,
+    ) -> None:
         start_v = as_vector("start", start)
         n = start_v.shape[0]
         goal_v = as_vector("goal", goal, n)
         limits = []
-        for field_name, value in (("max_velocity", max_velocity),
-                                  ("max_acceleration", max_acceleration)):
+        for field_name, value in (
+            ("max_velocity", max_velocity),
+            ("max_acceleration", max_acceleration),
+        ):
             vec = as_vector(field_name, value, n)
             bad = np.flatnonzero(vec <= 0.0)
             if bad.size:
                 raise InputError(f"{field_name}[{bad[0]}]: must be > 0, got {float(vec[bad[0]])!r}")
             limits.append(vec)
-        joints = [_trapezoid_joint(float(d), float(v), float(a))
-                  for d, v, a in zip(goal_v - start_v, limits[0], limits[1], strict=False)]
+        joints = [
+            _trapezoid_joint(float(d), float(v), float(a))
+            for d, v, a in zip(goal_v - start_v, limits[0], limits[1], strict=False)
+        ]
         self._init(start_v, goal_v, joints)
 
     @property
@@ -577,8 +674,12 @@ class TimeScaled(Motion):
     def __init__(self, inner: Motion, duration: float) -> None:
         if not isinstance(inner, Motion) or inner.duration <= 0.0:
             raise InputError("inner: must be a Motion with duration > 0")
-        if isinstance(duration, bool) or not isinstance(duration, (int, float, np.floating)) \
-                or not math.isfinite(float(duration)) or float(duration) <= 0.0:
+        if (
+            isinstance(duration, bool)
+            or not isinstance(duration, (int, float, np.floating))
+            or not math.isfinite(float(duration))
+            or float(duration) <= 0.0
+        ):
             raise InputError(f"duration: must be a finite number > 0, got {duration!r}")
         object.__setattr__(self, "inner", inner)
         object.__setattr__(self, "_duration", float(duration))
@@ -655,7 +756,9 @@ def make_baseline(
     if name == "trapezoid":
         return TrapezoidalVelocity(*args)
     classes: dict[str, type[SCurve | SineJerkSCurve | _PolynomialBaseline]] = {
-        "scurve": SCurve, "sine-jerk": SineJerkSCurve, "quintic": QuinticPolynomial,
+        "scurve": SCurve,
+        "sine-jerk": SineJerkSCurve,
+        "quintic": QuinticPolynomial,
         "septic": SepticPolynomial,
     }
     if name not in classes:

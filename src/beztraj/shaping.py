@@ -268,8 +268,10 @@ class ShapedTrajectory(Motion):
         raise AttributeError(f"ShapedTrajectory is immutable; cannot set {name!r}")
 
     def __repr__(self) -> str:
-        return (f"ShapedTrajectory(shaper={self.shaper.name!r}, n_dof={self.n_dof}, "
-                f"duration={self.duration:.6g} s)")
+        return (
+            f"ShapedTrajectory(shaper={self.shaper.name!r}, n_dof={self.n_dof}, "
+            f"duration={self.duration:.6g} s)"
+        )
 
     @property
     def duration(self) -> float:
@@ -314,8 +316,11 @@ class ShapedTrajectory(Motion):
         out = None
         for amp, shift in zip(self.shaper.amplitudes, self.shaper.times, strict=True):
             parts = self.inner._evaluate(t - shift)
-            out = [amp * p for p in parts] if out is None else [
-                o + amp * p for o, p in zip(out, parts, strict=True)]
+            out = (
+                [amp * p for p in parts]
+                if out is None
+                else [o + amp * p for o, p in zip(out, parts, strict=True)]
+            )
         assert out is not None  # noqa: S101 - a shaper has at least one impulse
         q, qd, qdd, qddd = out
         # Exact rest values at and beyond the ends (the sum of amplitudes is 1 only
@@ -361,8 +366,9 @@ class BezierMotion(Motion):
     _duration: float
     normalized_peaks: FloatArray
 
-    def __init__(self, start: FloatArray, goal: FloatArray, m_t: FloatArray, m_p: FloatArray,
-                 duration: float) -> None:
+    def __init__(
+        self, start: FloatArray, goal: FloatArray, m_t: FloatArray, m_p: FloatArray, duration: float
+    ) -> None:
         set_ = object.__setattr__
         set_(self, "start", _frozen(start))
         set_(self, "goal", _frozen(goal))
@@ -414,9 +420,12 @@ class BezierMotion(Motion):
         d = profile.shape_derivatives(self.m_t, self.m_p, t_r, max_order=3)
         moving = ((t > 0.0) & (t < self.duration))[..., None]
         q = np.where(d[0] <= 0.5, self.start + dist * d[0], self.goal - dist * (1.0 - d[0]))
-        return (q, np.where(moving, dist * d[1] / self.duration, 0.0),
-                np.where(moving, dist * d[2] / self.duration**2, 0.0),
-                np.where(moving, dist * d[3] / self.duration**3, 0.0))
+        return (
+            q,
+            np.where(moving, dist * d[1] / self.duration, 0.0),
+            np.where(moving, dist * d[2] / self.duration**2, 0.0),
+            np.where(moving, dist * d[3] / self.duration**3, 0.0),
+        )
 
 
 # ----------------------------------------------------------------- re-optimization
@@ -463,9 +472,7 @@ def shaped_peaks(
     return out
 
 
-def _min_unshaped_duration(
-    violation: object, upper: float
-) -> float:
+def _min_unshaped_duration(violation: object, upper: float) -> float:
     """Smallest ``T`` in ``(0, upper]`` with ``violation(T) <= 0``, by bisection-safe brentq.
 
     ``violation(upper) <= 0`` on entry. Returns a feasible ``T`` (``violation <= 0``).
@@ -491,7 +498,10 @@ def _limits_violation(peaks: FloatArray, limits: FloatArray) -> float:
 
 
 def _optimize_joint(
-    distance: float, limits: FloatArray, shaper: Shaper, start_shape: tuple[float, float],
+    distance: float,
+    limits: FloatArray,
+    shaper: Shaper,
+    start_shape: tuple[float, float],
     upper: float,
 ) -> tuple[float, float, float]:
     """Search ``(m_t, m_p)`` minimizing the shaped duration of one joint (sampled peaks)."""
@@ -511,16 +521,18 @@ def _optimize_joint(
     # A coarse grid of shapes plus the plain optimum picks the basin; Nelder-Mead
     # polishes the best two (the objective is continuous but not smooth).
     candidates = [np.array(start_shape)] + [
-        np.array([m_t, m_p])
-        for m_t in np.linspace(0.1, 0.6, 4)
-        for m_p in np.linspace(0.1, 0.9, 5)
+        np.array([m_t, m_p]) for m_t in np.linspace(0.1, 0.6, 4) for m_p in np.linspace(0.1, 0.9, 5)
     ]
     scores = [unshaped_duration(x) for x in candidates]
     order = np.argsort(scores)
     best_x, best_t = candidates[int(order[0])], float(scores[int(order[0])])
     for i in order[:2]:
-        res = minimize(unshaped_duration, candidates[int(i)], method="Nelder-Mead",
-                       options={"xatol": 1e-6, "fatol": 1e-10, "maxiter": 300})
+        res = minimize(
+            unshaped_duration,
+            candidates[int(i)],
+            method="Nelder-Mead",
+            options={"xatol": 1e-6, "fatol": 1e-10, "maxiter": 300},
+        )
         if res.fun < best_t:
             best_x, best_t = res.x, float(res.fun)
     m_t = float(np.clip(best_x[0], *profile.M_T_BOUNDS))
@@ -586,19 +598,25 @@ def plan_shaped(
     dist = problem.displacement
     if not reoptimize or plain.duration <= 0.0:
         return ShapedTrajectory(
-            BezierMotion(problem.start, problem.goal, m_t, m_p, plain.duration), impulses)
+            BezierMotion(problem.start, problem.goal, m_t, m_p, plain.duration), impulses
+        )
     durations = np.zeros(problem.n_dof)
     for k in range(problem.n_dof):
         if dist[k] == 0.0:
             continue
         m_t[k], m_p[k], durations[k] = _optimize_joint(
-            float(dist[k]), limits[:, k], impulses, (float(m_t[k]), float(m_p[k])),
-            float(plain.joint_durations[k]))
+            float(dist[k]),
+            limits[:, k],
+            impulses,
+            (float(m_t[k]), float(m_p[k])),
+            float(plain.joint_durations[k]),
+        )
     duration = float(durations.max())
     # Certify: the shaped peaks of the final motion must be within the limits.
     for _ in range(20):
         shaped = ShapedTrajectory(
-            BezierMotion(problem.start, problem.goal, m_t, m_p, duration), impulses)
+            BezierMotion(problem.start, problem.goal, m_t, m_p, duration), impulses
+        )
         peaks = np.stack([shaped.peak_velocity, shaped.peak_acceleration, shaped.peak_jerk])
         ratio = float(np.max(peaks / limits))
         if ratio <= 1.0:

@@ -82,8 +82,15 @@ class PiecewiseSmooth(Protocol):
         """Sorted times in ``[0, duration]``, s, where a derivative jumps; shape (k,)."""
 
 
-def _finite_number(name: str, value: object, *, lower: float, upper: float = math.inf,
-                   lower_open: bool = True, upper_open: bool = False) -> float:
+def _finite_number(
+    name: str,
+    value: object,
+    *,
+    lower: float,
+    upper: float = math.inf,
+    lower_open: bool = True,
+    upper_open: bool = False,
+) -> float:
     """Validate a real number in an interval; returns it as float."""
     if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
         raise InputError(f"{name}: must be a number, got {type(value).__name__}")
@@ -93,8 +100,9 @@ def _finite_number(name: str, value: object, *, lower: float, upper: float = mat
     if not math.isfinite(out) or not low_ok or not up_ok:
         lo = "(" if lower_open else "["
         hi = ")" if upper_open else "]"
-        raise InputError(f"{name}: must be a finite number in {lo}{lower:g}, {upper:g}{hi}, "
-                         f"got {out!r}")
+        raise InputError(
+            f"{name}: must be a finite number in {lo}{lower:g}, {upper:g}{hi}, got {out!r}"
+        )
     return out
 
 
@@ -127,11 +135,23 @@ class BaseModel:
     def __post_init__(self) -> None:
         set_ = object.__setattr__
         set_(self, "mass_ratio", _finite_number("mass_ratio", self.mass_ratio, lower=0.0))
-        set_(self, "natural_frequency",
-             _finite_number("natural_frequency", self.natural_frequency, lower=0.0))
-        set_(self, "damping_ratio", _finite_number(
-            "damping_ratio", self.damping_ratio, lower=0.0, upper=1.0,
-            lower_open=False, upper_open=True))
+        set_(
+            self,
+            "natural_frequency",
+            _finite_number("natural_frequency", self.natural_frequency, lower=0.0),
+        )
+        set_(
+            self,
+            "damping_ratio",
+            _finite_number(
+                "damping_ratio",
+                self.damping_ratio,
+                lower=0.0,
+                upper=1.0,
+                lower_open=False,
+                upper_open=True,
+            ),
+        )
 
     @property
     def damped_frequency(self) -> float:
@@ -327,8 +347,10 @@ def _acceleration_on_grid(motion: Motion, joint: int, t: FloatArray) -> FloatArr
 def _check_common(motion: Motion, joint: int, window: float) -> tuple[int, float]:
     if not isinstance(motion, Motion):
         raise InputError(f"motion: must be a beztraj Motion, got {type(motion).__name__}")
-    if isinstance(joint, bool) or not isinstance(joint, (int, np.integer)) or not (
-        0 <= int(joint) < motion.n_dof
+    if (
+        isinstance(joint, bool)
+        or not isinstance(joint, (int, np.integer))
+        or not (0 <= int(joint) < motion.n_dof)
     ):
         raise InputError(f"joint: must be an integer in [0, {motion.n_dof - 1}], got {joint!r}")
     window = _finite_number("window", window, lower=0.0, upper=1e3)
@@ -411,9 +433,7 @@ def _quadrature_nodes(motion: Motion, shortest_period: float) -> tuple[FloatArra
     return np.concatenate(nodes), np.concatenate(weights)
 
 
-def _end_states(
-    motion: Motion, joint: int, mass_ratio: float, poles: ComplexArray
-) -> ComplexArray:
+def _end_states(motion: Motion, joint: int, mass_ratio: float, poles: ComplexArray) -> ComplexArray:
     r"""Duhamel integral :math:`z(T) = \int_0^T e^{\lambda (T - \tau)} f(\tau) d\tau` per pole."""
     shortest = 2.0 * math.pi / float(np.max(np.abs(poles.imag)))
     tau, w = _quadrature_nodes(motion, shortest)
@@ -460,8 +480,9 @@ def free_peak_to_peak(z0: ComplexArray, pole: ComplexArray, window: float) -> Fl
     phase = np.angle(pole) + np.angle(z0)
     tau = (k[None, :] * math.pi - phase[:, None]) / wd[:, None]
     inside = (tau >= 0.0) & (tau <= window)
-    tau = np.concatenate([np.where(inside, tau, 0.0), np.zeros((z0.size, 1)),
-                          np.full((z0.size, 1), window)], axis=1)
+    tau = np.concatenate(
+        [np.where(inside, tau, 0.0), np.zeros((z0.size, 1)), np.full((z0.size, 1), window)], axis=1
+    )
     x = np.imag(z0[:, None] * np.exp(pole[:, None] * tau)) / wd[:, None]
     out: FloatArray = x.max(axis=1) - x.min(axis=1)
     return out

@@ -62,18 +62,34 @@ def register(sub: Any) -> None:
         description="Simulate the flexible base of the paper's §4.2 (eq 22, corrected) "
         "under the Bezier profile, its ZV/ZVD-shaped variants and five baselines.",
     )
-    p.add_argument("--natural-frequency", type=float, default=150.8,
-                   help="base natural frequency omega_n, rad/s (default 150.8 = 24 Hz)")
-    p.add_argument("--damping", type=float, default=0.03,
-                   help="base damping ratio xi, 0 <= xi < 1 (default 0.03)")
-    p.add_argument("--mass-ratio", type=float, default=0.1,
-                   help="moving mass over base mass m2/m1 (default 0.1)")
+    p.add_argument(
+        "--natural-frequency",
+        type=float,
+        default=150.8,
+        help="base natural frequency omega_n, rad/s (default 150.8 = 24 Hz)",
+    )
+    p.add_argument(
+        "--damping",
+        type=float,
+        default=0.03,
+        help="base damping ratio xi, 0 <= xi < 1 (default 0.03)",
+    )
+    p.add_argument(
+        "--mass-ratio",
+        type=float,
+        default=0.1,
+        help="moving mass over base mass m2/m1 (default 0.1)",
+    )
     p.add_argument("--distance", type=float, default=0.8, help="move length, m (default 0.8)")
     p.add_argument("--max-velocity", type=float, default=1.24, help="m/s (default 1.24)")
     p.add_argument("--max-acceleration", type=float, default=6.0, help="m/s² (default 6)")
     p.add_argument("--max-jerk", type=float, default=80.0, help="m/s³ (default 80)")
-    p.add_argument("--window", type=float, default=1.0,
-                   help="observation window after the motion, s (default 1)")
+    p.add_argument(
+        "--window",
+        type=float,
+        default=1.0,
+        help="observation window after the motion, s (default 1)",
+    )
     p.add_argument("--json", action="store_true", help="print JSON (own-minimal-time table)")
     p.set_defaults(run=run)
 
@@ -96,8 +112,11 @@ def _build(args: argparse.Namespace) -> tuple[BaseModel, list[Motion], list[Moti
     try:
         base = BaseModel(args.mass_ratio, args.natural_frequency, args.damping)
     except InputError as err:
-        flag = {"mass_ratio": "--mass-ratio", "natural_frequency": "--natural-frequency",
-                "damping_ratio": "--damping"}
+        flag = {
+            "mass_ratio": "--mass-ratio",
+            "natural_frequency": "--natural-frequency",
+            "damping_ratio": "--damping",
+        }
         message = str(err)
         for field, option in flag.items():
             message = message.replace(f"{field}:", f"{option}:", 1)
@@ -105,8 +124,14 @@ def _build(args: argparse.Namespace) -> tuple[BaseModel, list[Motion], list[Moti
     move = ([0.0], [distance], [v], [a], [j])
     own: list[Motion] = [plan(*move)]
     for shaper in ("zv", "zvd"):
-        own.append(plan_shaped(*move, shaper=shaper, natural_frequency=base.natural_frequency,
-                               damping_ratio=base.damping_ratio))
+        own.append(
+            plan_shaped(
+                *move,
+                shaper=shaper,
+                natural_frequency=base.natural_frequency,
+                damping_ratio=base.damping_ratio,
+            )
+        )
     own += [make_baseline(name, *move) for name in BASELINE_NAMES]
     common: list[Motion] = []
     for motion in own:
@@ -134,9 +159,11 @@ def _jerk(motion: Motion) -> float | None:
 
 
 def _table(rows: list[_Row], limits: tuple[float, float, float], title: str) -> list[str]:
-    out = [title,
-           f"{'profile':<12}{'T (s)':>10}{'v (m/s)':>10}{'a (m/s²)':>10}{'j (m/s³)':>11}"
-           f"{'sim (µm)':>12}{'closed (µm)':>13}{'paper (µm)':>12}"]
+    out = [
+        title,
+        f"{'profile':<12}{'T (s)':>10}{'v (m/s)':>10}{'a (m/s²)':>10}{'j (m/s³)':>11}"
+        f"{'sim (µm)':>12}{'closed (µm)':>13}{'paper (µm)':>12}",
+    ]
     flagged = False
     for row in rows:
         m = row.motion
@@ -151,9 +178,11 @@ def _table(rows: list[_Row], limits: tuple[float, float, float], title: str) -> 
             cells.append(f"{peak:{width - 1}.4f}{'*' if over else ' '}")
         printed = PAPER_FIGURES.get(row.name)
         paper_cell = f"{printed * _MICRO:12.1f}" if printed is not None else f"{'':12}"
-        out.append(f"{row.name:<12}{m.duration:10.5f}{''.join(cells)}"
-                   f"{row.residual * _MICRO:12.4g}{row.residual_closed_form * _MICRO:13.4g}"
-                   f"{paper_cell}")
+        out.append(
+            f"{row.name:<12}{m.duration:10.5f}{''.join(cells)}"
+            f"{row.residual * _MICRO:12.4g}{row.residual_closed_form * _MICRO:13.4g}"
+            f"{paper_cell}"
+        )
     if flagged:
         out.append("* exceeds its limit (the profile is slower than 1 s at its own minimal time)")
     return out
@@ -164,12 +193,19 @@ def run(args: argparse.Namespace) -> int:
     base, own, common = _build(args)
     own_rows = _rows(own, base, args.window)
     if args.json:
-        doc = {"profiles": [
-            {"name": row.name, "duration": row.motion.duration,
-             "peak_velocity": float(row.motion.peak_velocity[0]),
-             "peak_acceleration": float(row.motion.peak_acceleration[0]),
-             "peak_jerk": _jerk(row.motion), "residual_p2p": row.residual}
-            for row in own_rows]}
+        doc = {
+            "profiles": [
+                {
+                    "name": row.name,
+                    "duration": row.motion.duration,
+                    "peak_velocity": float(row.motion.peak_velocity[0]),
+                    "peak_acceleration": float(row.motion.peak_acceleration[0]),
+                    "peak_jerk": _jerk(row.motion),
+                    "residual_p2p": row.residual,
+                }
+                for row in own_rows
+            ]
+        }
         sys.stdout.write(json.dumps(doc, indent=2, allow_nan=False) + "\n")
         return 0
     common_rows = _rows(common, base, args.window)
@@ -185,8 +221,11 @@ def run(args: argparse.Namespace) -> int:
     ]
     body = _table(own_rows, limits, "Each profile at its own minimal time")
     body += [""]
-    body += _table(common_rows, limits,
-                   f"Every profile stretched to the paper's {PAPER_DURATION:g} s "
-                   "(shaped: unshaped part stretched, then shaped)")
+    body += _table(
+        common_rows,
+        limits,
+        f"Every profile stretched to the paper's {PAPER_DURATION:g} s "
+        "(shaped: unshaped part stretched, then shaped)",
+    )
     sys.stdout.write("\n".join(header + body + ["", _STATEMENT]) + "\n")
     return 0
