@@ -37,6 +37,7 @@ from beztraj import profile
 from beztraj.errors import InputError
 from beztraj.motion import Motion
 from beztraj.problem import make_problem
+from beztraj.trajectory import BezierMotion
 from beztraj.vibration import PiecewiseSmooth
 
 __all__ = [
@@ -332,100 +333,6 @@ class ShapedTrajectory(Motion):
         q = np.where(before, start[0], np.where(after, goal[0], q))
         zero = before | after
         return q, np.where(zero, 0.0, qd), np.where(zero, 0.0, qdd), np.where(zero, 0.0, qddd)
-
-
-class BezierMotion(Motion):
-    r"""The paper's Bezier motion with given shapes and a given common duration.
-
-    Joint ``k`` follows :math:`q_{0,k} + D_k s(u(t/T); m_{t,k}, m_{p,k})` (eq 8-11).
-    Unlike :func:`beztraj.plan` the duration is an input (the shaped planner needs
-    unshaped motions faster than eq 14 allows). Peaks are certified (eq 14 peaks).
-
-    Parameters
-    ----------
-    start, goal : ndarray, shape (n_dof,)
-        Positions.
-    m_t, m_p : ndarray, shape (n_dof,)
-        Shape parameters inside :data:`beztraj.profile.M_T_BOUNDS`, ``M_P_BOUNDS``.
-    duration : float
-        ``T``, s, ``>= 0`` (0 only when every displacement is 0).
-
-    Examples
-    --------
-    >>> m = BezierMotion(np.zeros(1), np.ones(1), np.array([0.3]), np.array([0.5]), 2.0)
-    >>> m.at_time(1.0)[0].tolist()
-    [0.5]
-    """
-
-    __slots__ = ("start", "goal", "m_t", "m_p", "_duration", "normalized_peaks")
-
-    start: FloatArray
-    goal: FloatArray
-    m_t: FloatArray
-    m_p: FloatArray
-    _duration: float
-    normalized_peaks: FloatArray
-
-    def __init__(
-        self, start: FloatArray, goal: FloatArray, m_t: FloatArray, m_p: FloatArray, duration: float
-    ) -> None:
-        set_ = object.__setattr__
-        set_(self, "start", _frozen(start))
-        set_(self, "goal", _frozen(goal))
-        set_(self, "m_t", _frozen(m_t))
-        set_(self, "m_p", _frozen(m_p))
-        set_(self, "_duration", float(duration))
-        set_(self, "normalized_peaks", _frozen(profile.normalized_peaks(self.m_t, self.m_p)))
-
-    def __setattr__(self, name: str, value: object) -> None:
-        raise AttributeError(f"BezierMotion is immutable; cannot set {name!r}")
-
-    @property
-    def duration(self) -> float:
-        """Duration, s."""
-        return self._duration
-
-    @property
-    def n_dof(self) -> int:
-        """Number of joints."""
-        return int(self.start.shape[0])
-
-    def _peak(self, order: int) -> FloatArray:
-        dist = np.abs(self.goal - self.start)
-        if self.duration <= 0.0:
-            return _frozen(np.zeros(self.n_dof))
-        return _frozen(dist * self.normalized_peaks[order - 1] / self.duration**order)
-
-    @property
-    def peak_velocity(self) -> FloatArray:
-        """Certified peak ``|qd|``, units/s, shape (n_dof,)."""
-        return self._peak(1)
-
-    @property
-    def peak_acceleration(self) -> FloatArray:
-        """Certified peak ``|qdd|``, units/s², shape (n_dof,)."""
-        return self._peak(2)
-
-    @property
-    def peak_jerk(self) -> FloatArray:
-        """Certified peak ``|qddd|``, units/s³, shape (n_dof,)."""
-        return self._peak(3)
-
-    def _evaluate(self, t: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
-        dist = self.goal - self.start
-        if self.duration <= 0.0:
-            zeros = np.zeros(t.shape + (self.n_dof,))
-            return zeros + self.start, zeros, zeros.copy(), zeros.copy()
-        t_r = np.clip(t / self.duration, 0.0, 1.0)[..., None]
-        d = profile.shape_derivatives(self.m_t, self.m_p, t_r, max_order=3)
-        moving = ((t > 0.0) & (t < self.duration))[..., None]
-        q = np.where(d[0] <= 0.5, self.start + dist * d[0], self.goal - dist * (1.0 - d[0]))
-        return (
-            q,
-            np.where(moving, dist * d[1] / self.duration, 0.0),
-            np.where(moving, dist * d[2] / self.duration**2, 0.0),
-            np.where(moving, dist * d[3] / self.duration**3, 0.0),
-        )
 
 
 # ----------------------------------------------------------------- re-optimization

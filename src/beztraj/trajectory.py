@@ -5,7 +5,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from beztraj import profile
 from beztraj.motion import Motion
@@ -14,7 +14,7 @@ if TYPE_CHECKING:
     from beztraj.problem import Problem
     from beztraj.solvers.base import ShapeSolution
 
-__all__ = ["Trajectory"]
+__all__ = ["BezierMotion", "Trajectory"]
 
 FloatArray = NDArray[np.float64]
 
@@ -25,7 +25,117 @@ def _frozen(array: Any) -> FloatArray:
     return out
 
 
-class Trajectory(Motion):
+class BezierMotion(Motion):
+    r"""The paper's Bezier motion of ``n_dof`` joints with given shapes and duration.
+
+    Joint ``k`` follows :math:`q_k(t) = q_{0,k} + D_k\, s_k(u_k(t / T))` with its own
+    shape :math:`(m_{t,k}, m_{p,k})` and the common duration ``T`` (eq 8-11). The
+    duration is an input here: :class:`Trajectory` is the planned, time-optimal
+    case, and the shaped planner uses faster-than-eq-14 inner motions.
+
+    Parameters
+    ----------
+    start, goal : array_like, shape (n_dof,)
+        Positions.
+    m_t, m_p : array_like, shape (n_dof,)
+        Shape parameters inside :data:`beztraj.profile.M_T_BOUNDS`, ``M_P_BOUNDS``.
+    duration : float
+        ``T``, s, ``>= 0`` (0 only when no joint moves).
+    normalized_peaks : array_like, shape (3, n_dof), optional
+        Certified ``S_1, S_2, S_3`` of the shapes, if already known.
+
+    Examples
+    --------
+    >>> m = BezierMotion([0.0], [1.0], [0.3], [0.5], 2.0)
+    >>> m.at_time(1.0)[0].tolist()
+    [0.5]
+    """
+
+    __slots__ = ("_duration", "goal", "m_p", "m_t", "normalized_peaks", "start")
+
+    _duration: float
+    start: FloatArray
+    goal: FloatArray
+    m_t: FloatArray
+    m_p: FloatArray
+    normalized_peaks: FloatArray
+
+    def __init__(
+        self,
+        start: ArrayLike,
+        goal: ArrayLike,
+        m_t: ArrayLike,
+        m_p: ArrayLike,
+        duration: float,
+        normalized_peaks: ArrayLike | None = None,
+    ) -> None:
+        setattr_ = object.__setattr__
+        setattr_(self, "start", _frozen(start))
+        setattr_(self, "goal", _frozen(goal))
+        setattr_(self, "m_t", _frozen(m_t))
+        setattr_(self, "m_p", _frozen(m_p))
+        setattr_(self, "_duration", float(duration))
+        if normalized_peaks is None:
+            normalized_peaks = profile.normalized_peaks(self.m_t, self.m_p)
+        setattr_(self, "normalized_peaks", _frozen(normalized_peaks))
+
+    def __setattr__(self, name: str, value: object) -> None:
+        raise AttributeError(f"{type(self).__name__} is immutable; cannot set {name!r}")
+
+    @property
+    def duration(self) -> float:
+        """Duration ``T``, s."""
+        return float(self._duration)
+
+    @property
+    def n_dof(self) -> int:
+        """Number of joints."""
+        return int(self.start.shape[0])
+
+    def _peaks(self, order: int, duration: FloatArray | float) -> FloatArray:
+        """``|D| S_order / duration**order``, 0 for joints that do not move."""
+        dist = np.abs(self.goal - self.start)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            out = dist * self.normalized_peaks[order - 1] / np.asarray(duration) ** order
+        return _frozen(np.where(dist > 0.0, out, 0.0))
+
+    @property
+    def peak_velocity(self) -> FloatArray:
+        """Certified peak ``|qd|`` per joint, units/s, shape (n_dof,)."""
+        return self._peaks(1, self.duration)
+
+    @property
+    def peak_acceleration(self) -> FloatArray:
+        """Certified peak ``|qdd|`` per joint, units/s², shape (n_dof,)."""
+        return self._peaks(2, self.duration)
+
+    @property
+    def peak_jerk(self) -> FloatArray:
+        """Certified peak ``|qddd|`` per joint, units/s³, shape (n_dof,)."""
+        return self._peaks(3, self.duration)
+
+    def _evaluate(self, t: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+        start = self.start
+        goal = self.goal
+        dist = goal - start
+        shape = t.shape + (self.n_dof,)
+        if self.duration <= 0.0:
+            zeros = np.zeros(shape)
+            return np.broadcast_to(start, shape).copy(), zeros, zeros.copy(), zeros.copy()
+        t_r = np.clip(t / self.duration, 0.0, 1.0)[..., None]
+        d = profile.shape_derivatives(self.m_t, self.m_p, t_r, max_order=3)
+        s = d[0]
+        # Two branches so that q is exactly start at s = 0 and exactly goal at s = 1.
+        q = np.where(s <= 0.5, start + dist * s, goal - dist * (1.0 - s))
+        # The derivatives vanish exactly at t_r = 0 and 1 (eq 12), so clipping keeps
+        # the motion at rest outside [0, T]; "+ 0.0" turns -0.0 into 0.0.
+        qd = dist * d[1] / self.duration + 0.0
+        qdd = dist * d[2] / self.duration**2 + 0.0
+        qddd = dist * d[3] / self.duration**3 + 0.0
+        return q, qd, qdd, qddd
+
+
+class Trajectory(BezierMotion):
     r"""Time-synchronized rest-to-rest trajectory (eq 8-11, 18-20).
 
     Joint ``k`` follows :math:`q_k(t) = q_{0,k} + D_k\, s_k(u_k(t / T))` with its own
@@ -52,25 +162,11 @@ class Trajectory(Motion):
         The solver's full output (cost history for plots, evaluations).
     """
 
-    __slots__ = (
-        "_duration",
-        "joint_durations",
-        "m_p",
-        "m_t",
-        "normalized_peaks",
-        "problem",
-        "solution",
-        "solver",
-        "sync_factors",
-    )
+    __slots__ = ("joint_durations", "problem", "solution", "solver", "sync_factors")
 
-    _duration: float
     problem: Problem
     joint_durations: FloatArray
     sync_factors: FloatArray
-    m_t: FloatArray
-    m_p: FloatArray
-    normalized_peaks: FloatArray
     solver: str
     solution: ShapeSolution
 
@@ -82,19 +178,20 @@ class Trajectory(Motion):
         sync_factors: FloatArray,
         solver: str,
     ) -> None:
+        super().__init__(
+            problem.start,
+            problem.goal,
+            solution.m_t,
+            solution.m_p,
+            duration,
+            solution.normalized_peaks,
+        )
         setattr_ = object.__setattr__
         setattr_(self, "problem", problem)
         setattr_(self, "solution", solution)
-        setattr_(self, "_duration", float(duration))
         setattr_(self, "joint_durations", _frozen(solution.durations))
         setattr_(self, "sync_factors", _frozen(sync_factors))
-        setattr_(self, "m_t", _frozen(solution.m_t))
-        setattr_(self, "m_p", _frozen(solution.m_p))
-        setattr_(self, "normalized_peaks", _frozen(solution.normalized_peaks))
         setattr_(self, "solver", str(solver))
-
-    def __setattr__(self, name: str, value: object) -> None:
-        raise AttributeError(f"Trajectory is immutable; cannot set {name!r}")
 
     def __repr__(self) -> str:
         return (
@@ -103,40 +200,9 @@ class Trajectory(Motion):
         )
 
     @property
-    def duration(self) -> float:
-        """Synchronized duration, s."""
-        return float(self._duration)
-
-    @property
-    def n_dof(self) -> int:
-        """Number of joints."""
-        return self.problem.n_dof
-
-    @property
     def joint_names(self) -> tuple[str, ...]:
         """Joint names, length n_dof."""
         return self.problem.joint_names
-
-    def _peaks(self, order: int, duration: FloatArray | float) -> FloatArray:
-        dist = np.abs(self.problem.displacement)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            out = dist * self.normalized_peaks[order - 1] / np.asarray(duration) ** order
-        return _frozen(np.where(dist > 0.0, out, 0.0))
-
-    @property
-    def peak_velocity(self) -> FloatArray:
-        """Certified peak ``|qd|`` per joint after synchronization, units/s, shape (n_dof,)."""
-        return self._peaks(1, self.duration)
-
-    @property
-    def peak_acceleration(self) -> FloatArray:
-        """Certified peak ``|qdd|`` per joint after synchronization, units/s², (n_dof,)."""
-        return self._peaks(2, self.duration)
-
-    @property
-    def peak_jerk(self) -> FloatArray:
-        """Certified peak ``|qddd|`` per joint after synchronization, units/s³, (n_dof,)."""
-        return self._peaks(3, self.duration)
 
     @property
     def unsynchronized_peaks(self) -> FloatArray:
@@ -146,25 +212,6 @@ class Trajectory(Motion):
         "before synchronization" columns of the paper's Table 2.
         """
         return _frozen([self._peaks(r, self.joint_durations) for r in (1, 2, 3)])
-
-    def _evaluate(self, t: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
-        start = self.problem.start
-        goal = self.problem.goal
-        dist = self.problem.displacement
-        shape = t.shape + (self.n_dof,)
-        if self.duration <= 0.0:
-            zeros = np.zeros(shape)
-            return np.broadcast_to(start, shape).copy(), zeros, zeros.copy(), zeros.copy()
-        t_r = np.clip(t / self.duration, 0.0, 1.0)[..., None]
-        d = profile.shape_derivatives(self.m_t, self.m_p, t_r, max_order=3)
-        s = d[0]
-        # Two branches so that q is exactly start at s = 0 and exactly goal at s = 1.
-        q = np.where(s <= 0.5, start + dist * s, goal - dist * (1.0 - s))
-        # "+ 0.0" turns the -0.0 of negative moves at rest into 0.0.
-        qd = dist * d[1] / self.duration + 0.0
-        qdd = dist * d[2] / self.duration**2 + 0.0
-        qddd = dist * d[3] / self.duration**3 + 0.0
-        return q, qd, qdd, qddd
 
     def plot(self, path: str | None = None, **kwargs: Any) -> Any:
         """Plot position, velocity, acceleration and jerk with the limits (needs ``plot`` extra).
