@@ -443,7 +443,31 @@ class _SynchronizedBaseline(Motion):
         )
 
 
-class SCurve(_SynchronizedBaseline):
+class _SCurveFamily(_SynchronizedBaseline):
+    """S-curves built phase by phase: constant jerk, or half-sine jerk pulses."""
+
+    __slots__ = ()
+    _sine_jerk: bool
+
+    def __init__(
+        self,
+        start: ArrayLike,
+        goal: ArrayLike,
+        max_velocity: ArrayLike,
+        max_acceleration: ArrayLike,
+        max_jerk: ArrayLike,
+    ) -> None:
+        p = make_problem(start, goal, max_velocity, max_acceleration, max_jerk)
+        joints = [
+            _s_curve_joint(float(d), float(v), float(a), float(j), sine=self._sine_jerk)
+            for d, v, a, j in zip(
+                p.displacement, p.max_velocity, p.max_acceleration, p.max_jerk, strict=False
+            )
+        ]
+        self._init(p.start, p.goal, joints)
+
+
+class SCurve(_SCurveFamily):
     """7-segment constant-jerk S-curve: time-optimal rest to rest under v/a/j limits.
 
     Parameters
@@ -462,26 +486,10 @@ class SCurve(_SynchronizedBaseline):
 
     __slots__ = ()
     name = "scurve"
-
-    def __init__(
-        self,
-        start: ArrayLike,
-        goal: ArrayLike,
-        max_velocity: ArrayLike,
-        max_acceleration: ArrayLike,
-        max_jerk: ArrayLike,
-    ) -> None:
-        p = make_problem(start, goal, max_velocity, max_acceleration, max_jerk)
-        joints = [
-            _s_curve_joint(float(d), float(v), float(a), float(j), sine=False)
-            for d, v, a, j in zip(
-                p.displacement, p.max_velocity, p.max_acceleration, p.max_jerk, strict=False
-            )
-        ]
-        self._init(p.start, p.goal, joints)
+    _sine_jerk = False
 
 
-class SineJerkSCurve(_SynchronizedBaseline):
+class SineJerkSCurve(_SCurveFamily):
     r"""Symmetric S-curve with half-sine jerk pulses :math:`J\sin(\pi t / T_j)`.
 
     Each pulse raises the acceleration by :math:`2 J T_j / \pi`; plateau and cruise
@@ -505,23 +513,7 @@ class SineJerkSCurve(_SynchronizedBaseline):
 
     __slots__ = ()
     name = "sine-jerk"
-
-    def __init__(
-        self,
-        start: ArrayLike,
-        goal: ArrayLike,
-        max_velocity: ArrayLike,
-        max_acceleration: ArrayLike,
-        max_jerk: ArrayLike,
-    ) -> None:
-        p = make_problem(start, goal, max_velocity, max_acceleration, max_jerk)
-        joints = [
-            _s_curve_joint(float(d), float(v), float(a), float(j), sine=True)
-            for d, v, a, j in zip(
-                p.displacement, p.max_velocity, p.max_acceleration, p.max_jerk, strict=False
-            )
-        ]
-        self._init(p.start, p.goal, joints)
+    _sine_jerk = True
 
 
 class _PolynomialBaseline(_SynchronizedBaseline):
