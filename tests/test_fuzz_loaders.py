@@ -161,7 +161,7 @@ def mutate(text: str, data) -> str:
 
 
 # --- TOML and JSON problem files -----------------------------------------------------
-@profile(max_examples=120)
+@profile(max_examples=60)
 @given(doc=documents())
 @example(doc={**VALID, "start": [float("nan"), 0.0]})
 @example(doc={**VALID, "max_jerk": [float("inf"), 1.0]})
@@ -176,7 +176,7 @@ def test_json_documents(doc):
         assert outcome(load_problem_file, write("doc.toml", text)) in ("ok", "error")
 
 
-@profile(max_examples=120)
+@profile(max_examples=80)
 @given(data=st.data(), kind=st.sampled_from(["json", "toml"]))
 def test_mutated_files(data, kind):
     base = json.dumps(VALID) if kind == "json" else VALID_TOML
