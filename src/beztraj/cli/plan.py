@@ -36,7 +36,14 @@ from beztraj.problem import as_seed
 from beztraj.solvers import SOLVERS
 from beztraj.trajectory import Trajectory
 
-__all__ = ["register", "trajectory_summary", "format_table", "load_problem_with_limits"]
+__all__ = [
+    "add_problem_arguments",
+    "format_table",
+    "load_problem_with_limits",
+    "plan_from_args",
+    "register",
+    "trajectory_summary",
+]
 
 
 def _seed(text: str) -> int:
@@ -59,6 +66,27 @@ def _positive_float(text: str) -> float:
     return value
 
 
+def add_problem_arguments(p: argparse.ArgumentParser) -> None:
+    """Add PROBLEM, ``--solver``, ``--seed``, ``--joint-limits`` and ``--urdf`` to ``p``.
+
+    These are the inputs :func:`plan_from_args` reads; ``plan`` and ``plot`` share them.
+    """
+    p.add_argument("problem", metavar="PROBLEM", help="problem file, .toml or .json")
+    p.add_argument("--solver", choices=SOLVERS, help="shape solver (overrides the file)")
+    p.add_argument("--seed", type=_seed, help="random seed (overrides the file)")
+    p.add_argument(
+        "--joint-limits",
+        metavar="YAML",
+        help="MoveIt joint_limits.yaml: limits and joint names (override PROBLEM)",
+    )
+    p.add_argument(
+        "--urdf",
+        metavar="URDF",
+        help="URDF: velocity limits and joint names (acceleration and jerk from "
+        "PROBLEM or --joint-limits)",
+    )
+
+
 def register(sub: Any) -> None:
     """Add the ``plan`` sub-command."""
     p = sub.add_parser(
@@ -66,9 +94,7 @@ def register(sub: Any) -> None:
         help="plan a problem file (TOML or JSON)",
         description="Plan a time-optimal, time-synchronized trajectory for a problem file.",
     )
-    p.add_argument("problem", metavar="PROBLEM", help="problem file, .toml or .json")
-    p.add_argument("--solver", choices=SOLVERS, help="shape solver (overrides the file)")
-    p.add_argument("--seed", type=_seed, help="random seed (overrides the file)")
+    add_problem_arguments(p)
     p.add_argument("--json", action="store_true", help="print one JSON object instead of a table")
     p.add_argument(
         "--samples",
@@ -85,17 +111,6 @@ def register(sub: Any) -> None:
         type=_positive_float,
         default=0.001,
         help="sample period of --samples and --ros, s (default 0.001)",
-    )
-    p.add_argument(
-        "--joint-limits",
-        metavar="YAML",
-        help="MoveIt joint_limits.yaml: limits and joint names (override PROBLEM)",
-    )
-    p.add_argument(
-        "--urdf",
-        metavar="URDF",
-        help="URDF: velocity limits and joint names (acceleration and jerk from "
-        "PROBLEM or --joint-limits)",
     )
     p.set_defaults(run=run)
 
@@ -216,15 +231,21 @@ def _write_all(outputs: dict[str, tuple[str, bytes]]) -> None:
         raise InputError(f"{fields}: cannot write {names}: {err.strerror or err}") from None
 
 
+def plan_from_args(args: argparse.Namespace) -> Trajectory:
+    """Load ``args.problem`` (with any limit files) and plan it.
+
+    ``--solver`` and ``--seed`` override the file's ``solver`` and ``seed``.
+    """
+    loaded = load_problem_with_limits(args.problem, args.joint_limits, args.urdf)
+    solver = args.solver or loaded.solver or DEFAULT_SOLVER
+    seed = as_seed(args.seed if args.seed is not None else loaded.seed)
+    return plan_problem(loaded.problem, solver=solver, seed=0 if seed is None else seed)
+
+
 def run(args: argparse.Namespace) -> int:
     """Run ``beztraj plan``."""
     suffixes = _check_outputs(args)
-    loaded = load_problem_with_limits(args.problem, args.joint_limits, args.urdf)
-    solver = args.solver or loaded.solver or DEFAULT_SOLVER
-    if solver not in SOLVERS:
-        raise InputError(f"solver: unknown solver {solver!r}; choose one of {', '.join(SOLVERS)}")
-    seed = as_seed(args.seed if args.seed is not None else loaded.seed)
-    traj = plan_problem(loaded.problem, solver=solver, seed=0 if seed is None else seed)
+    traj = plan_from_args(args)
     if suffixes:
         samples = sample_motion(traj, args.dt, traj.joint_names)
         outputs: dict[str, tuple[str, bytes]] = {}
