@@ -290,3 +290,18 @@ def _deterministic(solver):
 for _solver in SOLVERS:
     globals()[f"test_plan_is_certified_{_solver}"] = _certified(_solver)
     globals()[f"test_plan_is_deterministic_{_solver}"] = _deterministic(_solver)
+
+
+def test_long_run_script_smoke(capsys):
+    # The long property run (scripts/long_property_run.py) keeps working: a few
+    # problems, one worker, exit 0 and the counts printed.
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).parent.parent / "scripts" / "long_property_run.py"
+    spec = importlib.util.spec_from_file_location("long_property_run", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    assert module.main(["--n", "12", "--workers", "1", "--max-dof", "4", "--chunk", "6"]) == 0
+    out = capsys.readouterr().out
+    assert "violations 0" in out and "problems 12" in out
