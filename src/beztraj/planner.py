@@ -9,15 +9,22 @@ from numpy.typing import ArrayLike
 
 from beztraj.errors import InputError
 from beztraj.problem import Problem, as_seed, make_problem
-from beztraj.solvers import SOLVERS, APSOSettings, JointLimits, ShapeSolution, solve_apso
-from beztraj.sync import time_synchronize
 from beztraj.shaping import ShapedTrajectory, plan_shaped
+from beztraj.solvers import (
+    SOLVERS,
+    APSOSettings,
+    JointLimits,
+    ShapeSolution,
+    solve_apso,
+    solve_exact,
+)
+from beztraj.sync import time_synchronize
 from beztraj.trajectory import Trajectory
 
 __all__ = ["DEFAULT_SOLVER", "plan", "plan_problem"]
 
 #: Solver used when none is named (by ``plan``, ``beztraj plan`` and ``beztraj paper``).
-DEFAULT_SOLVER = "apso"
+DEFAULT_SOLVER = "exact"
 
 
 def plan(
@@ -44,10 +51,13 @@ def plan(
         Joint positions (rad, m, ...).
     max_velocity, max_acceleration, max_jerk : array_like, shape (n_dof,)
         Limits > 0 (units/s, units/s², units/s³).
-    solver : {"apso"}
-        Shape solver: ``"apso"`` is the paper's accelerated PSO (eq 17).
+    solver : {"exact", "apso"}
+        Shape solver: ``"exact"`` (default) is the deterministic global optimum of
+        eq 14 (:mod:`beztraj.solvers.exact`); ``"apso"`` is the paper's
+        accelerated PSO (eq 17).
     seed : int or None
-        Seed of the solver's generator (ignored when ``rng`` is given).
+        Seed of APSO's generator (ignored when ``rng`` is given; unused by
+        ``"exact"``).
     rng : numpy.random.Generator, optional
         Generator to draw from instead of ``default_rng(seed)``.
     joint_names : sequence of str, optional
@@ -79,8 +89,8 @@ def plan(
     Examples
     --------
     >>> traj = plan([0.0], [1.0], [1.0], [2.0], [5.0])
-    >>> round(traj.duration, 4)
-    2.0705
+    >>> round(traj.duration, 5)
+    2.06948
     >>> q, qd, qdd, qddd = traj.at_time(traj.duration)
     >>> q.tolist(), qd.tolist()
     ([1.0], [0.0])
@@ -122,6 +132,8 @@ def plan_problem(
         max_acceleration=problem.max_acceleration,
         max_jerk=problem.max_jerk,
     )
-    solution: ShapeSolution = solve_apso(limits, generator, apso)
+    solution: ShapeSolution = (
+        solve_exact(limits) if solver == "exact" else solve_apso(limits, generator, apso)
+    )
     duration, factors = time_synchronize(solution.durations)
     return Trajectory(problem, solution, duration, factors, solver)

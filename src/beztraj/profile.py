@@ -23,6 +23,7 @@ velocity and jerk are even about :math:`t = 1/2`, acceleration is odd, and every
 from __future__ import annotations
 
 import functools
+from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -36,6 +37,8 @@ __all__ = [
     "time_control_points",
     "shape_derivatives",
     "normalized_peaks",
+    "peaks_and_maxima",
+    "LocalMaxima",
     "duration_from_peaks",
 ]
 
@@ -282,32 +285,98 @@ def normalized_peaks(m_t: ArrayLike, m_p: ArrayLike) -> FloatArray:
     m_t, m_p = np.broadcast_arrays(
         np.asarray(m_t, dtype=np.float64), np.asarray(m_p, dtype=np.float64)
     )
-    shape = m_t.shape
-    mt = m_t.ravel()
-    mp = m_p.ravel()
-    n_shapes = mt.size
+    peaks = peaks_and_maxima(m_t.ravel(), m_p.ravel()).peaks
+    out: FloatArray = peaks.reshape((3,) + m_t.shape)
+    return out
+
+
+class LocalMaxima(NamedTuple):
+    """Output of :func:`peaks_and_maxima`: the peaks and where they are attained.
+
+    Attributes
+    ----------
+    peaks : ndarray, shape (3, P)
+        Certified ``S_1, S_2, S_3`` of each shape, as :func:`normalized_peaks`.
+    order : ndarray of int, shape (M,)
+        Derivative order ``r`` in ``{1, 2, 3}`` of each local maximum. The first
+        ``3 P`` entries are the largest grid value of each order and shape, the
+        rest the refined maxima of every bracket.
+    shape_index : ndarray of int, shape (M,)
+        Which of the P shapes it belongs to.
+    t_r : ndarray, shape (M,)
+        Normalized time in ``[0, 1/2]`` where ``|s^(r)|`` is largest in its bracket.
+    value : ndarray, shape (M,)
+        ``|s^(r)(t_r)|`` there (dimensionless, at ``T = 1``).
+    """
+
+    peaks: FloatArray
+    order: NDArray[np.intp]
+    shape_index: NDArray[np.intp]
+    t_r: FloatArray
+    value: FloatArray
+
+
+def peaks_and_maxima(m_t: FloatArray, m_p: FloatArray) -> LocalMaxima:
+    """Certified peaks of flat shapes, with every refined local maximum behind them.
+
+    The one peak search of this module (see :func:`normalized_peaks`); the exact
+    solver uses the local maxima as the smooth pieces of the non-smooth peaks.
+
+    Parameters
+    ----------
+    m_t, m_p : ndarray, shape (P,)
+        Shape parameters, inside their bounds.
+
+    Returns
+    -------
+    LocalMaxima
+        ``peaks`` of shape (3, P) and the refined maxima, shape (M,) each.
+
+    Examples
+    --------
+    >>> lm = peaks_and_maxima(np.array([0.0]), np.array([0.5]))
+    >>> bool(np.all(lm.value <= lm.peaks[lm.order - 1, lm.shape_index]))
+    True
+    """
+    n_shapes = m_t.size
     grid, time_rows = _grid_time_law()
     n_grid = grid.size
     # Time law on the grid for every shape: (R + 1, P * G), shape-major.
     r = _MAX_ORDER + 1
-    inner = (time_rows[:r, None, :] + mt[None, :, None] * time_rows[r:, None, :]).reshape(r, -1)
-    d = _compose(inner, np.repeat(mp, n_grid), max_order=4).reshape(5, n_shapes, n_grid)
+    inner = (time_rows[:r, None, :] + m_t[None, :, None] * time_rows[r:, None, :]).reshape(r, -1)
+    d = _compose(inner, np.repeat(m_p, n_grid), max_order=4).reshape(5, n_shapes, n_grid)
     peaks = np.abs(d[1:4]).max(axis=2)  # grid values, (3, P)
     # Brackets of local maxima of |s^(r)|: its slope goes from > 0 to <= 0.
     slope_of_abs = np.where(d[1:4] < 0.0, -d[2:5], d[2:5])
     order, shape_index, cell = np.nonzero(
         (slope_of_abs[..., :-1] > 0.0) & (slope_of_abs[..., 1:] <= 0.0)
     )
+    # The grid's own maximum is a piece too: at t = 1/2 the slope vanishes by
+    # symmetry, and there no sign change brackets it.
+    at = np.abs(d[1:4]).argmax(axis=2)  # (3, P)
+    grid_order = np.repeat(np.arange(3), n_shapes)
+    grid_shape = np.tile(np.arange(n_shapes), 3)
+    grid_t = grid[at.ravel()]
+    grid_value = peaks.ravel().copy()
+    t_best = np.empty(0)
+    refined = np.empty(0)
     if shape_index.size:
         lo, hi = grid[cell], grid[cell + 1]
         slope_lo = slope_of_abs[order, shape_index, cell]
         slope_hi = slope_of_abs[order, shape_index, cell + 1]
         # Secant estimate of the slope's zero: a close start for Newton.
         start = lo + (hi - lo) * slope_lo / (slope_lo - slope_hi)
-        refined = _refine_maxima(mt[shape_index], mp[shape_index], lo, hi, start, order + 1)
+        refined, t_best = _refine_maxima(
+            m_t[shape_index], m_p[shape_index], lo, hi, start, order + 1
+        )
         np.maximum.at(peaks, (order, shape_index), refined)
-    out: FloatArray = peaks.reshape((3,) + shape)
-    return out
+    return LocalMaxima(
+        peaks,
+        np.concatenate([grid_order, order]) + 1,
+        np.concatenate([grid_shape, shape_index]),
+        np.concatenate([grid_t, t_best]),
+        np.concatenate([grid_value, refined]),
+    )
 
 
 def _refine_maxima(
@@ -317,23 +386,26 @@ def _refine_maxima(
     hi: FloatArray,
     start: FloatArray,
     order: NDArray[np.intp],
-) -> FloatArray:
+) -> tuple[FloatArray, FloatArray]:
     """Refine local maxima of ``|s^(order)|`` bracketed in ``[lo, hi]``; all shape (M,).
 
     On entry the derivative of ``|s^(order)|`` is ``> 0`` at ``lo`` and ``<= 0`` at
     ``hi``, and ``start`` lies in the bracket. Each step takes a Newton step on
     ``s^(order+1) = 0`` and falls back to bisection when the step leaves the
     bracket, so the bracket always holds a maximum. Returns the largest
-    ``|s^(order)|`` met, shape (M,): every value is attained, so the result never
-    exceeds the true supremum.
+    ``|s^(order)|`` met and the time where it was met, both shape (M,): every
+    value is attained, so the result never exceeds the true supremum.
     """
     cols = np.arange(order.size)
     x = start
     best = np.zeros(order.size)
+    where = start
     for _ in range(_NEWTON_STEPS):
         d = _flat_derivatives(m_t, m_p, x, max_order=_MAX_ORDER)
+        f = np.abs(d[order, cols])
+        where = np.where(f > best, x, where)
+        np.maximum(best, f, out=best)
         f = d[order, cols]
-        np.maximum(best, np.abs(f), out=best)
         sign = np.where(f < 0.0, -1.0, 1.0)
         g = sign * d[order + 1, cols]
         dg = sign * d[order + 2, cols]
@@ -345,9 +417,10 @@ def _refine_maxima(
         # A converged step lands on x itself, which is a bracket end: keep it.
         inside = (step >= lo) & (step <= hi) & (dg < 0.0)
         x = np.where(inside, step, 0.5 * (lo + hi))
-    d = _flat_derivatives(m_t, m_p, x, max_order=3)
-    np.maximum(best, np.abs(d[order, cols]), out=best)
-    return best
+    f = np.abs(_flat_derivatives(m_t, m_p, x, max_order=3)[order, cols])
+    where = np.where(f > best, x, where)
+    np.maximum(best, f, out=best)
+    return best, where
 
 
 #: Durations are rounded up by this factor (about 45 ulp) so that peaks recomputed

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from beztraj.solvers.apso import APSOSettings, solve_apso
 from beztraj.solvers.base import JointLimits, ShapeSolution, joint_durations
+from beztraj.solvers.exact import solve_exact
 
 __all__ = [
     "APSOSettings",
@@ -16,7 +17,8 @@ __all__ = [
     "SOLVERS",
     "joint_durations",
     "solve_apso",
+    "solve_exact",
 ]
 
 #: Names accepted by ``plan(..., solver=NAME)`` and ``--solver NAME``.
-SOLVERS = ("apso",)
+SOLVERS = ("exact", "apso")

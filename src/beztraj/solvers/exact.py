@@ -1,0 +1,450 @@
+r"""Exact, deterministic shape solver: the global minimum of eq 14 over the box.
+
+For one joint the paper minimizes (eq 14)
+
+.. math:: T(m_t, m_p) = \max\left(c_1 S_1,\ c_2 \sqrt{S_2},\ c_3 \sqrt[3]{S_3}\right),
+          \qquad c_1 = \frac{|D|}{v},\ c_2 = \sqrt{\frac{|D|}{a}},\
+          c_3 = \sqrt[3]{\frac{|D|}{j}},
+
+over ``m_t in [0, 0.75]``, ``m_p in [0, 1.5]``. Dividing by :math:`c_1` gives
+:math:`T v / |D| = \max(S_1, \sqrt{\lambda_a S_2}, \sqrt[3]{\lambda_j S_3})` with
+:math:`\lambda_a = v^2 / (|D| a)`, :math:`\lambda_j = v^3 / (D^2 j)`: the optimum
+depends on these two ratios only. Here the coefficients are divided by their
+largest one instead, so that no ratio overflows for extreme inputs.
+
+Each peak :math:`S_r` is the largest of the local maxima of :math:`|s^{(r)}|` in
+time, each a smooth function of the shape; :math:`T` is therefore the maximum of a
+few smooth pieces, and its minimum is a single-piece minimizer, a point where two
+pieces are equal (a valley), or a point where three are (a vertex). The solver:
+
+1. **Certificate of a single active limit.** The global minimizers of ``S_1``,
+   ``S_2`` and ``S_3`` alone are solved once (cached). If, at the minimizer of term
+   ``r``, the other two terms are not larger, that shape is the global optimum:
+   :math:`T \ge c_r S_r^{1/r} \ge` its value everywhere. No search is needed.
+2. **Otherwise, a direct global solve.** Start from the best local minima of a
+   coarse shape grid (the grid's peaks do not depend on the limits, so they are
+   computed once) and from the best single-term minimizer, then run a trust-region
+   sequential linear programme on the pieces: each piece is linearized (its
+   gradient by the envelope theorem, a central difference in the shape at the
+   piece's fixed time), the 2-D minimax LP is solved exactly by enumerating its
+   vertices, and a step is kept only if the *certified* duration decreases. The
+   LP resolves kinks to first order, so only the curvature along a valley remains,
+   and that error is quadratic in the trust radius.
+
+The returned peaks are :func:`beztraj.profile.normalized_peaks` at the returned
+shape, so the limits hold with certified suprema. Everything is deterministic.
+"""
+
+from __future__ import annotations
+
+import functools
+
+import numpy as np
+from numpy.typing import NDArray
+
+from beztraj import profile
+from beztraj.solvers.base import STATIONARY_SHAPE, JointLimits, ShapeSolution
+
+__all__ = ["solve_exact", "shape_costs", "minimize_shapes"]
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.intp]
+
+_LOWER = np.array([profile.M_T_BOUNDS[0], profile.M_P_BOUNDS[0]])
+_UPPER = np.array([profile.M_T_BOUNDS[1], profile.M_P_BOUNDS[1]])
+_EXPONENTS = np.array([1.0, 0.5, 1.0 / 3.0])
+
+#: Coarse shape grid (spacing 0.025 in both parameters): only the starting point of
+#: the local search comes from it; the tests check the global optimum against a
+#: grid 10x finer.
+_GRID_SHAPE = (31, 61)
+#: Trust radius at the start (a little over one grid cell) and the radius at which
+#: the search stops: a valley's curvature error is then far below 1e-12 relative.
+_RADIUS_START = 0.04
+_RADIUS_STOP = 1e-9
+#: SLP iterations; every problem of a batch runs the same count (converged ones
+#: are masked), so results do not depend on the batch they are in.
+_MAX_ITERATIONS = 200
+#: Step of the central difference of a piece in the shape parameters; the
+#: gradient error is ~ h^2 * (third derivative) + eps / h ~ 1e-10 relative.
+_FD_STEP = 1e-6
+#: Local minima of the coarse grid used as starting points of the local search.
+_BASIN_STARTS = 3
+#: Problems solved per chunk: bounds the memory of the vertex enumeration.
+_CHUNK = 512
+
+
+def shape_costs(peaks: FloatArray, coeffs: FloatArray) -> FloatArray:
+    r"""The three terms of eq 14, :math:`(c_1 S_1, c_2 S_2^{1/2}, c_3 S_3^{1/3})`.
+
+    Parameters
+    ----------
+    peaks : ndarray, shape (3, ...)
+        ``S_1, S_2, S_3`` (dimensionless).
+    coeffs : ndarray, shape (3, ...)
+        ``c_1, c_2, c_3 >= 0`` (s, when they are :math:`|D|/v`,
+        :math:`\sqrt{|D|/a}`, :math:`\sqrt[3]{|D|/j}`).
+
+    Returns
+    -------
+    ndarray, shape (3, ...)
+        The terms, in the unit of ``coeffs``; their maximum is the duration.
+
+    Examples
+    --------
+    >>> shape_costs(np.array([2.0, 9.0, 27.0]), np.array([1.0, 1.0, 1.0])).tolist()
+    [2.0, 3.0, 3.0]
+    """
+    out: FloatArray = np.stack(
+        [coeffs[0] * peaks[0], coeffs[1] * np.sqrt(peaks[1]), coeffs[2] * np.cbrt(peaks[2])]
+    )
+    return out
+
+
+@functools.cache
+def _shape_grid() -> tuple[FloatArray, FloatArray]:
+    """The coarse grid of shapes, shape (G, 2), and its certified peaks, shape (3, G)."""
+    mt = np.linspace(*profile.M_T_BOUNDS, _GRID_SHAPE[0])
+    mp = np.linspace(*profile.M_P_BOUNDS, _GRID_SHAPE[1])
+    grid = np.stack(np.meshgrid(mt, mp, indexing="ij"), axis=-1).reshape(-1, 2)
+    peaks = profile.normalized_peaks(grid[:, 0], grid[:, 1])
+    grid.setflags(write=False)
+    peaks.setflags(write=False)
+    return grid, peaks
+
+
+@functools.cache
+def single_term_minimizers() -> tuple[FloatArray, FloatArray]:
+    """Global minimizers of ``S_1``, ``S_2``, ``S_3`` alone, solved once.
+
+    Returns
+    -------
+    shapes : ndarray, shape (3, 2)
+        Row ``r``: the ``(m_t, m_p)`` minimizing ``S_{r+1}`` over the box.
+    peaks : ndarray, shape (3, 3)
+        Column ``r``: the certified ``S_1, S_2, S_3`` at that shape.
+
+    Examples
+    --------
+    >>> shapes, peaks = single_term_minimizers()
+    >>> bool(np.all(np.diag(peaks) <= _shape_grid()[1].min(axis=1)))
+    True
+    """
+    coeffs = np.eye(3)
+    shapes, peaks = _minimize_direct(coeffs, starts=None)
+    shapes.setflags(write=False)
+    peaks.setflags(write=False)
+    return shapes, peaks
+
+
+def minimize_shapes(coeffs: FloatArray) -> tuple[FloatArray, FloatArray]:
+    r"""Global minimizers of :math:`\max(c_1 S_1, c_2 S_2^{1/2}, c_3 S_3^{1/3})`.
+
+    Parameters
+    ----------
+    coeffs : ndarray, shape (3, M)
+        Non-negative coefficients of each problem, at least one ``> 0`` per column;
+        only their ratios matter.
+
+    Returns
+    -------
+    shapes : ndarray, shape (M, 2)
+        Optimal ``(m_t, m_p)``.
+    peaks : ndarray, shape (3, M)
+        Certified ``S_1, S_2, S_3`` at the returned shapes.
+
+    Examples
+    --------
+    >>> shapes, peaks = minimize_shapes(np.array([[1.0], [0.0], [0.0]]))
+    >>> bool(np.allclose(shapes, single_term_minimizers()[0][:1]))
+    True
+    """
+    coeffs = coeffs / coeffs.max(axis=0)
+    m = coeffs.shape[1]
+    shapes = np.empty((m, 2))
+    peaks = np.empty((3, m))
+    single, single_peaks = single_term_minimizers()
+    # Term r at its own global minimizer, against the other two terms there.
+    terms = np.stack([shape_costs(single_peaks[:, r, None], coeffs) for r in range(3)])
+    certified = np.zeros(m, dtype=bool)
+    for r in range(3):
+        hit = ~certified & (coeffs[r] > 0.0) & np.all(terms[r] <= terms[r, r], axis=0)
+        shapes[hit] = single[r]
+        peaks[:, hit] = single_peaks[:, r, None]
+        certified |= hit
+    rest = np.flatnonzero(~certified)
+    for lo in range(0, rest.size, _CHUNK):
+        idx = rest[lo : lo + _CHUNK]
+        shapes[idx], peaks[:, idx] = _minimize_direct(coeffs[:, idx], starts=single)
+    return shapes, peaks
+
+
+def _minimize_direct(
+    coeffs: FloatArray, starts: FloatArray | None
+) -> tuple[FloatArray, FloatArray]:
+    """Grid start plus SLP; with ``starts`` also from the best of those shapes."""
+    grid, grid_peaks = _shape_grid()
+    m = coeffs.shape[1]
+    cost = shape_costs(grid_peaks[:, None, :], coeffs[:, :, None]).max(axis=0)  # (M, G)
+    # Every basin deep enough to hold a grid local minimum gets a start: the best
+    # _BASIN_STARTS of them (two basins can swap order between grid and optimum).
+    box = cost.reshape((m,) + _GRID_SHAPE)
+    padded = np.pad(box, ((0, 0), (1, 1), (1, 1)), constant_values=np.inf)
+    minimum = np.ones(box.shape, dtype=bool)
+    for di in (0, 1, 2):
+        for dj in (0, 1, 2):
+            if (di, dj) != (1, 1):
+                minimum &= box <= padded[:, di : di + box.shape[1], dj : dj + box.shape[2]]
+    ranked = np.argsort(np.where(minimum, box, np.inf).reshape(m, -1), axis=1, kind="stable")
+    best = ranked[:, :_BASIN_STARTS]
+    # Fewer local minima than starts: repeat the best one (same result, harmless).
+    best = np.where(minimum.reshape(m, -1)[np.arange(m)[:, None], best], best, best[:, :1])
+    x0 = [grid[best[:, k]] for k in range(_BASIN_STARTS)]
+    if starts is not None:
+        _, start_peaks = single_term_minimizers()
+        own = shape_costs(start_peaks[:, None, :], coeffs[:, :, None]).max(axis=0)  # (M, 3)
+        x0.append(starts[np.argmin(own, axis=1)])
+    n_starts = len(x0)
+    x, peaks = _slp(np.concatenate(x0), np.tile(coeffs, n_starts))
+    total = shape_costs(peaks, np.tile(coeffs, n_starts)).max(axis=0).reshape(n_starts, m)
+    # The first start wins ties: a deterministic choice.
+    pick = np.argmin(total, axis=0) * m + np.arange(m)
+    return x[pick], peaks[:, pick]
+
+
+def _pieces(
+    x: FloatArray, coeffs: FloatArray
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    """Certified cost and its smooth pieces, linearized, at shapes ``x`` (K, 2).
+
+    Returns
+    -------
+    cost : ndarray, shape (K,)
+        Certified duration (max of the three terms).
+    peaks : ndarray, shape (3, K)
+        Certified ``S_1, S_2, S_3``.
+    value : ndarray, shape (K, P)
+        Value of each piece (a term evaluated at one local maximum), ``-inf``
+        padding.
+    grad : ndarray, shape (K, P, 2)
+        Its gradient in ``(m_t, m_p)``.
+    """
+    k = x.shape[0]
+    lm = profile.peaks_and_maxima(x[:, 0], x[:, 1])
+    cost = shape_costs(lm.peaks, coeffs).max(axis=0)
+    s, o, t = lm.shape_index, lm.order, lm.t_r
+    # Envelope theorem: d|s^(r)(t*)|/dx = sign * ds^(r)/dx at the fixed t*.
+    h = _FD_STEP
+    mt = np.concatenate([x[s, 0] + h, x[s, 0] - h, x[s, 0], x[s, 0]])
+    mp = np.concatenate([x[s, 1], x[s, 1], x[s, 1] + h, x[s, 1] - h])
+    d = profile.shape_derivatives(mt, mp, np.tile(t, 4), max_order=3)
+    at = d[np.tile(o, 4), np.arange(mt.size)].reshape(4, -1)
+    sign = np.sign(at[0] + at[1])
+    dval = np.stack([at[0] - at[1], at[2] - at[3]], axis=-1) * (sign / (2.0 * h))[:, None]
+    # Through the term's power: d(c S^e) = c e S^(e - 1) dS.
+    e = _EXPONENTS[o - 1]
+    c = coeffs[o - 1, s]
+    val = c * lm.value**e
+    with np.errstate(divide="ignore", invalid="ignore"):
+        scale = np.where(lm.value > 0.0, c * e * lm.value ** (e - 1.0), 0.0)
+    # Pad into (K, P): stable sort by shape keeps each shape's pieces together.
+    order = np.argsort(s, kind="stable")
+    counts = np.bincount(s, minlength=k)
+    p = max(int(counts.max()) if counts.size else 0, 1)
+    slot = np.arange(s.size) - np.repeat(np.cumsum(counts) - counts, counts)
+    value = np.full((k, p), -np.inf)
+    grad = np.zeros((k, p, 2))
+    value[s[order], slot] = val[order]
+    grad[s[order], slot] = dval[order] * scale[order, None]
+    return cost, lm.peaks, value, grad
+
+
+@functools.cache
+def _combinations(p: int) -> tuple[IntArray, IntArray]:
+    """All pairs (n, 2) and triples (n, 3) of ``range(p)``."""
+    i, j = np.triu_indices(p, 1)
+    pairs = np.stack([i, j], axis=1)
+    tri = [(a, b, c) for a in range(p) for b in range(a + 1, p) for c in range(b + 1, p)]
+    triples = np.array(tri, dtype=np.intp).reshape(-1, 3)
+    return pairs, triples
+
+
+def _minimax_lp(
+    value: FloatArray, grad: FloatArray, lo: FloatArray, hi: FloatArray
+) -> tuple[FloatArray, FloatArray]:
+    """Exact minimum of ``max_i value_i + grad_i . d`` over the box ``lo <= d <= hi``.
+
+    A 2-D LP: the optimum is at a box corner, where two planes cross on a box edge,
+    or where three planes meet; all of them are enumerated.
+
+    Parameters
+    ----------
+    value : ndarray, shape (K, P)
+    grad : ndarray, shape (K, P, 2)
+    lo, hi : ndarray, shape (K, 2)
+
+    Returns
+    -------
+    d : ndarray, shape (K, 2)
+        Minimizing step.
+    model : ndarray, shape (K,)
+        The model's value there.
+    """
+    k, p = value.shape
+    pairs, triples = _combinations(p)
+    cands = [
+        np.stack([lo, np.stack([lo[:, 0], hi[:, 1]], 1), np.stack([hi[:, 0], lo[:, 1]], 1), hi], 1)
+    ]
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        if pairs.size:
+            fi, fj = value[:, pairs[:, 0]], value[:, pairs[:, 1]]
+            gi, gj = grad[:, pairs[:, 0]], grad[:, pairs[:, 1]]
+            dg = gi - gj  # (K, n, 2): planes equal where dg . d = fj - fi
+            df = fj - fi
+            for axis in (0, 1):
+                other = 1 - axis
+                for bound in (lo, hi):
+                    fixed = bound[:, axis, None]
+                    free = (df - dg[..., axis] * fixed) / dg[..., other]
+                    pt = np.empty(free.shape + (2,))
+                    pt[..., axis] = fixed
+                    pt[..., other] = free
+                    cands.append(pt)
+        if triples.size:
+            a, b, c = (triples[:, n] for n in range(3))
+            g1 = grad[:, a] - grad[:, b]
+            g2 = grad[:, a] - grad[:, c]
+            r1 = value[:, b] - value[:, a]
+            r2 = value[:, c] - value[:, a]
+            det = g1[..., 0] * g2[..., 1] - g1[..., 1] * g2[..., 0]
+            pt = np.stack(
+                [
+                    (r1 * g2[..., 1] - r2 * g1[..., 1]) / det,
+                    (g1[..., 0] * r2 - g2[..., 0] * r1) / det,
+                ],
+                axis=-1,
+            )
+            cands.append(pt)
+        pts = np.concatenate(cands, axis=1)  # (K, C, 2)
+        inside = np.all((pts >= lo[:, None]) & (pts <= hi[:, None]) & np.isfinite(pts), axis=2)
+        pts = np.where(inside[..., None], pts, 0.0)
+        model = (value[:, None, :] + np.einsum("kcd,kpd->kcp", pts, grad)).max(axis=2)
+    model = np.where(inside, model, np.inf)
+    best = np.argmin(model, axis=1)
+    rows = np.arange(k)
+    return pts[rows, best], model[rows, best]
+
+
+def _slp(x: FloatArray, coeffs: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Trust-region SLP on the pieces from shapes ``x`` (K, 2); returns shapes, peaks."""
+    x = np.clip(x, _LOWER, _UPPER)
+    cost, peaks, value, grad = _pieces(x, coeffs)
+    radius = np.full(x.shape[0], _RADIUS_START)
+    for _ in range(_MAX_ITERATIONS):
+        active = np.flatnonzero(radius >= _RADIUS_STOP)
+        if active.size == 0:
+            break
+        xa = x[active]
+        r = radius[active, None]
+        lo = np.maximum(-r, _LOWER - xa)
+        hi = np.minimum(r, _UPPER - xa)
+        step, model = _minimax_lp(value[active], grad[active], lo, hi)
+        trial = np.clip(xa + step, _LOWER, _UPPER)
+        t_cost, t_peaks, t_value, t_grad = _pieces(trial, coeffs[:, active])
+        predicted = cost[active] - model
+        gain = cost[active] - t_cost
+        accept = gain > 0.0
+        good = accept & (gain >= 0.5 * predicted)
+        radius[active] = np.where(good, np.minimum(2.0 * r[:, 0], _RADIUS_START), r[:, 0])
+        radius[active] = np.where(accept, radius[active], 0.25 * r[:, 0])
+        # A model that predicts no decrease means a stationary point: stop there.
+        radius[active[predicted <= 1e-15 * cost[active]]] = 0.0
+        keep = active[accept]
+        x[keep] = trial[accept]
+        cost[keep] = t_cost[accept]
+        peaks[:, keep] = t_peaks[:, accept]
+        width = max(value.shape[1], t_value.shape[1])
+        value, grad = _pad(value, grad, width)
+        t_value, t_grad = _pad(t_value, t_grad, width)
+        value[keep] = t_value[accept]
+        grad[keep] = t_grad[accept]
+    return x, peaks
+
+
+def _pad(value: FloatArray, grad: FloatArray, width: int) -> tuple[FloatArray, FloatArray]:
+    extra = width - value.shape[1]
+    if extra == 0:
+        return value, grad
+    k = value.shape[0]
+    return (
+        np.concatenate([value, np.full((k, extra), -np.inf)], axis=1),
+        np.concatenate([grad, np.zeros((k, extra, 2))], axis=1),
+    )
+
+
+def joint_coefficients(limits: JointLimits) -> FloatArray:
+    r"""Coefficients :math:`(|D|/v, \sqrt{|D|/a}, \sqrt[3]{|D|/j})` of eq 14, s.
+
+    Parameters
+    ----------
+    limits : JointLimits
+        Arrays of shape (n,).
+
+    Returns
+    -------
+    ndarray, shape (3, n)
+        In seconds; the duration of shape ``x`` is ``max(shape_costs(S(x), c))``.
+    """
+    d = limits.distance
+    return np.stack(
+        [
+            d / limits.max_velocity,
+            np.sqrt(d / limits.max_acceleration),
+            np.cbrt(d / limits.max_jerk),
+        ]
+    )
+
+
+def solve_exact(limits: JointLimits) -> ShapeSolution:
+    """Globally optimal shape of every joint (deterministic), with certified peaks.
+
+    Parameters
+    ----------
+    limits : JointLimits
+        ``|D|`` and limits, shape (n,).
+
+    Returns
+    -------
+    ShapeSolution
+        ``durations`` (s) from eq 14 at the certified peaks of the returned shapes.
+
+    Examples
+    --------
+    >>> one = np.ones(1)
+    >>> sol = solve_exact(JointLimits(one, one, 2 * one, 5 * one))
+    >>> round(float(sol.durations[0]), 5)
+    2.06948
+    """
+    moving = limits.distance > 0.0
+    n = moving.size
+    m_t = np.full(n, STATIONARY_SHAPE[0])
+    m_p = np.full(n, STATIONARY_SHAPE[1])
+    peaks = np.empty((3, n))
+    idx = np.flatnonzero(moving)
+    if idx.size:
+        coeffs = joint_coefficients(limits)[:, idx]
+        shapes, peaks[:, idx] = minimize_shapes(coeffs)
+        m_t[idx], m_p[idx] = shapes[:, 0], shapes[:, 1]
+    still = np.flatnonzero(~moving)
+    if still.size:
+        peaks[:, still] = profile.normalized_peaks(m_t[still], m_p[still])
+    durations = profile.duration_from_peaks(
+        peaks, limits.distance, limits.max_velocity, limits.max_acceleration, limits.max_jerk
+    )
+    return ShapeSolution(
+        m_t=m_t,
+        m_p=m_p,
+        durations=np.where(moving, durations, 0.0),
+        normalized_peaks=peaks,
+        evaluations=0,
+    )
