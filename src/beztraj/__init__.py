@@ -15,6 +15,7 @@ from __future__ import annotations
 
 __version__ = "0.1.0"
 
+from beztraj.batch import BatchResult, plan_batch
 from beztraj.errors import InputError
 from beztraj.motion import Motion
 from beztraj.planner import plan, plan_problem
@@ -24,6 +25,7 @@ from beztraj.trajectory import Trajectory
 
 __all__ = [
     "APSOSettings",
+    "BatchResult",
     "InputError",
     "Motion",
     "Problem",
@@ -31,5 +33,6 @@ __all__ = [
     "__version__",
     "make_problem",
     "plan",
+    "plan_batch",
     "plan_problem",
 ]

@@ -405,6 +405,14 @@ def joint_coefficients(limits: JointLimits) -> FloatArray:
     )
 
 
+@functools.cache
+def _stationary_peaks() -> FloatArray:
+    """Certified peaks of :data:`STATIONARY_SHAPE`, shape (3,)."""
+    out: FloatArray = profile.normalized_peaks(*STATIONARY_SHAPE)
+    out.setflags(write=False)
+    return out
+
+
 def solve_exact(limits: JointLimits) -> ShapeSolution:
     """Globally optimal shape of every joint (deterministic), with certified peaks.
 
@@ -437,7 +445,7 @@ def solve_exact(limits: JointLimits) -> ShapeSolution:
         m_t[idx], m_p[idx] = shapes[:, 0], shapes[:, 1]
     still = np.flatnonzero(~moving)
     if still.size:
-        peaks[:, still] = profile.normalized_peaks(m_t[still], m_p[still])
+        peaks[:, still] = _stationary_peaks()[:, None]
     durations = profile.duration_from_peaks(
         peaks, limits.distance, limits.max_velocity, limits.max_acceleration, limits.max_jerk
     )

@@ -1,0 +1,183 @@
+"""Many problems at once: :func:`plan_batch`, vectorized over problems and joints.
+
+Every joint of every problem goes through the same exact solver as
+:func:`beztraj.plan` (:mod:`beztraj.solvers.exact`), on one flat array of
+``N * n_dof`` joints, followed by the time synchronization of eq 18-19 along the
+joint axis. There is no Python loop over problems; the solver works in chunks, so
+memory is O(N * n_dof).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from beztraj.errors import InputError
+from beztraj.problem import MAX_DOF, make_problem
+from beztraj.solvers import JointLimits, ShapeSolution, solve_exact
+from beztraj.trajectory import Trajectory
+
+__all__ = ["BatchResult", "plan_batch"]
+
+FloatArray = NDArray[np.float64]
+
+
+def _frozen(array: ArrayLike) -> FloatArray:
+    out = np.array(array, dtype=np.float64)
+    out.setflags(write=False)
+    return out
+
+
+@dataclass(frozen=True, eq=False)
+class BatchResult:
+    """Plans of ``N`` problems of ``n_dof`` joints (read-only arrays).
+
+    Attributes
+    ----------
+    start, goal : ndarray, shape (N, n_dof)
+        Positions.
+    max_velocity, max_acceleration, max_jerk : ndarray, shape (N, n_dof)
+        Limits (broadcast), units/s, units/s², units/s³.
+    duration : ndarray, shape (N,)
+        Synchronized duration of each problem, s (eq 18).
+    joint_durations : ndarray, shape (N, n_dof)
+        Minimal duration of each joint alone, s (eq 14).
+    sync_factors : ndarray, shape (N, n_dof)
+        ``T_k / T`` (eq 19); 0 for a joint that does not move.
+    m_t, m_p : ndarray, shape (N, n_dof)
+        Optimal shape of each joint.
+    normalized_peaks : ndarray, shape (3, N, n_dof)
+        Certified ``S_1, S_2, S_3`` of each joint's shape.
+
+    Examples
+    --------
+    >>> res = plan_batch([[0.0], [0.0]], [[1.0], [2.0]], [1.0], [2.0], [5.0])
+    >>> res.duration.shape, bool(res.duration[1] > res.duration[0])
+    ((2,), True)
+    >>> round(res.trajectory(0).duration, 5)
+    2.06948
+    """
+
+    start: FloatArray
+    goal: FloatArray
+    max_velocity: FloatArray
+    max_acceleration: FloatArray
+    max_jerk: FloatArray
+    duration: FloatArray
+    joint_durations: FloatArray
+    sync_factors: FloatArray
+    m_t: FloatArray
+    m_p: FloatArray
+    normalized_peaks: FloatArray
+
+    def __len__(self) -> int:
+        return int(self.duration.shape[0])
+
+    def trajectory(self, i: int) -> Trajectory:
+        """Problem ``i`` as a :class:`~beztraj.trajectory.Trajectory` (solver ``"exact"``)."""
+        n = len(self)
+        if isinstance(i, bool) or not isinstance(i, (int, np.integer)) or not -n <= i < n:
+            raise InputError(f"i: must be an integer index in [-{n}, {n}), got {i!r}")
+        problem = make_problem(
+            self.start[i],
+            self.goal[i],
+            self.max_velocity[i],
+            self.max_acceleration[i],
+            self.max_jerk[i],
+        )
+        solution = ShapeSolution(
+            m_t=self.m_t[i],
+            m_p=self.m_p[i],
+            durations=self.joint_durations[i],
+            normalized_peaks=self.normalized_peaks[:, i],
+            evaluations=0,
+        )
+        return Trajectory(problem, solution, float(self.duration[i]), self.sync_factors[i], "exact")
+
+
+def _array(name: str, value: ArrayLike) -> FloatArray:
+    try:
+        out = np.asarray(value)
+    except (ValueError, TypeError) as exc:  # ragged nested lists
+        raise InputError(f"{name}: must be a rectangular array of numbers ({exc})") from None
+    if out.dtype.kind not in "iuf":
+        raise InputError(f"{name}: must hold real numbers, got dtype {out.dtype}")
+    out = out.astype(np.float64)
+    if not np.all(np.isfinite(out)):
+        raise InputError(f"{name}: must be finite, got {out[~np.isfinite(out)][0]!r}")
+    return out
+
+
+def plan_batch(
+    start: ArrayLike,
+    goal: ArrayLike,
+    max_velocity: ArrayLike,
+    max_acceleration: ArrayLike,
+    max_jerk: ArrayLike,
+) -> BatchResult:
+    """Plan ``N`` problems with the exact solver and time synchronization, vectorized.
+
+    Equal, problem by problem, to ``plan(start[i], goal[i], ...)`` (solver
+    ``"exact"``, ``sync="time"``).
+
+    Parameters
+    ----------
+    start, goal : array_like, shape (N, n_dof)
+        Joint positions.
+    max_velocity, max_acceleration, max_jerk : array_like, shape (N, n_dof) or (n_dof,)
+        Limits > 0 (units/s, units/s², units/s³); a single row applies to all.
+
+    Returns
+    -------
+    BatchResult
+
+    Raises
+    ------
+    ValueError
+        (:class:`~beztraj.errors.InputError`) naming the bad field.
+    """
+    q0 = _array("start", start)
+    if q0.ndim != 2 or q0.shape[0] == 0 or not 0 < q0.shape[1] <= MAX_DOF:
+        raise InputError(f"start: must have shape (N, n_dof) with N, n_dof >= 1, got {q0.shape}")
+    q1 = _array("goal", goal)
+    if q1.shape != q0.shape:
+        raise InputError(f"goal: has shape {q1.shape}, expected {q0.shape} (as start)")
+    limits = []
+    for name, value in (
+        ("max_velocity", max_velocity),
+        ("max_acceleration", max_acceleration),
+        ("max_jerk", max_jerk),
+    ):
+        arr = _array(name, value)
+        if arr.shape not in (q0.shape, q0.shape[1:]):
+            raise InputError(
+                f"{name}: has shape {arr.shape}, expected {q0.shape} or {q0.shape[1:]}"
+            )
+        if np.any(arr <= 0.0):
+            raise InputError(f"{name}: must be > 0, got {float(arr[arr <= 0.0][0])!r}")
+        limits.append(np.broadcast_to(arr, q0.shape))
+    v, a, j = limits
+    distance = np.abs(q1 - q0)
+    sol = solve_exact(
+        JointLimits(distance.ravel(), v.ravel().copy(), a.ravel().copy(), j.ravel().copy())
+    )
+    shape = q0.shape
+    joint_durations = sol.durations.reshape(shape)
+    duration = joint_durations.max(axis=1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        factors = np.where(duration[:, None] > 0.0, joint_durations / duration[:, None], 0.0)
+    return BatchResult(
+        start=_frozen(q0),
+        goal=_frozen(q1),
+        max_velocity=_frozen(v),
+        max_acceleration=_frozen(a),
+        max_jerk=_frozen(j),
+        duration=_frozen(duration),
+        joint_durations=_frozen(joint_durations),
+        sync_factors=_frozen(factors),
+        m_t=_frozen(sol.m_t.reshape(shape)),
+        m_p=_frozen(sol.m_p.reshape(shape)),
+        normalized_peaks=_frozen(sol.normalized_peaks.reshape((3,) + shape)),
+    )
