@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+import time
 from typing import Any
 
 import numpy as np
@@ -13,7 +14,7 @@ from beztraj.errors import InputError
 from beztraj.planner import DEFAULT_SOLVER, plan_problem
 from beztraj.trajectory import Trajectory
 
-__all__ = ["register", "format_tables"]
+__all__ = ["register", "format_tables", "format_solvers"]
 
 #: Joints whose peak jerk is within this fraction of the maximum are listed with it,
 #: as the paper lists "joint 1, 4".
@@ -81,10 +82,32 @@ def format_tables(traj: Trajectory) -> str:
     return "\n".join(out)
 
 
+def _timed(solver: str, seed: int) -> tuple[Trajectory, float]:
+    t0 = time.perf_counter()
+    traj = plan_problem(paper.table1_problem(), solver=solver, seed=seed)
+    return traj, time.perf_counter() - t0
+
+
+def format_solvers(runs: list[tuple[Trajectory, float]]) -> str:
+    """Duration, gap to the best of the runs and wall time of each solver's plan."""
+    best = min(traj.duration for traj, _ in runs)
+    out = [
+        "",
+        "Solvers on Table 1",
+        f"{'solver':<8}{'duration (s)':>14}{'gap':>12}{'time (ms)':>12}",
+    ]
+    for traj, seconds in runs:
+        gap = traj.duration / best - 1.0
+        out.append(f"{traj.solver:<8}{traj.duration:14.6f}{gap:12.2e}{1e3 * seconds:12.2f}")
+    out.append("(time of one plan in this process; exact's first plan includes its one-time cache)")
+    return "\n".join(out)
+
+
 def run(args: argparse.Namespace) -> int:
-    """Run ``beztraj paper``."""
-    traj = plan_problem(paper.table1_problem(), solver=DEFAULT_SOLVER, seed=args.seed)
-    sys.stdout.write(format_tables(traj) + "\n")
+    """Run ``beztraj paper``: the tables with the default solver, then both solvers."""
+    others = [name for name in ("exact", "apso") if name != DEFAULT_SOLVER]
+    runs = [_timed(name, args.seed) for name in [DEFAULT_SOLVER, *others]]
+    sys.stdout.write(format_tables(runs[0][0]) + "\n" + format_solvers(runs) + "\n")
     if getattr(args, "out", None) is not None:
         _write_outputs(args.out, args.seed)
     return 0
