@@ -1,0 +1,173 @@
+"""beztraj vs Ruckig: single-plan latency, batch throughput, time-optimality gap.
+
+Run in one process (ratios are measured in the same run):
+
+    .venv/bin/python benchmarks/bench_vs_ruckig.py [--batch N] [--gap N] [--reps R]
+
+Needs the ``compare`` extra (ruckig). The machine is shared and noisy: medians.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import platform
+import time
+
+import numpy as np
+import ruckig
+
+import beztraj
+from beztraj.solvers import JointLimits, solve_apso, solve_exact
+
+PI = math.pi
+T1 = dict(
+    start=[0.0, -PI / 6, 0.0, -PI / 3, 0.0, 0.0],
+    goal=[2 * PI / 3, PI / 6, PI / 4, PI / 3, -PI / 4, PI / 6],
+    v=[8.0, 10.0, 10.0, 5.0, 5.0, 5.0],
+    a=[10.0, 12.0, 12.0, 8.0, 8.0, 8.0],
+    j=[30.0, 40.0, 40.0, 20.0, 20.0, 20.0],
+)
+
+
+def machine() -> str:
+    cpu = "unknown"
+    try:
+        with open("/proc/cpuinfo") as f:
+            cpu = next(line.split(":", 1)[1].strip() for line in f if "model name" in line)
+    except (OSError, StopIteration):
+        pass
+    return (
+        f"{platform.platform()}; CPU {cpu}; {os.cpu_count()} cores; "
+        f"Python {platform.python_version()}; numpy {np.__version__}; ruckig {ruckig.__version__}"
+        if hasattr(ruckig, "__version__")
+        else f"{platform.platform()}; CPU {cpu}; {os.cpu_count()} cores; "
+        f"Python {platform.python_version()}; numpy {np.__version__}"
+    )
+
+
+def ruckig_duration(otg, inp, out, s, g, v, a, j) -> float:
+    inp.current_position = s
+    inp.target_position = g
+    inp.max_velocity = v
+    inp.max_acceleration = a
+    inp.max_jerk = j
+    otg.calculate(inp, out)
+    return out.duration
+
+
+def median_time(fn, reps: int) -> float:
+    times = []
+    for _ in range(reps):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return float(np.median(times))
+
+
+def random_problems(rng, n, dof):
+    start = rng.uniform(-PI, PI, (n, dof))
+    goal = rng.uniform(-PI, PI, (n, dof))
+    v = rng.uniform(0.5, 10.0, (n, dof))
+    a = rng.uniform(0.5, 20.0, (n, dof))
+    j = rng.uniform(0.5, 100.0, (n, dof))
+    return start, goal, v, a, j
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--batch", type=int, default=100_000, help="random 6-DOF problems")
+    ap.add_argument("--gap", type=int, default=1000, help="random 1-DOF problems for the gap")
+    ap.add_argument("--reps", type=int, default=2000, help="repetitions of the single plan")
+    args = ap.parse_args()
+    print("machine:", machine())
+
+    # --- single plan, Table 1 ---------------------------------------------------
+    otg, inp, out = ruckig.Ruckig(6), ruckig.InputParameter(6), ruckig.Trajectory(6)
+    s, g, v, a, j = (T1[k] for k in ("start", "goal", "v", "a", "j"))
+    t_r = median_time(lambda: ruckig_duration(otg, inp, out, s, g, v, a, j), args.reps)
+    beztraj.plan(s, g, v, a, j, solver="exact")  # warm the caches (first use only)
+    t_e = median_time(lambda: beztraj.plan(s, g, v, a, j, solver="exact"), args.reps // 4)
+    t_a = median_time(lambda: beztraj.plan(s, g, v, a, j, solver="apso"), 5)
+    T_e = beztraj.plan(s, g, v, a, j).duration
+    T_r = ruckig_duration(otg, inp, out, s, g, v, a, j)
+    print("\n# single plan, Table 1 (median)")
+    print(f"ruckig calculate       {t_r * 1e6:10.1f} us")
+    print(f"plan(solver='exact')   {t_e * 1e6:10.1f} us   ratio {t_e / t_r:8.1f}x  (target <= 10x)")
+    print(f"plan(solver='apso')    {t_a * 1e6:10.1f} us   ratio {t_a / t_r:8.1f}x")
+    print(f"duration: bezier {T_e:.6f} s, ruckig {T_r:.6f} s, gap {T_e / T_r:.4f}")
+
+    # --- batch -------------------------------------------------------------------
+    rng = np.random.default_rng(0)
+    start, goal, v6, a6, j6 = random_problems(rng, args.batch, 6)
+    t0 = time.perf_counter()
+    res = beztraj.plan_batch(start, goal, v6, a6, j6)
+    t_batch = time.perf_counter() - t0
+    lists = [x.tolist() for x in (start, goal, v6, a6, j6)]
+    t0 = time.perf_counter()
+    T_loop = [ruckig_duration(otg, inp, out, *(x[i] for x in lists)) for i in range(args.batch)]
+    t_loop = time.perf_counter() - t0
+    print(f"\n# batch of {args.batch} random 6-DOF problems")
+    per = t_batch / args.batch * 1e6
+    print(f"plan_batch             {t_batch:10.3f} s  ({per:.1f} us/problem)")
+    print(f"python loop of ruckig  {t_loop:10.3f} s  ({t_loop / args.batch * 1e6:.1f} us/problem)")
+    print(f"ratio batch/loop       {t_batch / t_loop:10.2f}  (target < 1)")
+    gap6 = res.duration / np.array(T_loop)
+    print(f"6-DOF gap T_bezier/T_ruckig: median {np.median(gap6):.4f}, max {gap6.max():.4f}")
+
+    # --- time-optimality gap, 1-DOF, split by active limit ------------------------
+    o1, i1, r1 = ruckig.Ruckig(1), ruckig.InputParameter(1), ruckig.Trajectory(1)
+    s1, g1, v1, a1, jj1 = random_problems(np.random.default_rng(1), args.gap, 1)
+    b = beztraj.plan_batch(s1, g1, v1, a1, jj1)
+    T_rk = np.array(
+        [
+            ruckig_duration(o1, i1, r1, [s1[i, 0]], [g1[i, 0]], [v1[i, 0]], [a1[i, 0]], [jj1[i, 0]])
+            for i in range(args.gap)
+        ]
+    )
+    gap = b.duration / T_rk
+    D = np.abs(g1 - s1)[:, 0]
+    S = b.normalized_peaks[:, :, 0]
+    T = b.duration
+    used = np.stack(
+        [D * S[0] / T / v1[:, 0], D * S[1] / T**2 / a1[:, 0], D * S[2] / T**3 / jj1[:, 0]]
+    )
+    active = used >= 1 - 1e-6
+    labels = {(1, 0, 0): "velocity", (0, 1, 0): "acceleration", (0, 0, 1): "jerk"}
+    print(f"\n# time-optimality gap T_bezier/T_ruckig on {args.gap} random 1-DOF problems")
+    print(f"{'active limits':<28}{'count':>6}{'median':>9}{'min':>9}{'max':>9}")
+    keys = [tuple(int(x) for x in col) for col in active.T]
+    for key in sorted(set(keys), key=lambda k: (sum(k), k[::-1])):
+        sel = np.array([k == key for k in keys])
+        name = labels.get(key) or "+".join(
+            n for n, on in zip(("v", "a", "j"), key, strict=True) if on
+        )
+        print(
+            f"{name:<28}{sel.sum():6d}{np.median(gap[sel]):9.4f}"
+            f"{gap[sel].min():9.4f}{gap[sel].max():9.4f}"
+        )
+    print(f"{'all':<28}{gap.size:6d}{np.median(gap):9.4f}{gap.min():9.4f}{gap.max():9.4f}")
+
+    # --- APSO vs exact -------------------------------------------------------------
+    lim = JointLimits(D, v1[:, 0], a1[:, 0], jj1[:, 0])
+    t0 = time.perf_counter()
+    ex = solve_exact(lim)
+    t_ex = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    ap_ = solve_apso(lim, np.random.default_rng(0))
+    t_ap = time.perf_counter() - t0
+    rel = ap_.durations / ex.durations - 1.0
+    print(f"\n# APSO (paper settings, seed 0) vs exact on the same {args.gap} joints")
+    print(
+        f"gap T_apso/T_exact - 1: median {np.median(rel):.2e}, p99 {np.quantile(rel, 0.99):.2e},"
+        f" max {rel.max():.2e}, min {rel.min():.2e}"
+    )
+    print(
+        f"time per joint (vectorized): exact {t_ex / args.gap * 1e6:.0f} us,"
+        f" apso {t_ap / args.gap * 1e6:.0f} us"
+    )
+
+
+if __name__ == "__main__":
+    main()
