@@ -25,6 +25,9 @@ from beztraj.solvers import SOLVERS
 #: and the optimum duration is Lipschitz with constant <= 1 in the relative
 #: inputs; 1e-12 is ~1000x that rounding and far below any real solver change.
 REAL_RTOL = 1e-12
+#: Peaks that do not set a joint's duration depend on the minimizing shape, which
+#: an optimizer resolves only to ~sqrt(eps) (T is flat to second order there).
+ARGMIN_RTOL = 1e-6
 
 
 def scaled(problem, k, s):
@@ -97,20 +100,23 @@ def real_case(solver, problem, k, s, seed):
     rtol = REAL_RTOL + 4.0 * d_err
     np.testing.assert_allclose(other.duration, base.duration * s, rtol=rtol, atol=0.0)
     np.testing.assert_allclose(other.joint_durations, base.joint_durations * s, rtol=rtol, atol=0.0)
-    for r, (x, y) in enumerate(
-        [
-            (base.peak_velocity, other.peak_velocity),
-            (base.peak_acceleration, other.peak_acceleration),
-            (base.peak_jerk, other.peak_jerk),
-        ],
-        start=1,
-    ):
-        np.testing.assert_allclose(y, x * (k / s**r), rtol=rtol, atol=0.0)
-    # The fraction of each limit used is dimensionless, so it is unchanged.
-    for name in ("velocity", "acceleration", "jerk"):
-        used = getattr(base, f"peak_{name}") / getattr(base.problem, f"max_{name}")
-        used2 = getattr(other, f"peak_{name}") / getattr(other.problem, f"max_{name}")
-        np.testing.assert_allclose(used2, used, rtol=rtol, atol=0.0)
+    # A peak that sets its joint's duration (at its limit before synchronization)
+    # is fixed by the durations, so it scales to rtol. A peak that does not is fixed
+    # by the shape alone, and the minimizing shape is resolved only to
+    # ~sqrt(eps) = 1.5e-8 in (m_t, m_p), since T is quadratic at a smooth minimum:
+    # such peaks may move at first order, by ~|dS/dm| / S * 1.5e-8 <~ 1e-7.
+    active = base.unsynchronized_peaks >= (
+        np.stack([base.problem.max_velocity, base.problem.max_acceleration, base.problem.max_jerk])
+        * (1 - 1e-9)
+    )
+    for r, name in enumerate(("velocity", "acceleration", "jerk")):
+        x, y = getattr(base, f"peak_{name}"), getattr(other, f"peak_{name}")
+        tol = np.where(active[r], rtol, ARGMIN_RTOL)
+        assert np.all(np.abs(y - x * (k / s ** (r + 1))) <= tol * np.abs(y)), name
+        # The fraction of each limit used is dimensionless, so it is unchanged.
+        used = x / getattr(base.problem, f"max_{name}")
+        used2 = y / getattr(other.problem, f"max_{name}")
+        assert np.all(np.abs(used2 - used) <= tol * used2 + 0.0), name
 
 
 def test_units_do_not_matter_for_the_paper_case():
