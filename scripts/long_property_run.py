@@ -5,7 +5,8 @@ Each problem has 1-12 joints (``--max-dof``), start positions and displacements
 log-uniform in 1e-6 .. 1e6 with random signs (10 % of joints stationary, 10 % of
 starts at 0), and limits log-uniform in 1e-6 .. 1e6 independently, so limit ratios
 reach 1e12. Problems are planned in chunks (``beztraj.plan_batch`` when the package
-has it, else one ``beztraj.plan`` per problem), spread over ``--workers`` processes.
+has it and the solver is ``exact``, else one ``beztraj.plan`` per problem), spread
+over ``--workers`` processes.
 
 The check shares no code with the package's peak kernel: the normalized shape
 derivatives are evaluated by de Casteljau on hodographs, densely sampled on
@@ -131,19 +132,36 @@ def random_problem(rng: np.random.Generator, max_dof: int) -> tuple[list[float],
 
 
 def _plan_all(problems: list[tuple[list[float], ...]], solver: str) -> list[Any]:
+    """Trajectories (or the exception raised) of every problem, in order.
+
+    With ``beztraj.plan_batch`` (exact solver only) the problems of each joint count
+    are planned as one batch and read back as ``Trajectory`` objects; otherwise, or
+    for another solver, one ``beztraj.plan`` per problem.
+    """
+    out: list[Any] = [None] * len(problems)
     batch = getattr(beztraj, "plan_batch", None)
-    if batch is not None:
-        try:
-            return list(batch(problems, solver=solver))
-        except TypeError:
-            pass  # another signature: fall back to the loop
-    out: list[Any] = []
-    for problem in problems:
-        try:
-            out.append(beztraj.plan(*problem, solver=solver))
-        except Exception as err:  # noqa: BLE001 - counted and reported
-            out.append(err)
-    return out
+    if batch is not None and solver == "exact":
+        by_dof: dict[int, list[int]] = {}
+        for i, problem in enumerate(problems):
+            by_dof.setdefault(len(problem[0]), []).append(i)
+        for rows in by_dof.values():
+            arrays = [np.array([problems[i][f] for i in rows]) for f in range(5)]
+            try:
+                result = batch(*arrays)
+                for pos, i in enumerate(rows):
+                    out[i] = result.trajectory(pos)
+            except Exception:  # noqa: BLE001 - redo one by one to find the culprit
+                for i in rows:
+                    out[i] = _plan_one(problems[i], solver)
+        return out
+    return [_plan_one(problem, solver) for problem in problems]
+
+
+def _plan_one(problem: tuple[list[float], ...], solver: str) -> Any:
+    try:
+        return beztraj.plan(*problem, solver=solver)
+    except Exception as err:  # noqa: BLE001 - counted and reported
+        return err
 
 
 def run_chunk(args: tuple[int, int, int, str, int]) -> dict[str, Any]:
@@ -235,7 +253,9 @@ def main(argv: list[str] | None = None) -> int:
     total: dict[str, Any] = dict.fromkeys(_COUNTERS, 0)
     total.update(failures=0, worst_ratio=0.0)
     examples: list[Any] = []
-    batch = "plan_batch" if hasattr(beztraj, "plan_batch") else "plan loop"
+    batch = (
+        "plan_batch" if hasattr(beztraj, "plan_batch") and args.solver == "exact" else "plan loop"
+    )
     print(
         f"long property run: {args.n} problems, solver {args.solver}, 1-{args.max_dof} joints, "
         f"{args.workers} workers, {batch}, seed {args.seed}",
