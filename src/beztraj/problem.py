@@ -50,6 +50,7 @@ __all__ = [
     "make_problem",
     "as_vector",
     "as_seed",
+    "check_numerical_range",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -242,6 +243,39 @@ def make_problem(
     _check_range(start_v, goal_v, limits)
     names = _joint_names(joint_names, n)
     return Problem(start_v, goal_v, limits[0], limits[1], limits[2], names)
+
+
+def check_numerical_range(
+    start: FloatArray,
+    goal: FloatArray,
+    max_velocity: FloatArray,
+    max_acceleration: FloatArray,
+    max_jerk: FloatArray,
+) -> None:
+    """Refuse finite, positive-limit inputs outside the certified numerical range.
+
+    For entry points that validate arrays themselves (batches): the arguments are
+    float arrays of one shape, already finite with limits ``> 0``; they are checked
+    element by element, and an error names the field and the flat index.
+
+    Raises
+    ------
+    InputError
+        Naming the field, the index and the allowed range.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> one = np.ones(1)
+    >>> check_numerical_range(0 * one, one, one, one, one)  # in range: returns None
+    >>> try:
+    ...     check_numerical_range(0 * one, one, one, one, 1e-120 * one)
+    ... except ValueError as err:
+    ...     print(str(err)[:45])
+    max_jerk[0]: must be in [1e-100, 1e+100] (cer
+    """
+    limits = [np.ravel(x) for x in (max_velocity, max_acceleration, max_jerk)]
+    _check_range(np.ravel(start), np.ravel(goal), limits)
 
 
 def _check_range(start: FloatArray, goal: FloatArray, limits: list[FloatArray]) -> None:
