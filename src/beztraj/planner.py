@@ -7,6 +7,7 @@ from collections.abc import Sequence
 import numpy as np
 from numpy.typing import ArrayLike
 
+from beztraj import profile
 from beztraj.errors import InputError
 from beztraj.problem import Problem, as_seed, make_problem
 from beztraj.shaping import ShapedTrajectory, plan_shaped
@@ -18,7 +19,7 @@ from beztraj.solvers import (
     solve_apso,
     solve_exact,
 )
-from beztraj.sync import time_synchronize
+from beztraj.sync import SYNC_MODES, phase_limits, time_synchronize
 from beztraj.trajectory import Trajectory
 
 __all__ = ["DEFAULT_SOLVER", "plan", "plan_problem"]
@@ -39,6 +40,7 @@ def plan(
     rng: np.random.Generator | None = None,
     joint_names: Sequence[str] | None = None,
     apso: APSOSettings | None = None,
+    sync: str = "time",
     shaper: str | None = None,
     natural_frequency: float | None = None,
     damping_ratio: float = 0.0,
@@ -64,6 +66,11 @@ def plan(
         Names for tables and files; default ``j1 .. jN``.
     apso : APSOSettings, optional
         APSO settings; default the paper's (50 particles, 30 iterations).
+    sync : {"time", "phase"}
+        ``"time"`` (the paper's, eq 18-20): each joint keeps its own optimal shape,
+        stretched to the slowest joint. ``"phase"``: all joints share the one shape
+        that minimizes the common duration, so the joint-space path is a straight
+        line (see :mod:`beztraj.sync`).
     shaper : {None, "zv", "zvd"}
         Beyond the paper: convolve the motion with a ZV or ZVD input shaper
         (Singer & Seering 1990) for the mode ``natural_frequency``, re-optimized so
@@ -109,7 +116,7 @@ def plan(
             damping_ratio=damping_ratio,
         )
     problem = make_problem(start, goal, max_velocity, max_acceleration, max_jerk, joint_names)
-    return plan_problem(problem, solver=solver, seed=seed, rng=rng, apso=apso)
+    return plan_problem(problem, solver=solver, seed=seed, rng=rng, apso=apso, sync=sync)
 
 
 def plan_problem(
@@ -119,10 +126,13 @@ def plan_problem(
     seed: int | None = 0,
     rng: np.random.Generator | None = None,
     apso: APSOSettings | None = None,
+    sync: str = "time",
 ) -> Trajectory:
     """:func:`plan` for an already validated :class:`~beztraj.problem.Problem`."""
     if solver not in SOLVERS:
         raise InputError(f"solver: unknown solver {solver!r}; choose one of {', '.join(SOLVERS)}")
+    if sync not in SYNC_MODES:
+        raise InputError(f"sync: unknown mode {sync!r}; choose one of {', '.join(SYNC_MODES)}")
     if rng is not None and not isinstance(rng, np.random.Generator):
         raise InputError(f"rng: must be a numpy.random.Generator, got {type(rng).__name__}")
     generator = rng if rng is not None else np.random.default_rng(as_seed(seed))
@@ -132,8 +142,37 @@ def plan_problem(
         max_acceleration=problem.max_acceleration,
         max_jerk=problem.max_jerk,
     )
-    solution: ShapeSolution = (
-        solve_exact(limits) if solver == "exact" else solve_apso(limits, generator, apso)
-    )
+
+    def solve(joints: JointLimits) -> ShapeSolution:
+        if solver == "exact":
+            return solve_exact(joints)
+        return solve_apso(joints, generator, apso)
+
+    if sync == "phase" and np.any(limits.distance > 0.0):
+        solution = _share_shape(solve(phase_limits(limits)), limits)
+    else:
+        solution = solve(limits)
     duration, factors = time_synchronize(solution.durations)
-    return Trajectory(problem, solution, duration, factors, solver)
+    return Trajectory(problem, solution, duration, factors, solver, sync)
+
+
+def _share_shape(shared: ShapeSolution, limits: JointLimits) -> ShapeSolution:
+    """Give every joint the one shape of ``shared`` (phase synchronization).
+
+    Each joint's duration is then its own eq-14 time with that shape; the slowest
+    one is the virtual joint's duration.
+    """
+    n = limits.distance.size
+    peaks = np.repeat(shared.normalized_peaks, n, axis=1)
+    durations = profile.duration_from_peaks(
+        peaks, limits.distance, limits.max_velocity, limits.max_acceleration, limits.max_jerk
+    )
+    return ShapeSolution(
+        m_t=np.full(n, shared.m_t[0]),
+        m_p=np.full(n, shared.m_p[0]),
+        durations=np.where(limits.distance > 0.0, durations, 0.0),
+        normalized_peaks=peaks,
+        evaluations=shared.evaluations,
+        cost_history=shared.cost_history,
+        best_path=shared.best_path,
+    )

@@ -1,9 +1,20 @@
-r"""Time synchronization of joints (Han et al. 2026, eq 18-20).
+r"""Synchronization of joints: time synchronization (eq 18-20) and phase synchronization.
 
-All joints start and stop together: the common duration is the slowest joint's,
-:math:`T_{sync} = \max_k T_k` (eq 18), and each joint keeps its own shape, stretched
-in time by :math:`c_k = T_k / T_{sync} \le 1` (eq 19), which scales its velocity by
-:math:`c_k`, acceleration by :math:`c_k^2` and jerk by :math:`c_k^3` (eq 20).
+**Time** (the paper's): all joints start and stop together; the common duration is
+the slowest joint's, :math:`T_{sync} = \max_k T_k` (eq 18), and each joint keeps its
+own shape, stretched in time by :math:`c_k = T_k / T_{sync} \le 1` (eq 19), which
+scales its velocity by :math:`c_k`, acceleration by :math:`c_k^2` and jerk by
+:math:`c_k^3` (eq 20).
+
+**Phase** (beyond the paper; Ruckig's name for it): all joints share one shape
+:math:`(m_t, m_p)`, so every joint follows the same normalized profile
+:math:`s(u(t/T))` and the joint-space path is the straight line from start to goal.
+For a shared shape the synchronized duration is
+:math:`\max_k \max(c_{1,k} S_1, c_{2,k} S_2^{1/2}, c_{3,k} S_3^{1/3})` with
+:math:`c_{1,k} = |D_k|/v_k`, :math:`c_{2,k} = \sqrt{|D_k|/a_k}`,
+:math:`c_{3,k} = \sqrt[3]{|D_k|/j_k}`; as the ``S_r`` are shared, this is eq 14 of a
+single *virtual joint* with coefficients :math:`\max_k c_{r,k}`
+(:func:`phase_limits`). Any shape solver then finds the best shared shape.
 """
 
 from __future__ import annotations
@@ -11,7 +22,12 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["time_synchronize"]
+from beztraj.solvers.base import JointLimits
+
+__all__ = ["SYNC_MODES", "phase_limits", "time_synchronize"]
+
+#: Synchronization modes accepted by ``plan(..., sync=MODE)``.
+SYNC_MODES = ("time", "phase")
 
 FloatArray = NDArray[np.float64]
 
@@ -44,3 +60,39 @@ def time_synchronize(joint_durations: ArrayLike) -> tuple[float, FloatArray]:
         return 0.0, np.zeros_like(durations)
     factors: FloatArray = durations / duration
     return duration, factors
+
+
+def phase_limits(limits: JointLimits) -> JointLimits:
+    r"""The virtual joint whose eq-14 duration is the phase-synchronized duration.
+
+    For a shared shape with peaks :math:`S_r`, joint ``k`` needs
+    :math:`\max_r c_{r,k} S_r^{1/r}`, so all of them together need
+    :math:`\max_r (\max_k c_{r,k}) S_r^{1/r}`: one joint with ``|D| = 1`` and limits
+    :math:`v = 1/\max_k c_{1,k}`, :math:`a = 1/(\max_k c_{2,k})^2`,
+    :math:`j = 1/(\max_k c_{3,k})^3`.
+
+    Parameters
+    ----------
+    limits : JointLimits
+        ``|D|`` and limits of the ``n`` joints, shape (n,); at least one moves.
+
+    Returns
+    -------
+    JointLimits
+        Arrays of shape (1,).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> joints = JointLimits(np.array([1.0, 2.0]), np.array([1.0, 1.0]),
+    ...                      np.array([4.0, 1.0]), np.array([1.0, 8.0]))
+    >>> v = phase_limits(joints)
+    >>> [round(float(x[0]), 12) for x in (v.max_velocity, v.max_acceleration, v.max_jerk)]
+    [0.5, 0.5, 1.0]
+    """
+    d = limits.distance
+    c1 = np.max(d / limits.max_velocity)
+    c2 = np.max(np.sqrt(d / limits.max_acceleration))
+    c3 = np.max(np.cbrt(d / limits.max_jerk))
+    one = np.ones(1)
+    return JointLimits(one, one / c1, one / c2**2, one / c3**3)

@@ -149,7 +149,8 @@ class Trajectory(BezierMotion):
     duration : float
         Synchronized duration ``T``, s (eq 18).
     joint_durations : ndarray, shape (n_dof,)
-        Minimal duration of each joint alone, s (eq 14).
+        Minimal duration of each joint alone, s (eq 14), with its own shape
+        (``sync="time"``) or the shared one (``sync="phase"``).
     sync_factors : ndarray, shape (n_dof,)
         ``c_k = T_k / T`` (eq 19).
     m_t, m_p : ndarray, shape (n_dof,)
@@ -158,16 +159,20 @@ class Trajectory(BezierMotion):
         Certified ``S_1, S_2, S_3`` per joint.
     solver : str
         Name of the shape solver used.
+    sync : str
+        ``"time"`` (each joint its own shape, eq 18-20) or ``"phase"`` (one shared
+        shape: a straight line in joint space).
     solution : ShapeSolution
         The solver's full output (cost history for plots, evaluations).
     """
 
-    __slots__ = ("joint_durations", "problem", "solution", "solver", "sync_factors")
+    __slots__ = ("joint_durations", "problem", "solution", "solver", "sync", "sync_factors")
 
     problem: Problem
     joint_durations: FloatArray
     sync_factors: FloatArray
     solver: str
+    sync: str
     solution: ShapeSolution
 
     def __init__(
@@ -177,6 +182,7 @@ class Trajectory(BezierMotion):
         duration: float,
         sync_factors: FloatArray,
         solver: str,
+        sync: str = "time",
     ) -> None:
         super().__init__(
             problem.start,
@@ -192,11 +198,12 @@ class Trajectory(BezierMotion):
         setattr_(self, "joint_durations", _frozen(solution.durations))
         setattr_(self, "sync_factors", _frozen(sync_factors))
         setattr_(self, "solver", str(solver))
+        setattr_(self, "sync", str(sync))
 
     def __repr__(self) -> str:
         return (
             f"Trajectory(n_dof={self.n_dof}, duration={self.duration:.6g} s, "
-            f"solver={self.solver!r})"
+            f"solver={self.solver!r}, sync={self.sync!r})"
         )
 
     @property
