@@ -10,41 +10,14 @@ Needs the ``compare`` extra (ruckig). The machine is shared and noisy: medians.
 from __future__ import annotations
 
 import argparse
-import math
-import os
-import platform
 import time
 
 import numpy as np
 import ruckig
+from _common import PI, T1, machine, median_time
 
 import beztraj
 from beztraj.solvers import JointLimits, solve_apso, solve_exact
-
-PI = math.pi
-T1 = dict(
-    start=[0.0, -PI / 6, 0.0, -PI / 3, 0.0, 0.0],
-    goal=[2 * PI / 3, PI / 6, PI / 4, PI / 3, -PI / 4, PI / 6],
-    v=[8.0, 10.0, 10.0, 5.0, 5.0, 5.0],
-    a=[10.0, 12.0, 12.0, 8.0, 8.0, 8.0],
-    j=[30.0, 40.0, 40.0, 20.0, 20.0, 20.0],
-)
-
-
-def machine() -> str:
-    cpu = "unknown"
-    try:
-        with open("/proc/cpuinfo") as f:
-            cpu = next(line.split(":", 1)[1].strip() for line in f if "model name" in line)
-    except (OSError, StopIteration):
-        pass
-    return (
-        f"{platform.platform()}; CPU {cpu}; {os.cpu_count()} cores; "
-        f"Python {platform.python_version()}; numpy {np.__version__}; ruckig {ruckig.__version__}"
-        if hasattr(ruckig, "__version__")
-        else f"{platform.platform()}; CPU {cpu}; {os.cpu_count()} cores; "
-        f"Python {platform.python_version()}; numpy {np.__version__}"
-    )
 
 
 def ruckig_duration(otg, inp, out, s, g, v, a, j) -> float:
@@ -55,15 +28,6 @@ def ruckig_duration(otg, inp, out, s, g, v, a, j) -> float:
     inp.max_jerk = j
     otg.calculate(inp, out)
     return out.duration
-
-
-def median_time(fn, reps: int) -> float:
-    times = []
-    for _ in range(reps):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return float(np.median(times))
 
 
 def random_problems(rng, n, dof):
