@@ -135,7 +135,7 @@ def plan_problem(
         raise InputError(f"sync: unknown mode {sync!r}; choose one of {', '.join(SYNC_MODES)}")
     if rng is not None and not isinstance(rng, np.random.Generator):
         raise InputError(f"rng: must be a numpy.random.Generator, got {type(rng).__name__}")
-    generator = rng if rng is not None else np.random.default_rng(as_seed(seed))
+    seed = as_seed(seed)
     limits = JointLimits(
         distance=np.abs(problem.displacement),
         max_velocity=problem.max_velocity,
@@ -146,7 +146,8 @@ def plan_problem(
     def solve(joints: JointLimits) -> ShapeSolution:
         if solver == "exact":
             return solve_exact(joints)
-        return solve_apso(joints, generator, apso)
+        # Only the stochastic solver needs a generator (building one costs ~20 us).
+        return solve_apso(joints, rng if rng is not None else np.random.default_rng(seed), apso)
 
     if sync == "phase" and np.any(limits.distance > 0.0):
         solution = _share_shape(solve(phase_limits(limits)), limits)

@@ -160,23 +160,29 @@ def minimize_shapes(coeffs: FloatArray) -> tuple[FloatArray, FloatArray]:
     True
     """
     coeffs = coeffs / coeffs.max(axis=0)
-    m = coeffs.shape[1]
-    shapes = np.empty((m, 2))
-    peaks = np.empty((3, m))
     single, single_peaks = single_term_minimizers()
-    # Term r at its own global minimizer, against the other two terms there.
-    terms = np.stack([shape_costs(single_peaks[:, r, None], coeffs) for r in range(3)])
-    certified = np.zeros(m, dtype=bool)
-    for r in range(3):
-        hit = ~certified & (coeffs[r] > 0.0) & np.all(terms[r] <= terms[r, r], axis=0)
-        shapes[hit] = single[r]
-        peaks[:, hit] = single_peaks[:, r, None]
-        certified |= hit
-    rest = np.flatnonzero(~certified)
+    # terms[r, i]: term i at the minimizer of term r, shape (3, 3, M).
+    terms = _single_term_powers()[:, :, None] * coeffs[None, :, :]
+    own = terms[[0, 1, 2], [0, 1, 2]]  # (3, M): each term at its own minimizer
+    # Certificate r: term r is active (positive) and no other term exceeds it there.
+    ok = (terms <= own[:, None, :]).all(axis=1) & (coeffs > 0.0)
+    first = np.argmax(ok, axis=0)  # the first certificate that holds
+    shapes = single[first]
+    peaks = single_peaks[:, first]
+    rest = np.flatnonzero(~ok.any(axis=0))
     for lo in range(0, rest.size, _CHUNK):
         idx = rest[lo : lo + _CHUNK]
         shapes[idx], peaks[:, idx] = _minimize_direct(coeffs[:, idx], starts=single)
     return shapes, peaks
+
+
+@functools.cache
+def _single_term_powers() -> FloatArray:
+    """``S_i ** (1/i)`` at the minimizer of term ``r``, as ``out[r, i]``, shape (3, 3)."""
+    _, single_peaks = single_term_minimizers()
+    out: FloatArray = (single_peaks ** _EXPONENTS[:, None]).T.copy()
+    out.setflags(write=False)
+    return out
 
 
 def _minimize_direct(
@@ -434,18 +440,19 @@ def solve_exact(limits: JointLimits) -> ShapeSolution:
     2.06948
     """
     moving = limits.distance > 0.0
-    n = moving.size
-    m_t = np.full(n, STATIONARY_SHAPE[0])
-    m_p = np.full(n, STATIONARY_SHAPE[1])
-    peaks = np.empty((3, n))
-    idx = np.flatnonzero(moving)
-    if idx.size:
-        coeffs = joint_coefficients(limits)[:, idx]
-        shapes, peaks[:, idx] = minimize_shapes(coeffs)
-        m_t[idx], m_p[idx] = shapes[:, 0], shapes[:, 1]
-    still = np.flatnonzero(~moving)
-    if still.size:
-        peaks[:, still] = _stationary_peaks()[:, None]
+    if moving.all():  # the common case, without the index bookkeeping
+        shapes, peaks = minimize_shapes(joint_coefficients(limits))
+        m_t, m_p = shapes[:, 0].copy(), shapes[:, 1].copy()
+    else:
+        n = moving.size
+        m_t = np.full(n, STATIONARY_SHAPE[0])
+        m_p = np.full(n, STATIONARY_SHAPE[1])
+        peaks = np.empty((3, n))
+        peaks[:, ~moving] = _stationary_peaks()[:, None]
+        if moving.any():
+            coeffs = joint_coefficients(limits)[:, moving]
+            shapes, peaks[:, moving] = minimize_shapes(coeffs)
+            m_t[moving], m_p[moving] = shapes[:, 0], shapes[:, 1]
     durations = profile.duration_from_peaks(
         peaks, limits.distance, limits.max_velocity, limits.max_acceleration, limits.max_jerk
     )
