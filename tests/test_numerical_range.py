@@ -22,7 +22,7 @@ from hypothesis import strategies as st
 
 import beztraj
 from beztraj.errors import InputError
-from beztraj.problem import LIMIT_RANGE, POSITION_MAX, TIME_SCALE_RANGE
+from beztraj.problem import DISPLACEMENT_MIN, LIMIT_RANGE, POSITION_MAX, TIME_SCALE_RANGE
 from beztraj.solvers import SOLVERS, APSOSettings
 
 #: Certified peaks may exceed a limit by rounding only (issue 6).
@@ -66,6 +66,9 @@ def documented_verdict(problem):
         d = abs(Fraction(g) - Fraction(s))
         if d == 0:
             continue
+        if d < DISPLACEMENT_MIN * (1 - EDGE):
+            return False
+        edge |= d < DISPLACEMENT_MIN * (1 + EDGE)
         ratios = [(d / Fraction(vk), 1), (d / Fraction(ak), 2), (d / Fraction(jk), 3)]
         if any(_root_ge(x, n, t_hi * (1 + 1e-6)) for x, n in ratios):
             return False
@@ -134,6 +137,8 @@ def wide_problems(draw):
 @example(problem=([0.0], [1e-250], [1e100], [1e100], [1e100]))  # was: T**3 underflow, inf
 @example(problem=([0.0, 0.0], [1.0, 1e-300], [1e100] * 2, [1e100] * 2, [1e-120, 1e-220]))
 @example(problem=([-1e308], [1e308], [1.0], [1.0], [1.0]))  # goal - start overflows
+# A slowed-down joint whose jerk peak underflowed before DISPLACEMENT_MIN existed:
+@example(problem=([0.0, 0.0], [1.0, 1e-220], [1e-40, 1e100], [1e100] * 2, [1e100, 1e-100]))
 def test_certified_or_refused(solver, problem):
     verdict = documented_verdict(problem)
     with warnings.catch_warnings():
@@ -161,6 +166,7 @@ def test_certified_or_refused(solver, problem):
         ([0.0], [1e40 * 0.999], [1.0], [1e100], [1e100]),  # time scale just below 1e40 s
         ([0.0], [1e-40 * 1.001], [1.0], [1e100], [1e100]),  # just above 1e-40 s
         ([0.0, 0.0], [1e-140, 1e40], [1e-100, 1.0], [1e100] * 2, [1e100] * 2),
+        ([0.0, 0.0], [1.0, 1e-149], [1e-40, 1e100], [1e100] * 2, [1e100, 1e-100]),
         ([1e100, 0.0], [1e100, 1e-30], [1e-100, 1.0], [1e-100, 1.0], [1e-100, 1.0]),
     ],
 )
@@ -183,6 +189,7 @@ def test_edges_inside_are_certified(solver, problem):
         (([0.0], [1e30], [1.0], [1.0], [1e-100]), "max_jerk[0]: too small"),
         (([0.0], [1e-41], [1.0], [1e100], [1e100]), "goal[0]: |goal - start| = 1e-41 is too"),
         (([0.0], [5e-324], [1.0], [1.0], [1.0]), "goal[0]: |goal - start| = 4.94066e-324"),
+        (([0.0], [1e-151], [1.0], [1.0], [1e-100]), "goal[0]: |goal - start| = 1e-151 is nonzero"),
     ],
 )
 def test_outside_is_refused_with_the_range(problem, message):
@@ -191,7 +198,7 @@ def test_outside_is_refused_with_the_range(problem, message):
     text = str(info.value)
     assert text.startswith(message), text
     assert "\n" not in text
-    assert "1e+100" in text or "1e-40" in text or "1e+40" in text
+    assert any(bound in text for bound in ("1e+100", "1e-40", "1e+40", "1e-150"))
 
 
 def test_stationary_joint_needs_no_time_scale():
@@ -204,5 +211,5 @@ def test_all_documented_bounds_are_in_the_docs():
     from pathlib import Path
 
     text = (Path(__file__).parent.parent / "docs" / "numerical_range.md").read_text()
-    for value in ("1e100", "1e-100", "1e-40", "1e40"):
+    for value in ("1e100", "1e-100", "1e-40", "1e40", "1e-150"):
         assert value in text

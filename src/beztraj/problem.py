@@ -23,6 +23,9 @@ by bounding every intermediate of eq 14 away from float overflow and underflow
   the parameter box, so ``T**3`` and every peak ``|D| S_r / T**r`` stay normal
   floats: no overflow, no underflow, no NaN.
 
+* each moving joint has ``|goal - start| >= DISPLACEMENT_MIN = 1e-150``, so that
+  its peaks stay normal floats even when the slowest joint sets ``T``.
+
 A joint with ``start == goal`` exactly is stationary and needs no time scale.
 Outside the range :func:`make_problem` raises an
 :class:`~beztraj.errors.InputError` naming the field and the allowed range,
@@ -46,6 +49,7 @@ __all__ = [
     "POSITION_MAX",
     "LIMIT_RANGE",
     "TIME_SCALE_RANGE",
+    "DISPLACEMENT_MIN",
     "Problem",
     "make_problem",
     "as_vector",
@@ -69,6 +73,10 @@ LIMIT_RANGE: tuple[float, float] = (1e-100, 1e100)
 #: are at most 15 times the time scale, so ``T**3`` lies in ``[1e-120, 4e123]`` and
 #: every peak ``|D| S_r / T**r`` is a normal float (``>= 1e-263``, see the docs).
 TIME_SCALE_RANGE: tuple[float, float] = (1e-40, 1e40)
+#: Smallest nonzero ``|goal - start|``: a joint slowed down to the longest duration
+#: allowed (1.5e41 s) keeps peaks ``>= 1e-150 * 1.34 / (1.5e41)**3 ~ 1e-272``, normal
+#: floats (below it its jerk peak would underflow to a subnormal or 0).
+DISPLACEMENT_MIN = 1e-150
 
 _LIMIT_NAMES = ("max_velocity", "max_acceleration", "max_jerk")
 
@@ -296,6 +304,14 @@ def _check_range(start: FloatArray, goal: FloatArray, limits: list[FloatArray]) 
                 f"(certified numerical range), got {float(vec[bad[0]])!r}"
             )
     dist = np.abs(goal - start)
+    tiny = np.flatnonzero((dist > 0.0) & (dist < DISPLACEMENT_MIN))
+    if tiny.size:
+        k = int(tiny[0])
+        raise InputError(
+            f"goal[{k}]: |goal - start| = {float(dist[k]):g} is nonzero but below "
+            f"{DISPLACEMENT_MIN:g} (certified numerical range; use goal == start for a "
+            "joint that does not move)"
+        )
     # All three ratios are normal floats here: |D| <= 2e100 and limits >= 1e-100.
     scales = np.stack([dist / limits[0], np.sqrt(dist / limits[1]), np.cbrt(dist / limits[2])])
     tau = scales.max(axis=0)
