@@ -38,6 +38,7 @@ shape, so the limits hold with certified suprema. Everything is deterministic.
 from __future__ import annotations
 
 import functools
+from importlib import resources
 
 import numpy as np
 from numpy.typing import NDArray
@@ -45,7 +46,13 @@ from numpy.typing import NDArray
 from beztraj import profile
 from beztraj.solvers.base import STATIONARY_SHAPE, JointLimits, ShapeSolution
 
-__all__ = ["solve_exact", "shape_costs", "minimize_shapes"]
+__all__ = [
+    "solve_exact",
+    "shape_costs",
+    "minimize_shapes",
+    "table_coordinates",
+    "table_node_coefficients",
+]
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.intp]
@@ -72,6 +79,22 @@ _FD_STEP = 1e-6
 _BASIN_STARTS = 3
 #: Problems solved per chunk: bounds the memory of the vertex enumeration.
 _CHUNK = 512
+#: Nodes of the shipped table of optimal shapes (see :func:`table_coordinates`):
+#: ``x`` uniform in [0, 1], ``z = _TABLE_Z_MIN * u**2`` with ``u`` uniform in
+#: [0, 1], so the nodes are densest at the jerk certificate (z = 0), where the
+#: narrow acceleration+jerk band lies (|z| < 0.07).
+_TABLE_SHAPE = (81, 81)
+#: Lowest ``z`` of the table; below it (velocity+acceleration problems with a
+#: negligible jerk limit) the direct solve runs.
+_TABLE_Z_MIN = -1.5
+_TABLE_FILE = "exact_table.npz"
+#: Corners of a table cell closer than this in shape (``m_t``, ``m_p``) belong to
+#: one basin and give one start; farther ones (a basin switch in the cell) each
+#: give their own start.
+_SAME_BASIN = 0.02
+#: Smallest trust radius at a table start (its estimated error, see
+#: :func:`_minimize_from_table`); a radius too small only costs a few doublings.
+_TABLE_RADIUS_MIN = 1e-4
 
 
 def shape_costs(peaks: FloatArray, coeffs: FloatArray) -> FloatArray:
@@ -137,7 +160,7 @@ def single_term_minimizers() -> tuple[FloatArray, FloatArray]:
     return shapes, peaks
 
 
-def minimize_shapes(coeffs: FloatArray) -> tuple[FloatArray, FloatArray]:
+def minimize_shapes(coeffs: FloatArray, table: bool = True) -> tuple[FloatArray, FloatArray]:
     r"""Global minimizers of :math:`\max(c_1 S_1, c_2 S_2^{1/2}, c_3 S_3^{1/3})`.
 
     Parameters
@@ -145,6 +168,11 @@ def minimize_shapes(coeffs: FloatArray) -> tuple[FloatArray, FloatArray]:
     coeffs : ndarray, shape (3, M)
         Non-negative coefficients of each problem, at least one ``> 0`` per column;
         only their ratios matter.
+    table : bool, optional
+        Start the local search of a mixed-regime problem from the shipped table of
+        optimal shapes (:func:`table_coordinates`) when the problem lies inside it;
+        ``False`` runs the multi-start direct solve for every mixed problem (this
+        is how the table itself is built).
 
     Returns
     -------
@@ -170,10 +198,156 @@ def minimize_shapes(coeffs: FloatArray) -> tuple[FloatArray, FloatArray]:
     shapes = single[first]
     peaks = single_peaks[:, first]
     rest = np.flatnonzero(~ok.any(axis=0))
+    if table and rest.size:
+        x, z = table_coordinates(coeffs[:, rest])
+        inside = (z >= _TABLE_Z_MIN) & (z <= 0.0)  # z > 0 is the jerk certificate
+        hit = rest[inside]
+        for lo in range(0, hit.size, _CHUNK):
+            sl = slice(lo, lo + _CHUNK)
+            idx = hit[sl]
+            shapes[idx], peaks[:, idx] = _minimize_from_table(
+                coeffs[:, idx], x[inside][sl], z[inside][sl]
+            )
+        rest = rest[~inside]  # outside the table: never extrapolated
     for lo in range(0, rest.size, _CHUNK):
         idx = rest[lo : lo + _CHUNK]
         shapes[idx], peaks[:, idx] = _minimize_direct(coeffs[:, idx], starts=single)
     return shapes, peaks
+
+
+def table_coordinates(coeffs: FloatArray) -> tuple[FloatArray, FloatArray]:
+    r"""Coordinates ``(x, z)`` of problems in the table of optimal shapes.
+
+    The optimum depends on the ratios of the coefficients only. The table uses
+
+    .. math:: x = \frac{c_2}{c_1 + c_2},
+              \qquad z = \log_{10} \frac{c_3}{H}, \quad
+              H = \max(c_1 P_{31}, c_2 P_{32}) / P_{33},
+
+    where :math:`P_{3i}` is term ``i`` (unit coefficient) at the minimizer of
+    ``S_3``: ``z >= 0`` is exactly the jerk certificate, and the mixed regimes
+    lie in ``z < 0``. ``x in [0, 1]`` covers every ratio of ``c_1`` to ``c_2``
+    (:math:`x = 1/(1 + \lambda_a^{-1/2})`), so the arms of the mixed region,
+    which reach ``c_1 -> 0`` or ``c_2 -> 0``, stay inside the table; only ``z``
+    is cut, at ``_TABLE_Z_MIN``.
+
+    Parameters
+    ----------
+    coeffs : ndarray, shape (3, M)
+        Non-negative, ``c_1 + c_2 > 0`` (dimensionless or s: only ratios matter).
+
+    Returns
+    -------
+    x, z : ndarray, shape (M,)
+        Dimensionless; ``z = -inf`` when ``c_3 = 0``.
+
+    Examples
+    --------
+    >>> x, z = table_coordinates(table_node_coefficients(np.array([0.25]), np.array([-0.5])))
+    >>> [round(float(x[0]), 12), round(float(z[0]), 12)]
+    [0.25, -0.5]
+    """
+    powers = _single_term_powers()[2]
+    h = np.maximum(coeffs[0] * powers[0], coeffs[1] * powers[1]) / powers[2]
+    with np.errstate(divide="ignore"):
+        z = np.log10(coeffs[2] / h)
+    x: FloatArray = coeffs[1] / (coeffs[0] + coeffs[1])
+    return x, z
+
+
+def table_node_coefficients(x: FloatArray, z: FloatArray) -> FloatArray:
+    """Coefficients with the table coordinates ``(x, z)`` (inverse of the map).
+
+    Parameters
+    ----------
+    x, z : ndarray, shape (M,)
+        ``x in [0, 1]``, ``z`` finite.
+
+    Returns
+    -------
+    ndarray, shape (3, M)
+        ``c_1 = 1 - x``, ``c_2 = x``, ``c_3`` from ``z`` (dimensionless).
+    """
+    powers = _single_term_powers()[2]
+    c1, c2 = 1.0 - x, x
+    c3 = np.maximum(c1 * powers[0], c2 * powers[1]) / powers[2] * 10.0**z
+    return np.stack([c1, c2, c3])
+
+
+def table_nodes() -> tuple[FloatArray, FloatArray]:
+    """The node coordinates of the table: ``x`` shape (nx,), ``z`` shape (nz,)."""
+    x = np.linspace(0.0, 1.0, _TABLE_SHAPE[0])
+    z = _TABLE_Z_MIN * np.linspace(1.0, 0.0, _TABLE_SHAPE[1]) ** 2  # increasing
+    return x, z
+
+
+@functools.cache
+def _table() -> FloatArray:
+    """The shipped optimal shapes at :func:`table_nodes`, shape (nx, nz, 2)."""
+    with resources.files("beztraj").joinpath("data").joinpath(_TABLE_FILE).open("rb") as f:
+        data = np.load(f)
+        shapes: FloatArray = np.array(data["shapes"], dtype=np.float64)
+        x, z = data["x"], data["z"]
+    nx, nz = table_nodes()
+    if shapes.shape != (nx.size, nz.size, 2) or not (
+        np.array_equal(x, nx) and np.array_equal(z, nz)
+    ):
+        raise RuntimeError(f"{_TABLE_FILE}: stale; run benchmarks/build_exact_table.py")
+    shapes.setflags(write=False)
+    return shapes
+
+
+def _minimize_from_table(
+    coeffs: FloatArray, x: FloatArray, z: FloatArray
+) -> tuple[FloatArray, FloatArray]:
+    """SLP from the optimal shapes at the corners of each problem's table cell.
+
+    Corners within ``_SAME_BASIN`` of an earlier corner join its group; each group
+    starts once, from the bilinear interpolation of its corners. A cell crossed by a
+    basin switch thus starts in every basin its corners hold. The best certified
+    result wins (the first on ties). The trust radius of a start is its expected
+    error: the cell's twist ``|S00 - S10 - S01 + S11|`` when one basin holds all
+    four corners, otherwise the group's spread.
+    """
+    shapes = _table()
+    nx, nz = table_nodes()
+    i = np.clip(np.searchsorted(nx, x, side="right") - 1, 0, nx.size - 2)
+    k = np.clip(np.searchsorted(nz, z, side="right") - 1, 0, nz.size - 2)
+    fx = (x - nx[i]) / (nx[i + 1] - nx[i])
+    fz = (z - nz[k]) / (nz[k + 1] - nz[k])
+    corners = np.stack(
+        [shapes[i, k], shapes[i + 1, k], shapes[i, k + 1], shapes[i + 1, k + 1]], axis=1
+    )  # (M, 4, 2)
+    weight = np.stack([(1 - fx) * (1 - fz), fx * (1 - fz), (1 - fx) * fz, fx * fz], axis=1)
+    # group[:, q]: the first corner within _SAME_BASIN of corner q.
+    dist = np.linalg.norm(corners[:, :, None] - corners[:, None, :], axis=-1)  # (M, 4, 4)
+    group = np.argmax(dist < _SAME_BASIN, axis=2)
+    x0, r0, owner = [], [], []
+    for q in range(4):
+        lead = np.flatnonzero(group[:, q] == q)  # problems where corner q leads a group
+        member = group[lead] == q  # (L, 4)
+        w = weight[lead] * member + 1e-300 * member  # every member counts, even at w = 0
+        start = np.einsum("lq,lqd->ld", w, corners[lead]) / w.sum(axis=1)[:, None]
+        c = corners[lead]
+        spread = np.where(member, np.linalg.norm(c - start[:, None], axis=-1), 0.0).max(axis=1)
+        # One basin at all four corners: the bilinear error is of the order of
+        # the cell's twist; otherwise of the group's spread.
+        twist = np.linalg.norm(c[:, 0] - c[:, 1] - c[:, 2] + c[:, 3], axis=-1)
+        x0.append(start)
+        r0.append(
+            np.clip(np.where(member.all(axis=1), twist, spread), _TABLE_RADIUS_MIN, _RADIUS_START)
+        )
+        owner.append(lead)
+    who = np.concatenate(owner)
+    order = np.argsort(who, kind="stable")  # by problem, each one's groups in corner order
+    who = who[order]
+    xs, peaks = _slp(np.concatenate(x0)[order], coeffs[:, who], np.concatenate(r0)[order])
+    total = shape_costs(peaks, coeffs[:, who]).max(axis=0)
+    # First minimum of each problem's segment: the stable lexsort puts the lowest
+    # cost first and, among equal costs, the earliest corner group.
+    first = np.lexsort((total, who))
+    pick = first[np.r_[0, np.flatnonzero(np.diff(who[first])) + 1]]
+    return xs[pick], peaks[:, pick]
 
 
 @functools.cache
@@ -275,6 +449,43 @@ def _combinations(p: int) -> tuple[IntArray, IntArray]:
     return pairs, triples
 
 
+def _reachable_pieces(
+    value: FloatArray, grad: FloatArray, reach: FloatArray
+) -> tuple[FloatArray, FloatArray]:
+    """Drop the pieces that cannot be the maximum anywhere in the trust box.
+
+    Over a box of half-widths ``reach`` (K, 2) piece ``i`` stays within
+    ``value_i +- |grad_i| . reach``; if its upper bound is below the largest lower
+    bound, another piece is above it everywhere, so it never affects the model.
+    The kept pieces come first (in their order) and the width shrinks to the
+    largest count kept, which makes the vertex enumeration small once the trust
+    radius is.
+
+    Parameters
+    ----------
+    value : ndarray, shape (K, P)
+    grad : ndarray, shape (K, P, 2)
+    reach : ndarray, shape (K, 2)
+
+    Returns
+    -------
+    value, grad : ndarray, shapes (K, P') and (K, P', 2), ``P' <= P``
+        ``-inf`` padding, as the input.
+    """
+    bound = np.abs(grad) @ reach[:, :, None]  # (K, P, 1)
+    with np.errstate(invalid="ignore"):  # -inf padding: -inf - 0
+        upper = value + bound[..., 0]
+        floor = (value - bound[..., 0]).max(axis=1, keepdims=True)
+    keep = upper >= floor
+    width = max(int(keep.sum(axis=1).max()) if keep.size else 0, 1)
+    if width == value.shape[1]:
+        return value, grad
+    order = np.argsort(~keep, axis=1, kind="stable")[:, :width]
+    rows = np.arange(value.shape[0])[:, None]
+    kept_value = np.where(keep[rows, order], value[rows, order], -np.inf)
+    return kept_value, grad[rows, order]
+
+
 def _minimax_lp(
     value: FloatArray, grad: FloatArray, lo: FloatArray, hi: FloatArray
 ) -> tuple[FloatArray, FloatArray]:
@@ -296,6 +507,7 @@ def _minimax_lp(
     model : ndarray, shape (K,)
         The model's value there.
     """
+    value, grad = _reachable_pieces(value, grad, np.maximum(-lo, hi))
     k, p = value.shape
     pairs, triples = _combinations(p)
     cands = [
@@ -341,11 +553,20 @@ def _minimax_lp(
     return pts[rows, best], model[rows, best]
 
 
-def _slp(x: FloatArray, coeffs: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """Trust-region SLP on the pieces from shapes ``x`` (K, 2); returns shapes, peaks."""
+def _slp(
+    x: FloatArray, coeffs: FloatArray, radius: FloatArray | None = None
+) -> tuple[FloatArray, FloatArray]:
+    """Trust-region SLP on the pieces from shapes ``x`` (K, 2); returns shapes, peaks.
+
+    ``radius`` (K,) is the initial trust radius of each start (``_RADIUS_START``
+    by default); it never grows beyond ``_RADIUS_START``.
+    """
     x = np.clip(x, _LOWER, _UPPER)
     cost, peaks, value, grad = _pieces(x, coeffs)
-    radius = np.full(x.shape[0], _RADIUS_START)
+    if radius is None:
+        radius = np.full(x.shape[0], _RADIUS_START)
+    else:
+        radius = np.array(radius, dtype=np.float64)
     for _ in range(_MAX_ITERATIONS):
         active = np.flatnonzero(radius >= _RADIUS_STOP)
         if active.size == 0:
@@ -360,9 +581,7 @@ def _slp(x: FloatArray, coeffs: FloatArray) -> tuple[FloatArray, FloatArray]:
         predicted = cost[active] - model
         gain = cost[active] - t_cost
         accept = gain > 0.0
-        good = accept & (gain >= 0.5 * predicted)
-        radius[active] = np.where(good, np.minimum(2.0 * r[:, 0], _RADIUS_START), r[:, 0])
-        radius[active] = np.where(accept, radius[active], 0.25 * r[:, 0])
+        radius[active] = _next_radius(r[:, 0], np.abs(step).max(axis=1), predicted, gain)
         # A model that predicts no decrease means a stationary point: stop there.
         radius[active[predicted <= 1e-15 * cost[active]]] = 0.0
         keep = active[accept]
@@ -375,6 +594,40 @@ def _slp(x: FloatArray, coeffs: FloatArray) -> tuple[FloatArray, FloatArray]:
         value[keep] = t_value[accept]
         grad[keep] = t_grad[accept]
     return x, peaks
+
+
+def _next_radius(
+    radius: FloatArray, step: FloatArray, predicted: FloatArray, gain: FloatArray
+) -> FloatArray:
+    r"""Trust radius after a step, from a parabola along the step direction.
+
+    Along the step :math:`\alpha d` (:math:`\alpha \in [0, 1]`) the cost is
+    modelled as :math:`f_0 - \alpha p + \alpha^2 (p - g)` with ``p`` the
+    predicted and ``g`` the actual decrease; the next radius is its minimizer
+    :math:`\alpha^* = p / (2 (p - g))` times the step's length, kept within
+    ``[0.1, 0.5]`` of the radius after a rejected step and ``[0.25, 2]`` after an
+    accepted one. Halving or doubling blindly makes a linear model zig-zag across
+    the minimum of a smooth piece or a valley; the parabola lands near it.
+
+    Parameters
+    ----------
+    radius, step, predicted, gain : ndarray, shape (K,)
+        Current radius and the step's max-norm (shape units); predicted and
+        actual decrease of the cost (its unit).
+
+    Returns
+    -------
+    ndarray, shape (K,)
+        The new radius, at most ``_RADIUS_START``.
+    """
+    curvature = predicted - gain
+    with np.errstate(divide="ignore", invalid="ignore"):
+        alpha = np.where(curvature > 0.0, predicted / (2.0 * curvature), np.inf)
+        target = np.where(step > 0.0, alpha * step, radius)
+    accepted = np.clip(target, 0.25 * radius, 2.0 * radius)
+    rejected = np.clip(target, 0.1 * radius, 0.5 * radius)
+    out: FloatArray = np.minimum(np.where(gain > 0.0, accepted, rejected), _RADIUS_START)
+    return out
 
 
 def _pad(value: FloatArray, grad: FloatArray, width: int) -> tuple[FloatArray, FloatArray]:

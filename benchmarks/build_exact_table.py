@@ -1,0 +1,47 @@
+"""Regenerate ``src/beztraj/data/exact_table.npz``: optimal shapes on the table nodes.
+
+Every node is solved by :func:`beztraj.solvers.exact.minimize_shapes` with
+``table=False``: the single-limit certificate where it holds, otherwise the
+multi-start direct solve (grid basins plus the best single-term minimizer), so the
+table carries the direct solve's global guarantee. Deterministic; run
+
+    .venv/bin/python benchmarks/build_exact_table.py [--out PATH]
+
+after any change to the peak kernel or to the solver.
+"""
+
+from __future__ import annotations
+
+import argparse
+import pathlib
+import time
+
+import numpy as np
+
+from beztraj.solvers import exact
+
+OUT = pathlib.Path(__file__).resolve().parents[1] / "src" / "beztraj" / "data" / "exact_table.npz"
+
+
+def solve_nodes(x: np.ndarray, z: np.ndarray) -> np.ndarray:
+    """Optimal shapes at the nodes ``x`` (nx,) by ``z`` (nz,), shape (nx, nz, 2)."""
+    xx, zz = np.meshgrid(x, z, indexing="ij")
+    coeffs = exact.table_node_coefficients(xx.ravel(), zz.ravel())
+    shapes, _ = exact.minimize_shapes(coeffs, table=False)
+    return shapes.reshape(x.size, z.size, 2)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--out", type=pathlib.Path, default=OUT)
+    args = ap.parse_args()
+    x, z = exact.table_nodes()
+    t0 = time.perf_counter()
+    shapes = solve_nodes(x, z)
+    print(f"{x.size} x {z.size} nodes solved in {time.perf_counter() - t0:.1f} s")
+    np.savez_compressed(args.out, x=x, z=z, shapes=shapes)
+    print(f"wrote {args.out} ({args.out.stat().st_size} bytes)")
+
+
+if __name__ == "__main__":
+    main()
