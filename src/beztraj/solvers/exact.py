@@ -83,15 +83,16 @@ _CHUNK = 512
 #: ``x`` uniform in [0, 1], ``z = _TABLE_Z_MIN * u**2`` with ``u`` uniform in
 #: [0, 1], so the nodes are densest at the jerk certificate (z = 0), where the
 #: narrow acceleration+jerk band lies (|z| < 0.07).
-_TABLE_SHAPE = (81, 81)
+_TABLE_SHAPE = (100, 100)
 #: Lowest ``z`` of the table; below it (velocity+acceleration problems with a
 #: negligible jerk limit) the direct solve runs.
 _TABLE_Z_MIN = -1.5
 _TABLE_FILE = "exact_table.npz"
 #: Corners of a table cell closer than this in shape (``m_t``, ``m_p``) belong to
 #: one basin and give one start; farther ones (a basin switch in the cell) each
-#: give their own start.
-_SAME_BASIN = 0.02
+#: give their own start. Within one basin neighbouring nodes differ by < 0.03
+#: (the table's largest in-basin step); a basin switch jumps by > 0.05.
+_SAME_BASIN = 0.05
 #: Smallest trust radius at a table start (its estimated error, see
 #: :func:`_minimize_from_table`); a radius too small only costs a few doublings.
 _TABLE_RADIUS_MIN = 1e-4
