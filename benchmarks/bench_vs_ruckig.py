@@ -17,7 +17,7 @@ import ruckig
 from _common import PI, T1, machine, median_time
 
 import beztraj
-from beztraj.solvers import JointLimits, solve_apso, solve_exact
+from beztraj.solvers import JointLimits, exact, solve_apso, solve_exact
 
 
 def ruckig_duration(otg, inp, out, s, g, v, a, j) -> float:
@@ -131,6 +131,35 @@ def main() -> None:
         f"time per joint (vectorized): exact {t_ex / args.gap * 1e6:.0f} us,"
         f" apso {t_ap / args.gap * 1e6:.0f} us"
     )
+
+    # --- mixed-regime joints: table starts vs the full direct solve ----------------
+    coeffs = exact.joint_coefficients(lim)
+    c = coeffs / coeffs.max(axis=0)
+    terms = exact._single_term_powers()[:, :, None] * c[None]
+    certified = ((terms <= terms[[0, 1, 2], [0, 1, 2]][:, None]).all(axis=1) & (c > 0)).any(0)
+    mix = coeffs[:, ~certified]
+    rows = []
+    pieces = exact._pieces
+
+    def counting(x, cc):  # type: ignore[no-untyped-def]
+        rows.append(x.shape[0])
+        return pieces(x, cc)
+
+    exact._pieces = counting
+    stats = {}
+    for name, table in (("table", True), ("direct", False)):
+        rows.clear()
+        t0 = time.perf_counter()
+        _, pk = exact.minimize_shapes(mix, table=table)
+        stats[name] = (time.perf_counter() - t0, sum(rows), exact.shape_costs(pk, mix).max(0))
+    exact._pieces = pieces
+    (t_tab, n_tab, T_tab), (t_dir, n_dir, T_dir) = stats["table"], stats["direct"]
+    m = mix.shape[1]
+    print(f"\n# {m} mixed-regime joints of the {args.gap} (no single-limit certificate)")
+    print(f"table start  {t_tab / m * 1e3:7.2f} ms/joint, {n_tab / m:6.1f} shape evaluations/joint")
+    print(f"direct solve {t_dir / m * 1e3:7.2f} ms/joint, {n_dir / m:6.1f} shape evaluations/joint")
+    rel = np.abs(T_tab / T_dir - 1.0).max()
+    print(f"speed-up {t_dir / t_tab:.1f}x; max |T_table / T_direct - 1| = {rel:.1e}")
 
 
 if __name__ == "__main__":
