@@ -30,6 +30,15 @@ pieces are equal (a valley), or a point where three are (a vertex). The solver:
    vertices, and a step is kept only if the *certified* duration decreases. The
    LP resolves kinks to first order, so only the curvature along a valley remains,
    and that error is quadratic in the trust radius.
+3. **Table starts (the fast path of 2).** The optimal shapes of the direct solve
+   are shipped on a 100 x 100 table over two coordinates of the coefficient ratios
+   (:func:`table_coordinates`; ``data/exact_table.npz``, rebuilt by
+   ``benchmarks/build_exact_table.py``). A mixed-regime problem inside the table
+   starts the same SLP from the interpolated shapes of its cell's corners, one
+   start per basin they hold, with a trust radius of the interpolation's expected
+   error; outside the table the direct solve of 2 runs (no extrapolation). The
+   tests check the two paths agree to 1e-9 in duration, also in cells crossed by a
+   basin switch.
 
 The returned peaks are :func:`beztraj.profile.normalized_peaks` at the returned
 shape, so the limits hold with certified suprema. Everything is deterministic.
