@@ -174,15 +174,7 @@ def _disk_full_on_fsync(monkeypatch, which):
     "which",
     [
         1,
-        pytest.param(
-            2,
-            marks=pytest.mark.xfail(
-                strict=True,
-                reason="bug in cli/plan.py _write_all: the ExitStack renames the last "
-                "output before the first is flushed; if that flush fails (disk full) "
-                "the renamed file stays",
-            ),
-        ),
+        2,
     ],
 )
 def test_disk_full_while_writing_leaves_nothing(tmp_path, capsys, monkeypatch, which):

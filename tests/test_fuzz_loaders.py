@@ -241,11 +241,6 @@ def test_file_larger_than_bound_is_not_read_whole():
     path.unlink()
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="bug in io/problem_file.py: ints over 4300 digits raise ValueError from the "
-    "JSON/TOML parser (int max_str_digits), not InputError",
-)
 @pytest.mark.parametrize("suffix", [".json", ".toml"])
 def test_integer_over_4300_digits(suffix):
     digits = "1" + "0" * 5000

@@ -13,7 +13,6 @@ import math
 
 import numpy as np
 import oracle
-import pytest
 from _profiles import profile
 from hypothesis import example, given
 from hypothesis import strategies as st
@@ -308,13 +307,9 @@ def test_long_run_script_smoke(capsys):
     assert "violations 0" in out and "problems 12" in out
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="bug in profile.normalized_peaks: S_1 under-estimated by up to 5e-7 near "
-    "m_t = 0.394, m_p = 0.2506 (found by scripts/long_property_run.py --seed 1); the "
-    "true velocity then exceeds its limit by 1.8e-8",
-)
 def test_known_velocity_peak_underestimate():
+    """Found by scripts/long_property_run.py --seed 1: two velocity maxima at
+    0.5 +- 0.011, where the secant start of the refinement landed on t = 1/2."""
     problem = ([418086.3768919389], [18211.95691310527], [1.1173820625469306])
     problem += ([1.0883670520632294e-05], [508.05334859265633])
     traj = beztraj.plan(*problem, solver="exact")

@@ -57,9 +57,15 @@ _MAX_ORDER = 5
 #: Cells of the bracketing grid on ``t_r in [0, 1/2]``. Checked against an
 #: independent root-finding oracle over the whole parameter box in the tests.
 _GRID_CELLS = 32
-#: Safeguarded Newton steps per bracket, started from the secant estimate inside
-#: a cell of width 1/64; the tests check convergence to 1e-10 against the oracle.
-_NEWTON_STEPS = 4
+#: Safeguarded Newton steps per bracket at most; each bracket stops once its
+#: Newton step or its bracket is below ``_STEP_TOL`` (bisection alone gets a cell
+#: of width 1/64 there in 24 steps). Typical brackets converge in 2-4 steps.
+_MAX_REFINE_STEPS = 40
+#: Convergence in t_r: a maximum located to 1e-9 has a value error of order
+#: ``|f''| 1e-18``, far below the 1e-12 relative the peaks are certified to.
+_STEP_TOL = 1e-9
+#: The Newton start stays this fraction of the cell away from its ends.
+_START_MARGIN = 0.05
 
 
 def path_control_points(m_p: ArrayLike) -> FloatArray:
@@ -364,8 +370,12 @@ def peaks_and_maxima(m_t: FloatArray, m_p: FloatArray) -> LocalMaxima:
         lo, hi = grid[cell], grid[cell + 1]
         slope_lo = slope_of_abs[order, shape_index, cell]
         slope_hi = slope_of_abs[order, shape_index, cell + 1]
-        # Secant estimate of the slope's zero: a close start for Newton.
-        start = lo + (hi - lo) * slope_lo / (slope_lo - slope_hi)
+        # Secant estimate of the slope's zero: a close start for Newton, kept off
+        # the bracket's ends. (At t = 1/2 the slopes of |s^(1)| and |s^(3)| vanish
+        # by symmetry, so there the secant lands on the end even when the maximum
+        # is inside the cell.)
+        secant = slope_lo / (slope_lo - slope_hi)
+        start = lo + (hi - lo) * np.clip(secant, _START_MARGIN, 1.0 - _START_MARGIN)
         refined, t_best = _refine_maxima(
             m_t[shape_index], m_p[shape_index], lo, hi, start, order + 1
         )
@@ -396,28 +406,37 @@ def _refine_maxima(
     ``|s^(order)|`` met and the time where it was met, both shape (M,): every
     value is attained, so the result never exceeds the true supremum.
     """
-    cols = np.arange(order.size)
-    x = start
     best = np.zeros(order.size)
-    where = start
-    for _ in range(_NEWTON_STEPS):
-        d = _flat_derivatives(m_t, m_p, x, max_order=_MAX_ORDER)
-        f = np.abs(d[order, cols])
-        where = np.where(f > best, x, where)
-        np.maximum(best, f, out=best)
-        f = d[order, cols]
+    where = start.copy()
+    x = start.copy()
+    todo = np.arange(order.size)  # brackets not yet converged
+    for _ in range(_MAX_REFINE_STEPS):
+        d = _flat_derivatives(m_t[todo], m_p[todo], x[todo], max_order=_MAX_ORDER)
+        cols = np.arange(todo.size)
+        o = order[todo]
+        f = d[o, cols]
+        better = np.abs(f) > best[todo]
+        where[todo[better]] = x[todo[better]]
+        best[todo] = np.maximum(best[todo], np.abs(f))
         sign = np.where(f < 0.0, -1.0, 1.0)
-        g = sign * d[order + 1, cols]
-        dg = sign * d[order + 2, cols]
+        g = sign * d[o + 1, cols]
+        dg = sign * d[o + 2, cols]
         rising = g > 0.0
-        lo = np.where(rising, x, lo)
-        hi = np.where(rising, hi, x)
+        lo[todo] = np.where(rising, x[todo], lo[todo])
+        hi[todo] = np.where(rising, hi[todo], x[todo])
         with np.errstate(divide="ignore", invalid="ignore"):
-            step = x - g / dg
+            newton = g / dg
+        step = x[todo] - newton
         # A converged step lands on x itself, which is a bracket end: keep it.
-        inside = (step >= lo) & (step <= hi) & (dg < 0.0)
-        x = np.where(inside, step, 0.5 * (lo + hi))
-    f = np.abs(_flat_derivatives(m_t, m_p, x, max_order=3)[order, cols])
+        inside = (step >= lo[todo]) & (step <= hi[todo]) & (dg < 0.0)
+        x[todo] = np.where(inside, step, 0.5 * (lo[todo] + hi[todo]))
+        # Done when the accepted Newton step is tiny (quadratic convergence: the
+        # next error is far smaller still) or the bracket itself is.
+        done = (inside & (np.abs(newton) <= _STEP_TOL)) | (hi[todo] - lo[todo] <= _STEP_TOL)
+        todo = todo[~done]
+        if todo.size == 0:
+            break
+    f = np.abs(_flat_derivatives(m_t, m_p, x, max_order=3)[order, np.arange(order.size)])
     where = np.where(f > best, x, where)
     np.maximum(best, f, out=best)
     return best, where

@@ -12,14 +12,13 @@ atomically, so a failure leaves no file, complete or partial.
 from __future__ import annotations
 
 import argparse
-import contextlib
 import json
 import sys
 from pathlib import Path
 from typing import Any
 
 from beztraj.errors import InputError
-from beztraj.io.atomic import atomic_write
+from beztraj.io.atomic import write_files
 from beztraj.io.export import SAMPLE_SUFFIXES, check_output_path, encode_samples, sample_motion
 from beztraj.io.moveit import LimitsFile, load_joint_limits, merge_limits
 from beztraj.io.problem_file import (
@@ -218,13 +217,7 @@ def _write_all(outputs: dict[str, tuple[str, bytes]]) -> None:
     naming the options, not an internal error.
     """
     try:
-        with contextlib.ExitStack() as stack:
-            handles = [
-                (stack.enter_context(atomic_write(path, "wb", field=field)), data)
-                for field, (path, data) in outputs.items()
-            ]
-            for fh, data in handles:
-                fh.write(data)  # type: ignore[arg-type]  # binary mode: the handle takes bytes
+        write_files([(path, data, field) for field, (path, data) in outputs.items()])
     except OSError as err:
         fields = "/".join(outputs)
         names = ", ".join(repr(str(path)) for path, _ in outputs.values())

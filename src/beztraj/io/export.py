@@ -32,7 +32,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from beztraj.errors import InputError
-from beztraj.io.atomic import atomic_write
+from beztraj.io.atomic import write_file
 from beztraj.motion import Motion
 
 __all__ = [
@@ -196,8 +196,7 @@ def encode_samples(samples: Samples, suffix: str) -> bytes:
 
 def write_bytes(path: str | Path, data: bytes, field: str) -> None:
     """Write ``data`` to ``path`` atomically (temporary file, then rename)."""
-    with atomic_write(path, "wb", field=field) as fh:
-        fh.write(data)  # type: ignore[arg-type]  # binary mode: the handle takes bytes
+    write_file(path, data, field)
 
 
 def write_samples(path: str | Path, motion: Motion, dt: float, joint_names: tuple[str, ...]) -> int:

@@ -93,6 +93,8 @@ def read_problem_document(path: str | Path) -> Any:
         raise InputError(f"PROBLEM: invalid JSON: {err.msg} at line {err.lineno}") from None
     except RecursionError:
         raise InputError("PROBLEM: nested too deeply") from None
+    except ValueError as err:  # e.g. an integer of more than 4300 digits
+        raise InputError(f"PROBLEM: unreadable number: {str(err).splitlines()[0]}") from None
     raise InputError(f"PROBLEM: unknown file type {suffix!r}; use .toml or .json")
 
 
