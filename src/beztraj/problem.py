@@ -120,6 +120,28 @@ def _is_number(value: Any) -> bool:
     return isinstance(value, numbers.Real) and not isinstance(value, (bool, np.bool_))
 
 
+def _fast_vector(value: Any, n: int | None) -> FloatArray | None:
+    """The common, valid case in a few array operations; ``None`` sends the input
+    through the item-by-item checks of :func:`as_vector`, which name the problem."""
+    if type(value) in (list, tuple):
+        if not 0 < len(value) <= MAX_DOF or any(type(x) not in (float, int) for x in value):
+            return None
+        try:
+            out = np.array(value, dtype=np.float64)
+        except OverflowError:
+            return None
+    elif isinstance(value, np.ndarray) and value.ndim == 1 and value.dtype.kind in "iuf":
+        if not 0 < value.size <= MAX_DOF:
+            return None
+        out = value.astype(np.float64)  # a copy
+    else:
+        return None
+    if (n is not None and out.size != n) or not np.isfinite(out).all():
+        return None
+    out.setflags(write=False)
+    return out
+
+
 def as_vector(name: str, value: ArrayLike, n: int | None = None) -> FloatArray:
     """Validate a 1-D vector of finite real numbers (booleans and strings refused).
 
@@ -151,6 +173,9 @@ def as_vector(name: str, value: ArrayLike, n: int | None = None) -> FloatArray:
     ...
     beztraj.errors.InputError: start[1]: must be a number, got bool
     """
+    fast = _fast_vector(value, n)
+    if fast is not None:
+        return fast
     if isinstance(value, np.ndarray):
         if value.dtype.kind not in "iuf":
             raise InputError(f"{name}: must hold real numbers, got dtype {value.dtype}")
@@ -244,13 +269,30 @@ def make_problem(
         ("max_jerk", max_jerk),
     ):
         vec = as_vector(name, value, n)
-        bad = np.flatnonzero(vec <= 0.0)
-        if bad.size:
+        if not (vec > 0.0).all():
+            bad = np.flatnonzero(vec <= 0.0)
             raise InputError(f"{name}[{bad[0]}]: must be > 0, got {float(vec[bad[0]])!r}")
         limits.append(vec)
     _check_range(start_v, goal_v, limits)
     names = _joint_names(joint_names, n)
     return Problem(start_v, goal_v, limits[0], limits[1], limits[2], names)
+
+
+def _in_range(start: FloatArray, goal: FloatArray, limits: list[FloatArray]) -> bool:
+    """Whether every rule of :func:`_check_range` holds (the fast, common answer)."""
+    lo, hi = LIMIT_RANGE
+    t_lo, t_hi = TIME_SCALE_RANGE
+    stacked = np.stack(limits)
+    if not ((stacked >= lo).all() and (stacked <= hi).all()):
+        return False
+    if max(np.abs(start).max(), np.abs(goal).max()) > POSITION_MAX:
+        return False
+    dist = np.abs(goal - start)
+    tau = np.maximum.reduce(
+        [dist / limits[0], np.sqrt(dist / limits[1]), np.cbrt(dist / limits[2])]
+    )
+    moving_ok = (dist >= DISPLACEMENT_MIN) & (tau >= t_lo) & (tau <= t_hi)
+    return bool(np.all((dist == 0.0) | moving_ok))
 
 
 def check_numerical_range(
@@ -288,6 +330,8 @@ def check_numerical_range(
 
 def _check_range(start: FloatArray, goal: FloatArray, limits: list[FloatArray]) -> None:
     """Refuse inputs outside the certified numerical range (see the module docstring)."""
+    if _in_range(start, goal, limits):
+        return
     for name, vec in (("start", start), ("goal", goal)):
         bad = np.flatnonzero(np.abs(vec) > POSITION_MAX)
         if bad.size:
