@@ -121,8 +121,11 @@ def _is_number(value: Any) -> bool:
 
 
 def _fast_vector(value: Any, n: int | None) -> FloatArray | None:
-    """The common, valid case in a few array operations; ``None`` sends the input
-    through the item-by-item checks of :func:`as_vector`, which name the problem."""
+    """Convert the common, valid case in a few array operations.
+
+    ``None`` sends the input through the item-by-item checks of :func:`as_vector`,
+    which name the problem.
+    """
     if type(value) in (list, tuple):
         if not 0 < len(value) <= MAX_DOF or any(type(x) not in (float, int) for x in value):
             return None
