@@ -406,37 +406,38 @@ def _refine_maxima(
     ``|s^(order)|`` met and the time where it was met, both shape (M,): every
     value is attained, so the result never exceeds the true supremum.
     """
+    cols = np.arange(order.size)
     best = np.zeros(order.size)
     where = start.copy()
     x = start.copy()
-    todo = np.arange(order.size)  # brackets not yet converged
+    active = np.ones(order.size, dtype=bool)  # brackets not yet converged
     for _ in range(_MAX_REFINE_STEPS):
-        d = _flat_derivatives(m_t[todo], m_p[todo], x[todo], max_order=_MAX_ORDER)
-        cols = np.arange(todo.size)
-        o = order[todo]
-        f = d[o, cols]
-        better = np.abs(f) > best[todo]
-        where[todo[better]] = x[todo[better]]
-        best[todo] = np.maximum(best[todo], np.abs(f))
+        # Every bracket is evaluated at every step, converged or not: the arrays
+        # keep one length, so each value's rounding does not depend on which other
+        # brackets (or shapes) share the call.
+        d = _flat_derivatives(m_t, m_p, x, max_order=_MAX_ORDER)
+        f = d[order, cols]
+        better = np.abs(f) > best
+        where = np.where(better, x, where)
+        np.maximum(best, np.abs(f), out=best)
         sign = np.where(f < 0.0, -1.0, 1.0)
-        g = sign * d[o + 1, cols]
-        dg = sign * d[o + 2, cols]
+        g = sign * d[order + 1, cols]
+        dg = sign * d[order + 2, cols]
         rising = g > 0.0
-        lo[todo] = np.where(rising, x[todo], lo[todo])
-        hi[todo] = np.where(rising, hi[todo], x[todo])
+        lo = np.where(active & rising, x, lo)
+        hi = np.where(active & ~rising, x, hi)
         with np.errstate(divide="ignore", invalid="ignore"):
             newton = g / dg
-        step = x[todo] - newton
+        step = x - newton
         # A converged step lands on x itself, which is a bracket end: keep it.
-        inside = (step >= lo[todo]) & (step <= hi[todo]) & (dg < 0.0)
-        x[todo] = np.where(inside, step, 0.5 * (lo[todo] + hi[todo]))
+        inside = (step >= lo) & (step <= hi) & (dg < 0.0)
+        x = np.where(active, np.where(inside, step, 0.5 * (lo + hi)), x)
         # Done when the accepted Newton step is tiny (quadratic convergence: the
         # next error is far smaller still) or the bracket itself is.
-        done = (inside & (np.abs(newton) <= _STEP_TOL)) | (hi[todo] - lo[todo] <= _STEP_TOL)
-        todo = todo[~done]
-        if todo.size == 0:
+        active &= ~((inside & (np.abs(newton) <= _STEP_TOL)) | (hi - lo <= _STEP_TOL))
+        if not active.any():
             break
-    f = np.abs(_flat_derivatives(m_t, m_p, x, max_order=3)[order, np.arange(order.size)])
+    f = np.abs(_flat_derivatives(m_t, m_p, x, max_order=3)[order, cols])
     where = np.where(f > best, x, where)
     np.maximum(best, f, out=best)
     return best, where
