@@ -15,7 +15,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from beztraj.errors import InputError
-from beztraj.problem import MAX_DOF, make_problem
+from beztraj.problem import MAX_DOF, check_numerical_range, make_problem
 from beztraj.solvers import JointLimits, ShapeSolution, solve_exact
 from beztraj.trajectory import Trajectory
 
@@ -159,6 +159,7 @@ def plan_batch(
             raise InputError(f"{name}: must be > 0, got {float(arr[arr <= 0.0][0])!r}")
         limits.append(np.broadcast_to(arr, q0.shape))
     v, a, j = limits
+    check_numerical_range(q0, q1, v, a, j)  # the range make_problem enforces for plan()
     distance = np.abs(q1 - q0)
     sol = solve_exact(
         JointLimits(distance.ravel(), v.ravel().copy(), a.ravel().copy(), j.ravel().copy())
