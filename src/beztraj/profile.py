@@ -429,12 +429,18 @@ def _refine_maxima(
         with np.errstate(divide="ignore", invalid="ignore"):
             newton = g / dg
         step = x - newton
-        # A converged step lands on x itself, which is a bracket end: keep it.
-        inside = (step >= lo) & (step <= hi) & (dg < 0.0)
-        x = np.where(active, np.where(inside, step, 0.5 * (lo + hi)), x)
+        # Newton is trusted where |s^(order)| is concave; a step past the bracket
+        # is clipped to its end (a maximum *at* the end, t = 1/2 for velocity and
+        # jerk, then converges quadratically too), and a second push out of the
+        # same end falls back to bisection, so the bracket keeps shrinking.
+        trusted = (dg < 0.0) & np.isfinite(step)
+        clipped = np.clip(step, lo, hi)
+        stalled = (clipped == x) & (step != x)
+        take = trusted & ~stalled
+        x = np.where(active, np.where(take, clipped, 0.5 * (lo + hi)), x)
         # Done when the accepted Newton step is tiny (quadratic convergence: the
         # next error is far smaller still) or the bracket itself is.
-        active &= ~((inside & (np.abs(newton) <= _STEP_TOL)) | (hi - lo <= _STEP_TOL))
+        active &= ~((take & (np.abs(newton) <= _STEP_TOL)) | (hi - lo <= _STEP_TOL))
         if not active.any():
             break
     f = np.abs(_flat_derivatives(m_t, m_p, x, max_order=3)[order, cols])
