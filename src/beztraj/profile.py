@@ -194,24 +194,32 @@ def _faa_di_bruno(outer: FloatArray, inner: FloatArray, max_order: int) -> Float
     """
     s0, s1, s2, s3, s4, s5 = outer
     _, u1, u2, u3, u4, u5 = inner
-    out = [s0, s1 * u1]
+    out = np.empty((max_order + 1,) + s0.shape)
+    out[0] = s0
+    if max_order >= 1:
+        out[1] = s1 * u1
     if max_order >= 2:
-        out.append(s2 * u1**2 + s1 * u2)
+        # Powers and products shared by the orders (this kernel runs in every APSO
+        # iteration, so each saved array operation counts).
+        u1_2 = u1 * u1
+        out[2] = s2 * u1_2 + s1 * u2
     if max_order >= 3:
-        out.append(s3 * u1**3 + 3.0 * s2 * u1 * u2 + s1 * u3)
+        u1_3 = u1_2 * u1
+        u1u2 = u1 * u2
+        out[3] = s3 * u1_3 + 3.0 * s2 * u1u2 + s1 * u3
     if max_order >= 4:
-        out.append(
-            s4 * u1**4 + 6.0 * s3 * u1**2 * u2 + s2 * (4.0 * u1 * u3 + 3.0 * u2**2) + s1 * u4
-        )
+        u2_2 = u2 * u2
+        out[4] = s4 * (u1_2 * u1_2) + 6.0 * s3 * (u1_2 * u2) + s2 * (4.0 * u1 * u3 + 3.0 * u2_2)
+        out[4] += s1 * u4
     if max_order >= 5:
-        out.append(
-            s5 * u1**5
-            + 10.0 * s4 * u1**3 * u2
-            + s3 * (10.0 * u1**2 * u3 + 15.0 * u1 * u2**2)
+        out[5] = (
+            s5 * (u1_3 * u1_2)
+            + 10.0 * s4 * (u1_3 * u2)
+            + s3 * (10.0 * u1_2 * u3 + 15.0 * u1u2 * u2)
             + s2 * (5.0 * u1 * u4 + 10.0 * u2 * u3)
             + s1 * u5
         )
-    return np.stack(out[: max_order + 1])
+    return out
 
 
 def shape_derivatives(
