@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import statistics
 import sys
 import time
 from typing import Any
@@ -82,24 +83,41 @@ def format_tables(traj: Trajectory) -> str:
     return "\n".join(out)
 
 
-def _timed(solver: str, seed: int) -> tuple[Trajectory, float]:
+#: Warm repetitions timed per solver (APSO takes ~0.1 s a plan, exact ~0.1 ms).
+_REPEATS = {"exact": 21, "apso": 3}
+
+
+def _timed(solver: str, seed: int) -> tuple[Trajectory, float, float]:
+    """Plan Table 1; return the plan, the first call's time and the median warm time, s."""
+    problem = paper.table1_problem()
     t0 = time.perf_counter()
-    traj = plan_problem(paper.table1_problem(), solver=solver, seed=seed)
-    return traj, time.perf_counter() - t0
+    traj = plan_problem(problem, solver=solver, seed=seed)
+    first = time.perf_counter() - t0
+    warm = []
+    for _ in range(_REPEATS.get(solver, 3)):
+        t0 = time.perf_counter()
+        plan_problem(problem, solver=solver, seed=seed)
+        warm.append(time.perf_counter() - t0)
+    return traj, first, statistics.median(warm)
 
 
-def format_solvers(runs: list[tuple[Trajectory, float]]) -> str:
-    """Duration, gap to the best of the runs and wall time of each solver's plan."""
-    best = min(traj.duration for traj, _ in runs)
+def format_solvers(runs: list[tuple[Trajectory, float, float]]) -> str:
+    """Duration, gap to the best of the runs and wall times of each solver's plan."""
+    best = min(traj.duration for traj, _, _ in runs)
     out = [
         "",
         "Solvers on Table 1",
-        f"{'solver':<8}{'duration (s)':>14}{'gap':>12}{'time (ms)':>12}",
+        f"{'solver':<8}{'duration (s)':>14}{'gap':>12}{'first (ms)':>12}{'median (ms)':>13}",
     ]
-    for traj, seconds in runs:
+    for traj, first, warm in runs:
         gap = traj.duration / best - 1.0
-        out.append(f"{traj.solver:<8}{traj.duration:14.6f}{gap:12.2e}{1e3 * seconds:12.2f}")
-    out.append("(time of one plan in this process; exact's first plan includes its one-time cache)")
+        out.append(
+            f"{traj.solver:<8}{traj.duration:14.6f}{gap:12.2e}{1e3 * first:12.3f}{1e3 * warm:13.3f}"
+        )
+    out.append(
+        "(wall time in this process: the first plan includes one-time caches; the median is "
+        f"over {_REPEATS['exact']} exact and {_REPEATS['apso']} APSO repeats)"
+    )
     return "\n".join(out)
 
 
