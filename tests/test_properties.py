@@ -9,7 +9,9 @@ from the package's peak kernel) confirms every reported peak and every limit.
 
 from __future__ import annotations
 
+import importlib.util
 import math
+from pathlib import Path
 
 import numpy as np
 import oracle
@@ -34,95 +36,30 @@ REST_RTOL = 1e-12
 #: two evaluations of the same polynomial in double precision differ by ~1e-14.
 EVAL_RTOL = 1e-11
 
-_PHI = (math.sqrt(5.0) - 1.0) / 2.0
+
+def _load_long_run():
+    """scripts/long_property_run.py holds the independent oracle; the tests share it."""
+    path = Path(__file__).parent.parent / "scripts" / "long_property_run.py"
+    spec = importlib.util.spec_from_file_location("long_property_run", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
 
 
-# --- the independent oracle -------------------------------------------------------
-def _de_casteljau(control, x):
-    """Evaluate a Bezier curve by de Casteljau; ``control`` is a list of arrays."""
-    pts = list(control)
-    while len(pts) > 1:
-        pts = [a + x * (b - a) for a, b in zip(pts[:-1], pts[1:], strict=True)]
-    return pts[0] + 0.0 * x
+LONG_RUN = _load_long_run()
+# De Casteljau evaluation of both curves and their hodographs, written apart from
+# the package's Bernstein kernel; dense samples plus golden-section refinement.
+shape_rates = LONG_RUN.shape_rates
 
 
-def _hodograph(control):
-    n = len(control) - 1
-    return [n * (b - a) for a, b in zip(control[:-1], control[1:], strict=True)]
+def oracle_peaks(m_t, m_p):
+    """Suprema of |s'|, |s''|, |s'''| per shape, shape (3, M), from the shared oracle.
 
-
-def shape_rates(m_t, m_p, t_r):
-    """``s', s'', s'''`` of the normalized shape at ``T = 1``; m_t, m_p broadcast with t_r.
-
-    Time law ``u`` with control points ``[0, m_t, 1/2, 1 - m_t, 1]`` (eq 9), path
-    ``s`` with ``[0, 0, 0, 0, m_p, 1/2, 1 - m_p, 1, 1, 1, 1]`` (eq 13), chained by
-    eq 11. Returns an array of shape ``(3,) + broadcast shape``.
+    2048 cells on [0, 1]; the 4 largest sampled local maxima of each order refined
+    by 48 golden-section steps (bracket 0.618**48 ~ 1e-10 of two cells): every value
+    is attained, so it never exceeds the supremum and equals it up to rounding.
     """
-    zero, one, half = 0.0 * m_t, 1.0 + 0.0 * m_t, 0.5 + 0.0 * m_t
-    w0 = [zero, m_t, half, one - m_t, one]
-    w1 = _hodograph(w0)
-    w2 = _hodograph(w1)
-    w3 = _hodograph(w2)
-    zp, op, hp = 0.0 * m_p, 1.0 + 0.0 * m_p, 0.5 + 0.0 * m_p
-    p0 = [zp, zp, zp, zp, m_p, hp, op - m_p, op, op, op, op]
-    p1 = _hodograph(p0)
-    p2 = _hodograph(p1)
-    p3 = _hodograph(p2)
-    u = _de_casteljau(w0, t_r)
-    du, ddu, dddu = (_de_casteljau(w, t_r) for w in (w1, w2, w3))
-    s1, s2, s3 = (_de_casteljau(p, u) for p in (p1, p2, p3))
-    return np.stack(
-        [
-            s1 * du,
-            s2 * du**2 + s1 * ddu,
-            s3 * du**3 + 3.0 * s2 * du * ddu + s1 * dddu,
-        ]
-    )
-
-
-def oracle_peaks(m_t, m_p, cells=2048, keep=4, iterations=48):
-    """Suprema of ``|s'|, |s''|, |s'''|`` on [0, 1] per shape, shape (3, M).
-
-    Dense samples on ``cells`` cells; the ``keep`` largest sampled local maxima of
-    every order are refined by golden-section search on their two neighbouring
-    cells (``iterations`` steps shrink the bracket by 0.618**48 ~ 1e-10 of 1/1024,
-    i.e. ~1e-13 in t_r). Every value returned is attained, so it never exceeds the
-    supremum; refinement makes it equal to it up to rounding.
-    """
-    m_t = np.asarray(m_t, dtype=float)[:, None]
-    m_p = np.asarray(m_p, dtype=float)[:, None]
-    grid = np.linspace(0.0, 1.0, cells + 1)
-    f = np.abs(shape_rates(m_t, m_p, grid[None, :]))  # (3, M, G)
-    best = f.max(axis=2)
-    inner = f[..., 1:-1]
-    is_max = (inner >= f[..., :-2]) & (inner >= f[..., 2:])
-    score = np.where(is_max, inner, -1.0)
-    k = min(keep, score.shape[2])
-    top = np.argpartition(-score, k - 1, axis=2)[..., :k] + 1  # grid indices (3, M, k)
-    valid = np.take_along_axis(score, top - 1, axis=2) >= 0.0
-    order = np.broadcast_to(np.arange(3)[:, None, None], top.shape)
-    shape = np.broadcast_to(np.arange(m_t.shape[0])[None, :, None], top.shape)
-    a, b = grid[top - 1], grid[top + 1]
-    mt, mp = m_t[shape, 0], m_p[shape, 0]
-
-    def value(x):
-        return np.abs(np.take_along_axis(shape_rates(mt, mp, x), order[None], axis=0)[0])
-
-    c, d = b - _PHI * (b - a), a + _PHI * (b - a)
-    fc, fd = value(c), value(d)
-    for _ in range(iterations):
-        left = fc > fd
-        a, b = np.where(left, a, c), np.where(left, d, b)
-        new = np.where(left, b - _PHI * (b - a), a + _PHI * (b - a))
-        fnew = value(new)
-        c, fc, d, fd = (
-            np.where(left, new, d),
-            np.where(left, fnew, fd),
-            np.where(left, c, new),
-            np.where(left, fc, fnew),
-        )
-    refined = np.where(valid, np.maximum(fc, fd), 0.0).max(axis=2)
-    return np.maximum(best, refined)
+    return LONG_RUN.oracle_peaks(m_t, m_p, cells=2048, keep=4, iterations=48)
 
 
 def test_oracle_agrees_with_root_oracle():
@@ -295,14 +232,7 @@ for _solver in SOLVERS:
 def test_long_run_script_smoke(capsys):
     # The long property run (scripts/long_property_run.py) keeps working: a few
     # problems, one worker, exit 0 and the counts printed.
-    import importlib.util
-    from pathlib import Path
-
-    path = Path(__file__).parent.parent / "scripts" / "long_property_run.py"
-    spec = importlib.util.spec_from_file_location("long_property_run", path)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    assert module.main(["--n", "12", "--workers", "1", "--max-dof", "4", "--chunk", "6"]) == 0
+    assert LONG_RUN.main(["--n", "12", "--workers", "1", "--max-dof", "4", "--chunk", "6"]) == 0
     out = capsys.readouterr().out
     assert "violations 0" in out and "problems 12" in out
 
