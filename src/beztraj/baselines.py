@@ -35,7 +35,7 @@ from numpy.typing import ArrayLike, NDArray
 from beztraj import profile
 from beztraj.errors import InputError
 from beztraj.motion import Motion
-from beztraj.problem import as_vector, make_problem
+from beztraj.problem import as_limit, as_vector, make_problem
 
 __all__ = [
     "BASELINE_NAMES",
@@ -612,16 +612,10 @@ class TrapezoidalVelocity(_SynchronizedBaseline):
         start_v = as_vector("start", start)
         n = start_v.shape[0]
         goal_v = as_vector("goal", goal, n)
-        limits = []
-        for field_name, value in (
-            ("max_velocity", max_velocity),
-            ("max_acceleration", max_acceleration),
-        ):
-            vec = as_vector(field_name, value, n)
-            bad = np.flatnonzero(vec <= 0.0)
-            if bad.size:
-                raise InputError(f"{field_name}[{bad[0]}]: must be > 0, got {float(vec[bad[0]])!r}")
-            limits.append(vec)
+        limits = [
+            as_limit("max_velocity", max_velocity, n),
+            as_limit("max_acceleration", max_acceleration, n),
+        ]
         joints = [
             _trapezoid_joint(float(d), float(v), float(a))
             for d, v, a in zip(goal_v - start_v, limits[0], limits[1], strict=False)

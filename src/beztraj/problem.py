@@ -46,6 +46,7 @@ from numpy.typing import ArrayLike, NDArray
 from beztraj.errors import InputError
 
 __all__ = [
+    "as_limit",
     "POSITION_MAX",
     "LIMIT_RANGE",
     "TIME_SCALE_RANGE",
@@ -211,6 +212,23 @@ def as_vector(name: str, value: ArrayLike, n: int | None = None) -> FloatArray:
     return out
 
 
+def as_limit(name: str, value: ArrayLike, n: int) -> FloatArray:
+    """Validate a limit vector: ``n`` finite numbers, each ``> 0``.
+
+    Examples
+    --------
+    >>> as_limit("max_jerk", [1, 0], 2)
+    Traceback (most recent call last):
+    ...
+    beztraj.errors.InputError: max_jerk[1]: must be > 0, got 0.0
+    """
+    vec = as_vector(name, value, n)
+    if not (vec > 0.0).all():
+        bad = np.flatnonzero(vec <= 0.0)
+        raise InputError(f"{name}[{bad[0]}]: must be > 0, got {float(vec[bad[0]])!r}")
+    return vec
+
+
 def as_seed(value: Any) -> int | None:
     """Validate a random seed: a non-negative int, or ``None``.
 
@@ -271,11 +289,7 @@ def make_problem(
         ("max_acceleration", max_acceleration),
         ("max_jerk", max_jerk),
     ):
-        vec = as_vector(name, value, n)
-        if not (vec > 0.0).all():
-            bad = np.flatnonzero(vec <= 0.0)
-            raise InputError(f"{name}[{bad[0]}]: must be > 0, got {float(vec[bad[0]])!r}")
-        limits.append(vec)
+        limits.append(as_limit(name, value, n))
     _check_range(start_v, goal_v, limits)
     names = _joint_names(joint_names, n)
     return Problem(start_v, goal_v, limits[0], limits[1], limits[2], names)
