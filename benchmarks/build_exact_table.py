@@ -37,9 +37,14 @@ def main() -> None:
     args = ap.parse_args()
     x, z = exact.table_nodes()
     t0 = time.perf_counter()
+    # The single-term minimizers first: the node solves start from them.
+    single = exact.solve_single_term_minimizers()
+    exact.single_term_minimizers.cache_clear()
+    exact._table_file.cache_clear()
+    exact._table_file()["single_shapes"] = single  # the nodes use the fresh ones
     shapes = solve_nodes(x, z)
     print(f"{x.size} x {z.size} nodes solved in {time.perf_counter() - t0:.1f} s")
-    np.savez_compressed(args.out, x=x, z=z, shapes=shapes)
+    np.savez_compressed(args.out, x=x, z=z, shapes=shapes, single_shapes=single)
     print(f"wrote {args.out} ({args.out.stat().st_size} bytes)")
 
 

@@ -126,3 +126,11 @@ def test_outside_the_table_is_the_direct_solve():
     b = exact.minimize_shapes(coeffs, table=False)
     np.testing.assert_array_equal(a[0], b[0])
     np.testing.assert_array_equal(a[1], b[1])
+
+
+def test_shipped_single_term_minimizers_are_reproducible():
+    """The shipped minimizers of S1, S2, S3 alone equal a fresh multi-start solve,
+    and the peaks used with them are recomputed by the current kernel."""
+    shipped, peaks = exact.single_term_minimizers()
+    np.testing.assert_allclose(exact.solve_single_term_minimizers(), shipped, rtol=0, atol=1e-9)
+    np.testing.assert_array_equal(peaks, profile.normalized_peaks(shipped[:, 0], shipped[:, 1]))

@@ -15,10 +15,10 @@ are the ``r``-th forward differences scaled by ``n!/(n-r)!`` (the hodograph).
 from __future__ import annotations
 
 import functools
+import math
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.special import comb
 
 __all__ = ["bernstein_basis", "bernstein_rows", "hodograph", "elevate", "evaluate", "derivatives"]
 
@@ -91,7 +91,7 @@ def bernstein_rows(degree: int, x: FloatArray) -> FloatArray:
 @functools.cache
 def _binomials(degree: int) -> FloatArray:
     """Row ``degree`` of Pascal's triangle, exact in float64 for the degrees used here."""
-    row: FloatArray = comb(degree, np.arange(degree + 1), exact=False)
+    row: FloatArray = np.array([math.comb(degree, i) for i in range(degree + 1)], dtype=np.float64)
     row.setflags(write=False)
     return row
 

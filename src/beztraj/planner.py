@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -10,7 +11,6 @@ from numpy.typing import ArrayLike
 from beztraj import profile
 from beztraj.errors import InputError
 from beztraj.problem import Problem, as_seed, make_problem
-from beztraj.shaping import ShapedTrajectory, plan_shaped
 from beztraj.solvers import (
     SOLVERS,
     APSOSettings,
@@ -21,6 +21,9 @@ from beztraj.solvers import (
 )
 from beztraj.sync import SYNC_MODES, phase_limits, time_synchronize
 from beztraj.trajectory import Trajectory
+
+if TYPE_CHECKING:
+    from beztraj.shaping import ShapedTrajectory
 
 __all__ = ["DEFAULT_SOLVER", "plan", "plan_problem"]
 
@@ -103,6 +106,9 @@ def plan(
     ([1.0], [0.0])
     """
     if shaper is not None:
+        # Imported here: shaping needs scipy.optimize, which plain plans do not.
+        from beztraj.shaping import plan_shaped
+
         if natural_frequency is None:
             raise InputError("natural_frequency: required with shaper (rad/s)")
         return plan_shaped(

@@ -31,7 +31,6 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.optimize import brentq, minimize
 
 from beztraj import profile
 from beztraj.errors import InputError
@@ -392,6 +391,8 @@ def _min_unshaped_duration(violation: object, upper: float) -> float:
             break
     else:
         return lower
+    from scipy.optimize import brentq  # here: plain plans need no scipy.optimize
+
     root = float(brentq(g, lower, upper, xtol=1e-13, rtol=4 * np.finfo(float).eps))
     step = max(abs(root), 1.0) * 1e-12
     while g(root) > 0.0:  # type: ignore[operator]
@@ -433,6 +434,8 @@ def _optimize_joint(
     scores = [unshaped_duration(x) for x in candidates]
     order = np.argsort(scores)
     best_x, best_t = candidates[int(order[0])], float(scores[int(order[0])])
+    from scipy.optimize import minimize  # here: plain plans need no scipy.optimize
+
     for i in order[:2]:
         res = minimize(
             unshaped_duration,

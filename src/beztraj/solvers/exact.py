@@ -146,9 +146,26 @@ def _shape_grid() -> tuple[FloatArray, FloatArray]:
     return grid, peaks
 
 
+def solve_single_term_minimizers() -> FloatArray:
+    """Solve the global minimizers of ``S_1``, ``S_2``, ``S_3`` alone (multi-start).
+
+    Returns
+    -------
+    ndarray, shape (3, 2)
+        Row ``r``: the ``(m_t, m_p)`` minimizing ``S_{r+1}`` over the box. The
+        build script ships them with the table; a test re-solves and compares.
+    """
+    shapes, _ = _minimize_direct(np.eye(3), starts=None)
+    return shapes
+
+
 @functools.cache
 def single_term_minimizers() -> tuple[FloatArray, FloatArray]:
-    """Global minimizers of ``S_1``, ``S_2``, ``S_3`` alone, solved once.
+    """Global minimizers of ``S_1``, ``S_2``, ``S_3`` alone, with certified peaks.
+
+    The shapes are read from the shipped table file (solving them costs about
+    0.3 s, which every process would otherwise pay on its first plan); the peaks
+    are recomputed here, so they are the certified peaks of the current kernel.
 
     Returns
     -------
@@ -163,8 +180,10 @@ def single_term_minimizers() -> tuple[FloatArray, FloatArray]:
     >>> bool(np.all(np.diag(peaks) <= _shape_grid()[1].min(axis=1)))
     True
     """
-    coeffs = np.eye(3)
-    shapes, peaks = _minimize_direct(coeffs, starts=None)
+    shapes = np.array(_table_file()["single_shapes"], dtype=np.float64)
+    if shapes.shape != (3, 2):
+        raise RuntimeError(f"{_TABLE_FILE}: stale; run benchmarks/build_exact_table.py")
+    peaks = profile.normalized_peaks(shapes[:, 0], shapes[:, 1])
     shapes.setflags(write=False)
     peaks.setflags(write=False)
     return shapes, peaks
@@ -292,12 +311,19 @@ def table_nodes() -> tuple[FloatArray, FloatArray]:
 
 
 @functools.cache
+def _table_file() -> dict[str, FloatArray]:
+    """Every array of the shipped table file, read once."""
+    with resources.files("beztraj").joinpath("data").joinpath(_TABLE_FILE).open("rb") as f:
+        with np.load(f) as data:
+            return {key: np.array(data[key]) for key in data.files}
+
+
+@functools.cache
 def _table() -> FloatArray:
     """The shipped optimal shapes at :func:`table_nodes`, shape (nx, nz, 2)."""
-    with resources.files("beztraj").joinpath("data").joinpath(_TABLE_FILE).open("rb") as f:
-        data = np.load(f)
-        shapes: FloatArray = np.array(data["shapes"], dtype=np.float64)
-        x, z = data["x"], data["z"]
+    data = _table_file()
+    shapes: FloatArray = np.array(data["shapes"], dtype=np.float64)
+    x, z = data["x"], data["z"]
     nx, nz = table_nodes()
     if shapes.shape != (nx.size, nz.size, 2) or not (
         np.array_equal(x, nx) and np.array_equal(z, nz)
