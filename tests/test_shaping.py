@@ -142,3 +142,26 @@ def test_bad_inputs() -> None:
         plan_shaped(*MOVE, shaper="zv", natural_frequency=-3.0)
     with pytest.raises(InputError, match="^damping_ratio:"):
         make_shaper("zv", 10.0, 1.2)
+
+
+def test_multi_joint_plan_shaped_reoptimized() -> None:
+    """Re-optimizing every joint for the shaped time keeps limits and rest, and is
+    never slower than shaping the plain plan."""
+    move = ([0.0, 1.0], [0.8, 0.2], [1.24, 2.0], [6.0, 8.0], [80.0, 50.0])
+    limits = np.array(move[2:])
+    fast = plan_shaped(*move, shaper="zv", natural_frequency=150.8, damping_ratio=0.03)
+    plain = plan_shaped(
+        *move, shaper="zv", natural_frequency=150.8, damping_ratio=0.03, reoptimize=False
+    )
+    assert fast.duration <= plain.duration * (1 + 1e-12)
+    for m in (fast, plain):
+        peaks = np.stack([m.peak_velocity, m.peak_acceleration, m.peak_jerk])
+        assert np.all(peaks <= limits * (1 + 1e-9))  # certified peaks, rounding only
+        t = np.linspace(0.0, m.duration, 20_001)
+        _, qd, qdd, qddd = m.at_time(t)
+        dense = np.stack([np.abs(x).max(axis=0) for x in (qd, qdd, qddd)])
+        assert np.all(dense <= peaks * (1 + 1e-12))  # samples never beat the suprema
+        q0, *d0 = m.at_time(0.0)
+        q1, *d1 = m.at_time(m.duration)
+        assert q0.tolist() == [0.0, 1.0] and q1.tolist() == [0.8, 0.2]
+        assert all(np.all(np.abs(x) <= 1e-12) for x in d0 + d1)
