@@ -34,7 +34,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from beztraj import profile
 from beztraj.errors import InputError
-from beztraj.motion import Motion
+from beztraj.motion import Motion, frozen_array
 from beztraj.problem import as_limit, as_vector, make_problem
 
 __all__ = [
@@ -337,12 +337,6 @@ def _polynomial_joint(
 # ------------------------------------------------------------------ the motions
 
 
-def _frozen(array: ArrayLike) -> FloatArray:
-    out = np.array(array, dtype=np.float64)
-    out.setflags(write=False)
-    return out
-
-
 class _SynchronizedBaseline(Motion):
     """Joints in their own minimal times, stretched to the slowest (eq 18-20)."""
 
@@ -365,10 +359,10 @@ class _SynchronizedBaseline(Motion):
         duration = float(durations.max())
         factors = durations / duration if duration > 0.0 else np.zeros_like(durations)
         set_ = object.__setattr__
-        set_(self, "start", _frozen(start))
-        set_(self, "goal", _frozen(goal))
-        set_(self, "joint_durations", _frozen(durations))
-        set_(self, "sync_factors", _frozen(factors))
+        set_(self, "start", frozen_array(start))
+        set_(self, "goal", frozen_array(goal))
+        set_(self, "joint_durations", frozen_array(durations))
+        set_(self, "sync_factors", frozen_array(factors))
         set_(self, "_joints", tuple(joints))
         set_(self, "_duration", duration)
 
@@ -390,7 +384,7 @@ class _SynchronizedBaseline(Motion):
 
     def _peak(self, order: int) -> FloatArray:
         own = np.array([jp.peaks[order - 1] for jp in self._joints])
-        return _frozen(own * self.sync_factors**order)
+        return frozen_array(own * self.sync_factors**order)
 
     @property
     def peak_velocity(self) -> FloatArray:
@@ -414,7 +408,7 @@ class _SynchronizedBaseline(Motion):
         for jp, c in zip(self._joints, self.sync_factors, strict=False):
             if c > 0.0:
                 cuts.extend(x / c for x in jp.breakpoints)
-        return _frozen(np.unique(np.clip(cuts, 0.0, self.duration)))
+        return frozen_array(np.unique(np.clip(cuts, 0.0, self.duration)))
 
     def _evaluate(self, t: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
         flat = t.ravel()
@@ -692,23 +686,23 @@ class TimeScaled(Motion):
     @property
     def peak_velocity(self) -> FloatArray:
         """Certified peak ``|qd|``, units/s, shape (n_dof,)."""
-        return _frozen(self.inner.peak_velocity * self.factor)
+        return frozen_array(self.inner.peak_velocity * self.factor)
 
     @property
     def peak_acceleration(self) -> FloatArray:
         """Certified peak ``|qdd|``, units/s², shape (n_dof,)."""
-        return _frozen(self.inner.peak_acceleration * self.factor**2)
+        return frozen_array(self.inner.peak_acceleration * self.factor**2)
 
     @property
     def peak_jerk(self) -> FloatArray:
         """Certified peak ``|qddd|``, units/s³, shape (n_dof,)."""
-        return _frozen(self.inner.peak_jerk * self.factor**3)
+        return frozen_array(self.inner.peak_jerk * self.factor**3)
 
     @property
     def breakpoints(self) -> FloatArray:
         """Breakpoints of the inner motion, rescaled, s."""
         inner_cuts = getattr(self.inner, "breakpoints", np.array([0.0, self.inner.duration]))
-        return _frozen(np.asarray(inner_cuts) / self.factor)
+        return frozen_array(np.asarray(inner_cuts) / self.factor)
 
     def _evaluate(self, t: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
         q, qd, qdd, qddd = self.inner._evaluate(t * self.factor)

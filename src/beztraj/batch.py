@@ -15,6 +15,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from beztraj.errors import InputError
+from beztraj.motion import frozen_array
 from beztraj.problem import MAX_DOF, check_numerical_range, make_problem
 from beztraj.solvers import JointLimits, ShapeSolution, solve_exact
 from beztraj.trajectory import Trajectory
@@ -22,12 +23,6 @@ from beztraj.trajectory import Trajectory
 __all__ = ["BatchResult", "plan_batch"]
 
 FloatArray = NDArray[np.float64]
-
-
-def _frozen(array: ArrayLike) -> FloatArray:
-    out = np.array(array, dtype=np.float64)
-    out.setflags(write=False)
-    return out
 
 
 @dataclass(frozen=True, eq=False)
@@ -170,15 +165,15 @@ def plan_batch(
     with np.errstate(divide="ignore", invalid="ignore"):
         factors = np.where(duration[:, None] > 0.0, joint_durations / duration[:, None], 0.0)
     return BatchResult(
-        start=_frozen(q0),
-        goal=_frozen(q1),
-        max_velocity=_frozen(v),
-        max_acceleration=_frozen(a),
-        max_jerk=_frozen(j),
-        duration=_frozen(duration),
-        joint_durations=_frozen(joint_durations),
-        sync_factors=_frozen(factors),
-        m_t=_frozen(sol.m_t.reshape(shape)),
-        m_p=_frozen(sol.m_p.reshape(shape)),
-        normalized_peaks=_frozen(sol.normalized_peaks.reshape((3,) + shape)),
+        start=frozen_array(q0),
+        goal=frozen_array(q1),
+        max_velocity=frozen_array(v),
+        max_acceleration=frozen_array(a),
+        max_jerk=frozen_array(j),
+        duration=frozen_array(duration),
+        joint_durations=frozen_array(joint_durations),
+        sync_factors=frozen_array(factors),
+        m_t=frozen_array(sol.m_t.reshape(shape)),
+        m_p=frozen_array(sol.m_p.reshape(shape)),
+        normalized_peaks=frozen_array(sol.normalized_peaks.reshape((3,) + shape)),
     )

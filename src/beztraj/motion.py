@@ -15,13 +15,26 @@ from numpy.typing import ArrayLike, NDArray
 
 from beztraj.errors import InputError
 
-__all__ = ["Motion", "sample_times", "check_times"]
+__all__ = ["Motion", "check_times", "frozen_array", "sample_times"]
 
 FloatArray = NDArray[np.float64]
 
 #: Relative tolerance under which ``duration`` counts as a multiple of ``dt``
 #: (so no near-duplicate last row is appended by :func:`sample_times`).
 _GRID_RTOL = 1e-9
+
+
+def frozen_array(array: ArrayLike) -> FloatArray:
+    """A read-only float64 copy: how motions hand out their arrays.
+
+    Examples
+    --------
+    >>> frozen_array([1, 2]).flags.writeable
+    False
+    """
+    out = np.array(array, dtype=np.float64)
+    out.setflags(write=False)
+    return out
 
 
 def sample_times(duration: float, dt: float) -> FloatArray:

@@ -34,7 +34,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from beztraj import profile
 from beztraj.errors import InputError
-from beztraj.motion import Motion
+from beztraj.motion import Motion, frozen_array
 from beztraj.problem import make_problem
 from beztraj.trajectory import BezierMotion
 from beztraj.vibration import PiecewiseSmooth
@@ -136,12 +136,6 @@ def make_shaper(name: str, natural_frequency: float, damping_ratio: float = 0.0)
     amplitudes[0] = 1.0 - math.fsum(amplitudes[1:])  # sum exactly 1 in floating point
     times = tuple(i * half for i in range(len(raw)))
     return Shaper(name, tuple(amplitudes), times, mode.natural_frequency, xi)
-
-
-def _frozen(array: ArrayLike) -> FloatArray:
-    out = np.array(array, dtype=np.float64)
-    out.setflags(write=False)
-    return out
 
 
 def _breakpoints(motion: Motion) -> FloatArray:
@@ -262,7 +256,7 @@ class ShapedTrajectory(Motion):
             raise InputError(f"shaper: must be a Shaper, got {type(shaper).__name__}")
         object.__setattr__(self, "inner", inner)
         object.__setattr__(self, "shaper", shaper)
-        object.__setattr__(self, "_peaks", _frozen(certified_suprema(self, self.breakpoints)))
+        object.__setattr__(self, "_peaks", frozen_array(certified_suprema(self, self.breakpoints)))
 
     def __setattr__(self, name: str, value: object) -> None:
         raise AttributeError(f"ShapedTrajectory is immutable; cannot set {name!r}")
@@ -293,24 +287,24 @@ class ShapedTrajectory(Motion):
         """Inner breakpoints shifted by every impulse time, s; shape (k,)."""
         inner_cuts = np.union1d(_breakpoints(self.inner), [0.0, self.inner.duration])
         cuts = (inner_cuts[None, :] + np.array(self.shaper.times)[:, None]).ravel()
-        return _frozen(np.unique(cuts))
+        return frozen_array(np.unique(cuts))
 
     @property
     def peak_velocity(self) -> FloatArray:
         """Certified peak ``|qd|`` per joint, units/s, shape (n_dof,)."""
-        return _frozen(self._peaks[0])
+        return frozen_array(self._peaks[0])
 
     @property
     def peak_acceleration(self) -> FloatArray:
         """Certified peak ``|qdd|`` per joint, units/s², shape (n_dof,)."""
-        return _frozen(self._peaks[1])
+        return frozen_array(self._peaks[1])
 
     @property
     def peak_jerk(self) -> FloatArray:
         """Certified peak ``|qddd|`` per joint, units/s³, shape (n_dof,)."""
         if not self.jerk_is_bounded:
             return self.inner.peak_jerk  # raises for impulsive jerk
-        return _frozen(self._peaks[2])
+        return frozen_array(self._peaks[2])
 
     def _evaluate(self, t: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
         out = None

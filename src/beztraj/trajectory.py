@@ -8,7 +8,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from beztraj import profile
-from beztraj.motion import Motion
+from beztraj.motion import Motion, frozen_array
 
 if TYPE_CHECKING:
     from beztraj.problem import Problem
@@ -17,12 +17,6 @@ if TYPE_CHECKING:
 __all__ = ["BezierMotion", "Trajectory"]
 
 FloatArray = NDArray[np.float64]
-
-
-def _frozen(array: Any) -> FloatArray:
-    out = np.array(array, dtype=np.float64)
-    out.setflags(write=False)
-    return out
 
 
 class BezierMotion(Motion):
@@ -70,14 +64,14 @@ class BezierMotion(Motion):
         normalized_peaks: ArrayLike | None = None,
     ) -> None:
         setattr_ = object.__setattr__
-        setattr_(self, "start", _frozen(start))
-        setattr_(self, "goal", _frozen(goal))
-        setattr_(self, "m_t", _frozen(m_t))
-        setattr_(self, "m_p", _frozen(m_p))
+        setattr_(self, "start", frozen_array(start))
+        setattr_(self, "goal", frozen_array(goal))
+        setattr_(self, "m_t", frozen_array(m_t))
+        setattr_(self, "m_p", frozen_array(m_p))
         setattr_(self, "_duration", float(duration))
         if normalized_peaks is None:
             normalized_peaks = profile.normalized_peaks(self.m_t, self.m_p)
-        setattr_(self, "normalized_peaks", _frozen(normalized_peaks))
+        setattr_(self, "normalized_peaks", frozen_array(normalized_peaks))
 
     def __setattr__(self, name: str, value: object) -> None:
         raise AttributeError(f"{type(self).__name__} is immutable; cannot set {name!r}")
@@ -97,7 +91,7 @@ class BezierMotion(Motion):
         dist = np.abs(self.goal - self.start)
         with np.errstate(divide="ignore", invalid="ignore"):
             out = dist * self.normalized_peaks[order - 1] / np.asarray(duration) ** order
-        return _frozen(np.where(dist > 0.0, out, 0.0))
+        return frozen_array(np.where(dist > 0.0, out, 0.0))
 
     @property
     def peak_velocity(self) -> FloatArray:
@@ -195,8 +189,8 @@ class Trajectory(BezierMotion):
         setattr_ = object.__setattr__
         setattr_(self, "problem", problem)
         setattr_(self, "solution", solution)
-        setattr_(self, "joint_durations", _frozen(solution.durations))
-        setattr_(self, "sync_factors", _frozen(sync_factors))
+        setattr_(self, "joint_durations", frozen_array(solution.durations))
+        setattr_(self, "sync_factors", frozen_array(sync_factors))
         setattr_(self, "solver", str(solver))
         setattr_(self, "sync", str(sync))
 
@@ -218,7 +212,7 @@ class Trajectory(BezierMotion):
         Rows: velocity (units/s), acceleration (units/s²), jerk (units/s³): the
         "before synchronization" columns of the paper's Table 2.
         """
-        return _frozen([self._peaks(r, self.joint_durations) for r in (1, 2, 3)])
+        return frozen_array([self._peaks(r, self.joint_durations) for r in (1, 2, 3)])
 
     def plot(self, path: str | None = None, **kwargs: Any) -> Any:
         """Plot position, velocity, acceleration and jerk with the limits (needs ``plot`` extra).
