@@ -19,14 +19,9 @@ OUT = Path(__file__).parent / "sensitivity.png"
 
 
 def main() -> None:
+    """Draw and save the figure."""
     t4 = paper.TABLE4
-    move = (
-        [0.0],
-        [t4["distance"]],
-        [t4["max_velocity"]],
-        [t4["max_acceleration"]],
-        [t4["max_jerk"]],
-    )
+    move = paper.table4_move()
     mode = dict(natural_frequency=t4["natural_frequency"], damping_ratio=t4["damping_ratio"])
     motions = {
         "bezier (this method)": beztraj.plan(*move),

@@ -18,6 +18,7 @@ __all__ = [
     "TABLE2_PRINTED",
     "TABLE3_PRESENT",
     "TABLE4",
+    "table4_move",
     "VIBRATION_PRINTED_UM",
 ]
 
@@ -83,6 +84,25 @@ TABLE4 = {
     "damping_ratio": 0.03,
     "duration": 1.0,  # s, both profiles of Fig 7
 }
+
+
+def table4_move() -> tuple[list[float], list[float], list[float], list[float], list[float]]:
+    """Table 4 as ``(start, goal, max_velocity, max_acceleration, max_jerk)`` of one axis.
+
+    Examples
+    --------
+    >>> table4_move()[1], table4_move()[4]
+    ([0.8], [80.0])
+    """
+    t4 = TABLE4
+    return (
+        [0.0],
+        [t4["distance"]],
+        [t4["max_velocity"]],
+        [t4["max_acceleration"]],
+        [t4["max_jerk"]],
+    )
+
 
 #: Section 4.2: residual vibration peak-to-peak as printed, micrometres.
 VIBRATION_PRINTED_UM = {"bezier": 2.6, "asymmetric-sine-jerk": 4.8}

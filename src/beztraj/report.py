@@ -158,13 +158,7 @@ def paper_results(seed: int = 0) -> PaperResults:
         problem.max_jerk,
     )
     t4 = paper.TABLE4
-    move = (
-        [0.0],
-        [t4["distance"]],
-        [t4["max_velocity"]],
-        [t4["max_acceleration"]],
-        [t4["max_jerk"]],
-    )
+    move = paper.table4_move()
     own: dict[str, Motion] = {"Bezier": plan(*move, seed=seed), "sine-jerk": SineJerkSCurve(*move)}
     common: dict[str, Motion] = {k: TimeScaled(m, t4["duration"]) for k, m in own.items()}
     base = BaseModel(t4["mass_ratio"], t4["natural_frequency"], t4["damping_ratio"])
