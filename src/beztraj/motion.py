@@ -25,13 +25,24 @@ _GRID_RTOL = 1e-9
 
 
 def frozen_array(array: ArrayLike) -> FloatArray:
-    """A read-only float64 copy: how motions hand out their arrays.
+    """A read-only float64 array that nobody can write to: how motions hand out arrays.
+
+    A float64 array that is already read-only, and owns its data or views read-only
+    data, is returned as it is (the planner's own results); anything else is copied.
 
     Examples
     --------
-    >>> frozen_array([1, 2]).flags.writeable
+    >>> a = frozen_array([1, 2])
+    >>> a.flags.writeable, frozen_array(a) is a
+    (False, True)
+    >>> b = np.ones(2)
+    >>> frozen_array(b[::-1].view()) is b
     False
     """
+    if type(array) is np.ndarray and array.dtype.char == "d" and not array.flags.writeable:
+        base = array.base
+        if base is None or (type(base) is np.ndarray and not base.flags.writeable):
+            return array
     out = np.array(array, dtype=np.float64)
     out.setflags(write=False)
     return out

@@ -34,6 +34,8 @@ rather than returning a wrong number.
 
 from __future__ import annotations
 
+import functools
+import itertools
 import math
 import numbers
 from collections.abc import Sequence
@@ -43,6 +45,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from beztraj._compat import cbrt
 from beztraj.errors import InputError
 
 __all__ = [
@@ -81,8 +84,18 @@ DISPLACEMENT_MIN = 1e-150
 
 _LIMIT_NAMES = ("max_velocity", "max_acceleration", "max_jerk")
 
+#: Joints up to which :func:`make_problem` first tries :func:`_small_problem`: for a
+#: few joints, float arithmetic beats the ~20 numpy calls of the general checks.
+SMALL_DOF = 32
+_PLAIN_NUMBER_TYPES = frozenset({float, int})
+#: :func:`_small_problem` accepts only inputs this far (relative) inside every edge
+#: of the numerical range, so rounding differences between its float arithmetic
+#: and the array checks cannot change a verdict; inputs nearer an edge (and every
+#: bad input) take the general checks, which name the problem.
+_INNER_MARGIN = 1e-9
 
-@dataclass(frozen=True, eq=False)
+
+@dataclass(frozen=True, eq=False, slots=True)
 class Problem:
     """A rest-to-rest move of ``n_dof`` joints under velocity, acceleration, jerk limits.
 
@@ -237,8 +250,8 @@ def as_seed(value: Any) -> int | None:
     >>> as_seed(3)
     3
     """
-    if value is None:
-        return None
+    if value is None or (type(value) is int and value >= 0):
+        return value
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Integral):
         raise InputError(f"seed: must be a non-negative integer, got {type(value).__name__}")
     if int(value) < 0:
@@ -280,6 +293,9 @@ def make_problem(
     ...
     beztraj.errors.InputError: max_acceleration[0]: must be > 0, got 0.0
     """
+    small = _small_problem((start, goal, max_velocity, max_acceleration, max_jerk), joint_names)
+    if small is not None:
+        return small
     start_v = as_vector("start", start)
     n = start_v.shape[0]
     goal_v = as_vector("goal", goal, n)
@@ -293,6 +309,64 @@ def make_problem(
     _check_range(start_v, goal_v, limits)
     names = _joint_names(joint_names, n)
     return Problem(start_v, goal_v, limits[0], limits[1], limits[2], names)
+
+
+def _small_problem(vectors: tuple[Any, ...], joint_names: Sequence[str] | None) -> Problem | None:
+    """:func:`make_problem` for a few joints given as plain numbers, or ``None``.
+
+    Accepts only what the general checks accept: ``vectors`` (start, goal and the
+    three limits) must each be a list or tuple of ``float``/``int`` or a 1-D real
+    array, of one length ``n <= SMALL_DOF``, finite, and strictly inside the
+    numerical range by ``_INNER_MARGIN``. ``None`` sends the input to the general
+    checks (which raise for a bad input). The five vectors become one read-only
+    ``(5, n)`` array whose rows the :class:`Problem` holds.
+    """
+    first = vectors[0]
+    n = len(first) if type(first) in (list, tuple, np.ndarray) else 0
+    if not 0 < n <= SMALL_DOF:
+        return None
+    plain = []
+    for vec in vectors:
+        kind = type(vec)
+        if kind is list or kind is tuple:
+            if len(vec) != n:
+                return None
+            plain.append(vec)
+        elif kind is not np.ndarray or vec.shape != (n,) or vec.dtype.kind not in "iuf":
+            return None
+    if not set(map(type, itertools.chain.from_iterable(plain))) <= _PLAIN_NUMBER_TYPES:
+        return None
+    try:
+        stacked = np.array(vectors, dtype=np.float64)
+    except OverflowError:  # an int beyond the float range: the general checks name it
+        return None
+    lo = LIMIT_RANGE[0] * (1.0 + _INNER_MARGIN)
+    hi = LIMIT_RANGE[1] * (1.0 - _INNER_MARGIN)
+    t_lo = TIME_SCALE_RANGE[0] * (1.0 + _INNER_MARGIN)
+    t_hi = TIME_SCALE_RANGE[1] * (1.0 - _INNER_MARGIN)
+    d_min = DISPLACEMENT_MIN * (1.0 + _INNER_MARGIN)
+    p_max = POSITION_MAX * (1.0 - _INNER_MARGIN)
+    sqrt = math.sqrt
+    # Every comparison is False for NaN, so non-finite values fall through to None.
+    for q0, q1, v, a, j in zip(*stacked.tolist(), strict=True):
+        if not (lo <= v <= hi and lo <= a <= hi and lo <= j <= hi):
+            return None
+        if not (-p_max <= q0 <= p_max and -p_max <= q1 <= p_max):
+            return None
+        dist = abs(q1 - q0)
+        if dist != 0.0:
+            tau = max(dist / v, sqrt(dist / a), cbrt(dist / j))
+            if not (dist >= d_min and t_lo <= tau <= t_hi):
+                return None
+    names = _default_names(n) if joint_names is None else _joint_names(joint_names, n)
+    stacked.setflags(write=False)
+    return Problem(stacked[0], stacked[1], stacked[2], stacked[3], stacked[4], names)
+
+
+@functools.lru_cache(maxsize=64)
+def _default_names(n: int) -> tuple[str, ...]:
+    """``("j1", ..., "jn")``."""
+    return tuple(f"j{i + 1}" for i in range(n))
 
 
 def _in_range(start: FloatArray, goal: FloatArray, limits: list[FloatArray]) -> bool:
@@ -399,7 +473,7 @@ def _check_range(start: FloatArray, goal: FloatArray, limits: list[FloatArray]) 
 
 def _joint_names(joint_names: Sequence[str] | None, n: int) -> tuple[str, ...]:
     if joint_names is None:
-        return tuple(f"j{i + 1}" for i in range(n))
+        return _default_names(n)
     if isinstance(joint_names, str) or not isinstance(joint_names, Sequence):
         raise InputError("joint_names: must be a list of strings")
     if len(joint_names) != n:

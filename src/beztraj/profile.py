@@ -40,6 +40,7 @@ __all__ = [
     "peaks_and_maxima",
     "LocalMaxima",
     "duration_from_peaks",
+    "DURATION_ROUND_UP",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -459,7 +460,7 @@ def _refine_maxima(
 
 #: Durations are rounded up by this factor (about 45 ulp) so that peaks recomputed
 #: from them, ``|D| S_r / T**r``, never exceed a limit through rounding alone.
-_ROUND_UP = 1.0 + 1e-14
+DURATION_ROUND_UP = 1.0 + 1e-14
 
 
 def duration_from_peaks(
@@ -504,4 +505,4 @@ def duration_from_peaks(
             np.cbrt(dist * s3 / max_jerk),
         ]
     )
-    return out * _ROUND_UP
+    return out * DURATION_ROUND_UP

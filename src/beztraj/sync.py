@@ -55,7 +55,9 @@ def time_synchronize(joint_durations: ArrayLike) -> tuple[float, FloatArray]:
     (2.0, [0.5, 1.0, 0.0])
     """
     durations = np.asarray(joint_durations, dtype=np.float64)
-    duration = float(durations.max())
+    # The largest entry is exact either way; for a few joints max() of floats is
+    # the faster of the two.
+    duration = max(durations.tolist()) if durations.size <= 64 else float(durations.max())
     if duration <= 0.0:
         return 0.0, np.zeros_like(durations)
     factors: FloatArray = durations / duration

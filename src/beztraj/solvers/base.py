@@ -21,7 +21,7 @@ STATIONARY_SHAPE = (
 )
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, slots=True)
 class JointLimits:
     """Per-joint data a solver needs, all shape (n,): ``|D|`` and the three limits."""
 
@@ -31,7 +31,7 @@ class JointLimits:
     max_jerk: FloatArray
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, slots=True)
 class ShapeSolution:
     """Optimal shape of each joint, before synchronization.
 

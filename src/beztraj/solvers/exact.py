@@ -47,6 +47,7 @@ shape, so the limits hold with certified suprema. Everything is deterministic.
 from __future__ import annotations
 
 import functools
+import math
 from importlib import resources
 
 import numpy as np
@@ -105,6 +106,8 @@ _SAME_BASIN = 0.05
 #: Smallest trust radius at a table start (its estimated error, see
 #: :func:`_minimize_from_table`); a radius too small only costs a few doublings.
 _TABLE_RADIUS_MIN = 1e-4
+#: Joints up to which :func:`solve_exact` first tries :func:`_certified_small`.
+_SMALL_DOF = 32
 
 
 def shape_costs(peaks: FloatArray, coeffs: FloatArray) -> FloatArray:
@@ -708,6 +711,78 @@ def _stationary_peaks() -> FloatArray:
     return out
 
 
+@functools.cache
+def _certificates() -> tuple[tuple[tuple[float, ...], ...], tuple[tuple[float, ...], ...]]:
+    """Rows ``(m_t, m_p, S_1, S_2, S_3)`` of the certificate shapes, and the term powers.
+
+    Rows 0-2 are the single-term minimizers with their certified peaks, row 3 the
+    stationary shape; the powers are :func:`_single_term_powers`, all as floats.
+    """
+    single, single_peaks = single_term_minimizers()
+    rows = np.vstack(
+        [np.hstack([single, single_peaks.T]), np.hstack([STATIONARY_SHAPE, _stationary_peaks()])]
+    )
+    powers = _single_term_powers()
+    return tuple(map(tuple, rows.tolist())), tuple(map(tuple, powers.tolist()))
+
+
+def _certified_small(limits: JointLimits) -> ShapeSolution | None:
+    """Step 1 of :func:`solve_exact` for a few joints, in float arithmetic.
+
+    The certificate of :func:`minimize_shapes` (the first single-term minimizer
+    that no other term exceeds) without its ~30 numpy calls. At a certified shape
+    the duration is the own term, :math:`c_r S_r^{1/r}`, rounded up as
+    :func:`beztraj.profile.duration_from_peaks` rounds (this product and that
+    function's ``sqrt``/``cbrt`` of a product differ by a few ulp, far inside the
+    ``1e-14`` rounding up). ``None`` when a joint needs the search (mixed regime):
+    the array version then solves all joints.
+
+    Parameters
+    ----------
+    limits : JointLimits
+        Arrays of shape (n,).
+
+    Returns
+    -------
+    ShapeSolution or None
+        Read-only arrays of shape (n,) and (3, n).
+    """
+    rows, ((p00, p01, p02), (p10, p11, p12), (p20, p21, p22)) = _certificates()
+    sqrt, round_up = math.sqrt, profile.DURATION_ROUND_UP
+    # One np.cbrt for all joints: unlike math.cbrt it is exact under scaling by
+    # powers of 8, so durations scale exactly with units (tests/test_scale_invariance).
+    cube_roots = np.cbrt(limits.distance / limits.max_jerk).tolist()
+    out = []
+    for d, v, a, c3 in zip(
+        limits.distance.tolist(),
+        limits.max_velocity.tolist(),
+        limits.max_acceleration.tolist(),
+        cube_roots,
+        strict=True,
+    ):
+        if d == 0.0:
+            m_t, m_p, s1, s2, s3 = rows[3]
+            out.append((m_t, m_p, 0.0, s1, s2, s3))
+            continue
+        c1, c2 = d / v, sqrt(d / a)
+        # Certificate r: the other two terms at the minimizer of term r are not larger.
+        if p01 * c2 <= (own := p00 * c1) and p02 * c3 <= own:
+            m_t, m_p, s1, s2, s3 = rows[0]
+        elif p10 * c1 <= (own := p11 * c2) and p12 * c3 <= own:
+            m_t, m_p, s1, s2, s3 = rows[1]
+        elif p20 * c1 <= (own := p22 * c3) and p21 * c2 <= own:
+            m_t, m_p, s1, s2, s3 = rows[2]
+        else:
+            return None
+        if not 0.0 < own < math.inf:  # a zero or infinite coefficient: the array path
+            return None
+        out.append((m_t, m_p, own * round_up, s1, s2, s3))
+    table = np.array(out)  # (n, 6): m_t, m_p, duration, S_1, S_2, S_3
+    table.setflags(write=False)
+    columns = table.T
+    return ShapeSolution(columns[0], columns[1], columns[2], columns[3:], evaluations=0)
+
+
 def solve_exact(limits: JointLimits) -> ShapeSolution:
     """Globally optimal shape of every joint (deterministic), with certified peaks.
 
@@ -728,6 +803,10 @@ def solve_exact(limits: JointLimits) -> ShapeSolution:
     >>> round(float(sol.durations[0]), 5)
     2.06948
     """
+    if limits.distance.size <= _SMALL_DOF:
+        small = _certified_small(limits)
+        if small is not None:
+            return small
     moving = limits.distance > 0.0
     if moving.all():  # the common case, without the index bookkeeping
         shapes, peaks = minimize_shapes(joint_coefficients(limits))

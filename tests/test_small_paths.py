@@ -1,0 +1,212 @@
+"""The few-joint fast paths agree with the general array paths they stand in for.
+
+``make_problem`` (pure-float validation), ``solve_exact`` (the single-limit
+certificate in float arithmetic), ``time_synchronize`` and ``frozen_array`` each have
+a short path for a few joints; a single plan runs through all of them. Each is
+checked here against the general path on the same input.
+"""
+
+import math
+
+import numpy as np
+import pytest
+from _profiles import profile
+from hypothesis import given
+from hypothesis import strategies as st
+
+from beztraj import _compat
+from beztraj import profile as shape_profile
+from beztraj.motion import frozen_array
+from beztraj.problem import (
+    DISPLACEMENT_MIN,
+    LIMIT_RANGE,
+    POSITION_MAX,
+    SMALL_DOF,
+    TIME_SCALE_RANGE,
+    make_problem,
+)
+from beztraj.solvers import JointLimits, exact, solve_exact
+from beztraj.sync import time_synchronize
+
+FIELDS = ("start", "goal", "max_velocity", "max_acceleration", "max_jerk")
+
+
+class Listish(list):
+    """A list the fast path does not take (``type(x) is list`` fails): general checks."""
+
+
+def general_problem(vectors):
+    return make_problem(*(Listish(v) for v in vectors))
+
+
+def outcome(fn):
+    try:
+        return fn(), None
+    except ValueError as err:
+        return None, str(err)
+
+
+magnitude = st.floats(-12, 12).map(lambda e: 10.0**e)
+signed = st.tuples(magnitude, st.booleans()).map(lambda p: p[0] if p[1] else -p[0])
+edges = st.sampled_from(
+    [
+        LIMIT_RANGE[0],
+        LIMIT_RANGE[1],
+        LIMIT_RANGE[0] * (1 - 1e-12),
+        LIMIT_RANGE[1] * (1 + 1e-12),
+        POSITION_MAX,
+        -POSITION_MAX,
+        DISPLACEMENT_MIN,
+        TIME_SCALE_RANGE[0],
+        TIME_SCALE_RANGE[1],
+        0.0,
+        -0.0,
+        math.nan,
+        math.inf,
+        -math.inf,
+        1e308,
+    ]
+)
+entry = st.one_of(signed, edges, st.integers(-(10**6), 10**6), st.just(0))
+
+
+@st.composite
+def vector_sets(draw):
+    """Five vectors of one length; mostly valid, with edge values and bad entries mixed in."""
+    n = draw(st.integers(1, 12))
+    vectors = [draw(st.lists(entry, min_size=n, max_size=n)) for _ in FIELDS]
+    if draw(st.booleans()):  # a valid problem: positive limits, some joints stationary
+        vectors[2:] = [[abs(x) or 1.0 for x in v] for v in vectors[2:]]
+        pairs = zip(vectors[1], vectors[0], strict=True)
+        vectors[1] = [q if draw(st.booleans()) else s for q, s in pairs]
+    return vectors
+
+
+@profile(max_examples=400)
+@given(vector_sets())
+def test_small_problem_equals_the_general_checks(vectors):
+    small, small_err = outcome(lambda: make_problem(*vectors))
+    general, general_err = outcome(lambda: general_problem(vectors))
+    assert small_err == general_err
+    if small is not None:
+        for field in FIELDS:
+            np.testing.assert_array_equal(getattr(small, field), getattr(general, field))
+            assert not getattr(small, field).flags.writeable
+        assert small.joint_names == general.joint_names
+
+
+def test_small_problem_refuses_at_every_edge():
+    """At the range's edges the fast path defers; the general checks give the verdict."""
+    ok = dict(start=[0.0], goal=[1.0], max_velocity=[1.0], max_acceleration=[1.0], max_jerk=[1.0])
+    for changes in (
+        {"max_jerk": [LIMIT_RANGE[0]], "goal": [1e-30]},
+        {"max_velocity": [LIMIT_RANGE[1]]},
+        {"start": [POSITION_MAX], "goal": [POSITION_MAX - 1e90]},
+        {"goal": [DISPLACEMENT_MIN], "max_velocity": [1e-100], "max_acceleration": [1e-100]},
+    ):
+        vectors = [changes.get(f, ok[f]) for f in FIELDS]
+        small, small_err = outcome(lambda v=vectors: make_problem(*v))
+        general, general_err = outcome(lambda v=vectors: general_problem(v))
+        assert small_err == general_err
+
+
+def test_small_problem_takes_arrays_and_tuples_and_names():
+    arrays = [np.array([0.0, 1.0]), (1, 3), np.array([1, 2]), [1.0, 2.0], (3.0, 4.0)]
+    p = make_problem(*arrays, joint_names=["a", "b"])
+    assert p.joint_names == ("a", "b")
+    np.testing.assert_array_equal(p.displacement, [1.0, 2.0])
+    with pytest.raises(ValueError, match="joint_names: names must be unique"):
+        make_problem(*arrays, joint_names=["a", "a"])
+
+
+def array_path(limits: JointLimits, n: int):
+    """Solve the joints padded past SMALL_DOF, so solve_exact takes the array path."""
+    reps = SMALL_DOF // n + 1
+    tiled = JointLimits(*(np.tile(x, reps) for x in vars_of(limits)))
+    sol = solve_exact(tiled)
+    return sol.m_t[:n], sol.m_p[:n], sol.durations[:n], sol.normalized_peaks[:, :n]
+
+
+def vars_of(limits):
+    return (limits.distance, limits.max_velocity, limits.max_acceleration, limits.max_jerk)
+
+
+@profile(max_examples=300)
+@given(
+    st.integers(1, 12).flatmap(
+        lambda n: st.lists(
+            st.tuples(
+                st.one_of(st.just(0.0), st.floats(-6, 6).map(lambda e: 10.0**e)),
+                *(st.floats(-6, 6).map(lambda e: 10.0**e) for _ in range(3)),
+            ),
+            min_size=n,
+            max_size=n,
+        )
+    )
+)
+def test_float_certificate_equals_the_array_path(joints):
+    n = len(joints)
+    limits = JointLimits(*(np.array(col) for col in zip(*joints, strict=True)))
+    small = exact._certified_small(limits)
+    m_t, m_p, durations, peaks = array_path(limits, n)
+    if small is None:
+        # Some moving joint is mixed: the array path searched it (no certificate shape).
+        certified = {(r[0], r[1]) for r in exact._certificates()[0][:3]}
+        moving = limits.distance > 0
+        found = {(float(a), float(b)) for a, b in zip(m_t[moving], m_p[moving], strict=True)}
+        assert not found <= certified
+        return
+    np.testing.assert_array_equal(small.m_t, m_t)
+    np.testing.assert_array_equal(small.m_p, m_p)
+    np.testing.assert_array_equal(small.normalized_peaks, peaks)
+    np.testing.assert_allclose(small.durations, durations, rtol=1e-14, atol=0.0)
+    # Certified as the array path is: the peaks at this duration are within the limits.
+    moving = limits.distance > 0
+    for r, limit in enumerate(vars_of(limits)[1:], start=1):
+        peak = limits.distance[moving] * peaks[r - 1, moving] / small.durations[moving] ** r
+        assert np.all(peak <= limit[moving])
+    for array in (small.m_t, small.m_p, small.durations, small.normalized_peaks):
+        assert not array.flags.writeable
+
+
+def test_solve_exact_takes_the_float_certificate_for_a_few_joints():
+    one = np.ones(3)
+    jerk_limited = (one, 10 * one, 10 * one, one)
+    sol = solve_exact(JointLimits(*jerk_limited))
+    assert not sol.durations.flags.writeable  # the float path's read-only table
+    np.testing.assert_array_equal(sol.m_t, exact.single_term_minimizers()[0][2, 0])
+    ref = shape_profile.duration_from_peaks(sol.normalized_peaks, *jerk_limited)
+    np.testing.assert_allclose(sol.durations, ref, rtol=1e-14)
+    mixed = solve_exact(JointLimits(one, one, 2 * one, 5 * one))  # the array path
+    assert mixed.durations.flags.writeable
+
+
+@pytest.mark.parametrize("n", [1, 64, 65, 200])
+def test_time_synchronize_both_sizes(n):
+    durations = np.random.default_rng(n).uniform(0.0, 3.0, n)
+    duration, factors = time_synchronize(durations)
+    assert duration == float(durations.max())
+    np.testing.assert_array_equal(factors, durations / durations.max())
+
+
+def test_frozen_array_shares_only_what_nobody_can_write():
+    owned = np.arange(3.0)
+    owned.setflags(write=False)
+    assert frozen_array(owned) is owned
+    assert frozen_array(owned[1:]).base is owned  # a view of read-only data
+    writable = np.arange(3.0)
+    view = writable[:]
+    view.setflags(write=False)
+    assert frozen_array(view) is not view  # its base can still be written
+    assert frozen_array(writable) is not writable
+    ints = np.arange(3)
+    ints.setflags(write=False)
+    assert frozen_array(ints).dtype == np.float64
+
+
+def test_cube_root_shim_of_python_3_10():
+    values = 10.0 ** np.linspace(-300, 300, 1001)
+    ours = np.array([_compat._numpy_cbrt(float(x)) for x in values])
+    np.testing.assert_allclose(ours**3, values, rtol=1e-15)
+    both = np.array([_compat.cbrt(float(x)) for x in values])
+    np.testing.assert_allclose(both, ours, rtol=1e-15)  # a few ulp, inside the 1e-14 margin
