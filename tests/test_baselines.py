@@ -221,3 +221,14 @@ def test_bad_inputs() -> None:
         make_baseline("cubic", *MOVE)
     with pytest.raises(InputError, match="^duration:"):
         TimeScaled(SCurve(*MOVE), -1.0)
+
+
+def test_wrapped_motions_are_immutable_and_keep_the_inner_joints():
+    from beztraj.shaping import ShapedTrajectory, make_shaper
+
+    move = SCurve([0.0, 0.0], [0.8, 0.4], [1.24, 1.0], [6.0, 6.0], [80.0, 80.0])
+    for wrapped in (TimeScaled(move, 1.0), ShapedTrajectory(move, make_shaper("zv", 150.8))):
+        assert wrapped.n_dof == 2 and wrapped.jerk_is_bounded
+        with pytest.raises(AttributeError, match=f"{type(wrapped).__name__} is immutable"):
+            wrapped.inner = move
+    assert not TimeScaled(TrapezoidalVelocity([0.0], [1.0], [1.0], [2.0]), 3.0).jerk_is_bounded

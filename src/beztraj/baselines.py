@@ -34,7 +34,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from beztraj import profile
 from beztraj.errors import InputError
-from beztraj.motion import Motion, frozen_array
+from beztraj.motion import Motion, WrappedMotion, frozen_array
 from beztraj.problem import as_limit, as_vector, make_problem
 
 __all__ = [
@@ -624,7 +624,7 @@ class TrapezoidalVelocity(_SynchronizedBaseline):
         )
 
 
-class TimeScaled(Motion):
+class TimeScaled(WrappedMotion):
     """Any motion replayed uniformly faster or slower to a new duration.
 
     ``q(t) = inner.q(c t)`` with ``c = inner.duration / duration``: velocity scales by
@@ -645,9 +645,8 @@ class TimeScaled(Motion):
     (1.0, 1.149267)
     """
 
-    __slots__ = ("inner", "_duration", "factor")
+    __slots__ = ("_duration", "factor")
 
-    inner: Motion
     _duration: float
     factor: float
 
@@ -665,23 +664,10 @@ class TimeScaled(Motion):
         object.__setattr__(self, "_duration", float(duration))
         object.__setattr__(self, "factor", inner.duration / float(duration))
 
-    def __setattr__(self, name: str, value: object) -> None:
-        raise AttributeError(f"TimeScaled is immutable; cannot set {name!r}")
-
     @property
     def duration(self) -> float:
         """New duration, s."""
         return self._duration
-
-    @property
-    def n_dof(self) -> int:
-        """Number of joints."""
-        return self.inner.n_dof
-
-    @property
-    def jerk_is_bounded(self) -> bool:
-        """Whether the inner motion's jerk is bounded."""
-        return bool(getattr(self.inner, "jerk_is_bounded", True))
 
     @property
     def peak_velocity(self) -> FloatArray:

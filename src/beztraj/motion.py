@@ -15,7 +15,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from beztraj.errors import InputError
 
-__all__ = ["Motion", "check_times", "frozen_array", "sample_times"]
+__all__ = ["Motion", "WrappedMotion", "check_times", "frozen_array", "sample_times"]
 
 FloatArray = NDArray[np.float64]
 
@@ -181,3 +181,28 @@ class Motion(abc.ABC):
         t = sample_times(self.duration, dt)
         q, qd, qdd, qddd = self._evaluate(t)
         return t, q, qd, qdd, qddd
+
+
+class WrappedMotion(Motion):
+    """A motion derived from another one, ``inner`` (time-scaled, input-shaped, ...).
+
+    Immutable; it has the inner motion's joints and jerk kind. Subclasses set
+    ``inner`` with ``object.__setattr__`` and provide the rest of :class:`Motion`.
+    """
+
+    __slots__ = ("inner",)
+
+    inner: Motion
+
+    def __setattr__(self, name: str, value: object) -> None:
+        raise AttributeError(f"{type(self).__name__} is immutable; cannot set {name!r}")
+
+    @property
+    def n_dof(self) -> int:
+        """Number of joints."""
+        return self.inner.n_dof
+
+    @property
+    def jerk_is_bounded(self) -> bool:
+        """Whether the inner motion's jerk is bounded (``False`` for impulsive jerk)."""
+        return bool(getattr(self.inner, "jerk_is_bounded", True))

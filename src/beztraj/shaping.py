@@ -34,7 +34,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from beztraj import profile
 from beztraj.errors import InputError
-from beztraj.motion import Motion, frozen_array
+from beztraj.motion import Motion, WrappedMotion, frozen_array
 from beztraj.problem import make_problem
 from beztraj.trajectory import BezierMotion
 from beztraj.vibration import PiecewiseSmooth
@@ -215,7 +215,7 @@ def certified_suprema(motion: Motion, cuts: FloatArray) -> FloatArray:
     return out
 
 
-class ShapedTrajectory(Motion):
+class ShapedTrajectory(WrappedMotion):
     """A motion convolved with an input shaper: ``q_s(t) = sum_i A_i q(t - t_i)``.
 
     Parameters
@@ -243,9 +243,8 @@ class ShapedTrajectory(Motion):
     True
     """
 
-    __slots__ = ("inner", "shaper", "_peaks")
+    __slots__ = ("shaper", "_peaks")
 
-    inner: Motion
     shaper: Shaper
     _peaks: FloatArray
 
@@ -258,9 +257,6 @@ class ShapedTrajectory(Motion):
         object.__setattr__(self, "shaper", shaper)
         object.__setattr__(self, "_peaks", frozen_array(certified_suprema(self, self.breakpoints)))
 
-    def __setattr__(self, name: str, value: object) -> None:
-        raise AttributeError(f"ShapedTrajectory is immutable; cannot set {name!r}")
-
     def __repr__(self) -> str:
         return (
             f"ShapedTrajectory(shaper={self.shaper.name!r}, n_dof={self.n_dof}, "
@@ -271,16 +267,6 @@ class ShapedTrajectory(Motion):
     def duration(self) -> float:
         """Shaped duration, s."""
         return self.inner.duration + self.shaper.delay
-
-    @property
-    def n_dof(self) -> int:
-        """Number of joints."""
-        return self.inner.n_dof
-
-    @property
-    def jerk_is_bounded(self) -> bool:
-        """Whether the inner motion's jerk is bounded."""
-        return bool(getattr(self.inner, "jerk_is_bounded", True))
 
     @property
     def breakpoints(self) -> FloatArray:
