@@ -30,6 +30,14 @@ def ruckig_duration(otg, inp, out, s, g, v, a, j) -> float:
     return out.duration
 
 
+def _needs_search(traj: beztraj.Trajectory) -> bool:
+    """Whether some moving joint had no single-limit certificate (the search ran)."""
+    single = exact.single_term_minimizers()[0]
+    moving = traj.problem.displacement != 0.0
+    shapes = np.stack([traj.m_t, traj.m_p], axis=1)[moving]
+    return not all((shape == single).all(axis=1).any() for shape in shapes)
+
+
 def random_problems(rng, n, dof):
     start = rng.uniform(-PI, PI, (n, dof))
     goal = rng.uniform(-PI, PI, (n, dof))
@@ -44,6 +52,7 @@ def main() -> None:
     ap.add_argument("--batch", type=int, default=100_000, help="random 6-DOF problems")
     ap.add_argument("--gap", type=int, default=1000, help="random 1-DOF problems for the gap")
     ap.add_argument("--reps", type=int, default=2000, help="repetitions of the single plan")
+    ap.add_argument("--single", type=int, default=200, help="random 6-DOF single plans")
     args = ap.parse_args()
     print("machine:", machine())
 
@@ -61,6 +70,30 @@ def main() -> None:
     print(f"plan(solver='exact')   {t_e * 1e6:10.1f} us   ratio {t_e / t_r:8.1f}x  (target <= 10x)")
     print(f"plan(solver='apso')    {t_a * 1e6:10.1f} us   ratio {t_a / t_r:8.1f}x")
     print(f"duration: bezier {T_e:.6f} s, ruckig {T_r:.6f} s, gap {T_e / T_r:.4f}")
+
+    # --- single plan, random 6-DOF problems ------------------------------------------
+    # Table 1 is all jerk-limited (the single-limit certificate, no search); a random
+    # problem has a joint in a mixed regime more often than not, and then the search
+    # runs. Both are reported.
+    rng = np.random.default_rng(2)
+    times: dict[str, list[float]] = {"certified": [], "search": [], "ruckig": []}
+    for problem in zip(*(x.tolist() for x in random_problems(rng, args.single, 6)), strict=True):
+        kind = "search" if _needs_search(beztraj.plan(*problem)) else "certified"
+        times[kind].append(median_time(lambda p=problem: beztraj.plan(*p), 3))
+        calc = lambda p=problem: ruckig_duration(otg, inp, out, *p)  # noqa: E731
+        times["ruckig"].append(median_time(calc, 20))
+    every = times["certified"] + times["search"]
+    rk = float(np.median(times["ruckig"]))
+    print(f"\n# single plan, {args.single} random 6-DOF problems (median over problems)")
+    print(f"ruckig calculate       {rk * 1e6:10.1f} us")
+    groups = [("all problems", every)] + [(k, times[k]) for k in ("certified", "search")]
+    for name, values in groups:
+        if values:
+            med, p90 = np.median(values), np.quantile(values, 0.9)
+            print(
+                f"plan, {name:<16}{med * 1e6:10.1f} us   ratio {med / rk:8.1f}x   "
+                f"p90 {p90 * 1e6:10.1f} us   ({len(values)} problems)"
+            )
 
     # --- batch -------------------------------------------------------------------
     rng = np.random.default_rng(0)
