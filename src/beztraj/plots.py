@@ -339,6 +339,7 @@ def plot_duration_map(
                 label=f"planner's optimum m_t = {optimum[0]:.4f}, m_p = {optimum[1]:.4f}: "
                 f"T = {float(at[0, 0]):.5f} s",
             )
+            _zoom_on_optimum(ax, limits, optimum, float(at[0, 0]))
         ax.set_xlabel("time-law parameter m_t [-]")
         ax.set_ylabel("path parameter m_p [-]")
         ax.set_title(
@@ -347,6 +348,43 @@ def plot_duration_map(
         )
         ax.legend(loc="upper right", fontsize=8, framealpha=0.9)
     return _finish(fig, path)
+
+
+def _zoom_on_optimum(ax: Any, limits: Any, optimum: tuple[float, float], at: float) -> None:
+    """Inset of Fig 3: ``T / T_min - 1`` near the optimum on a grid 60x finer.
+
+    The main map's grid cannot resolve the optimum (its grid minimum lies above the
+    true one); the inset shows how narrow the valley is and where the star sits in
+    it. ``T_min`` is the smaller of the star's duration ``at`` and the inset grid's.
+    """
+    from beztraj.solvers.base import joint_durations
+
+    half = np.array([0.01, 0.02])  # half-widths in m_t, m_p
+    lo = np.maximum(np.asarray(optimum) - half, [profile.M_T_BOUNDS[0], profile.M_P_BOUNDS[0]])
+    hi = np.minimum(np.asarray(optimum) + half, [profile.M_T_BOUNDS[1], profile.M_P_BOUNDS[1]])
+    m_t = np.linspace(lo[0], hi[0], 101)
+    m_p = np.linspace(lo[1], hi[1], 101)
+    mt_grid, mp_grid = np.meshgrid(m_t, m_p)
+    duration = joint_durations(mt_grid[None], mp_grid[None], limits)[0]
+    excess = duration / min(at, float(duration.min())) - 1.0
+    mpl = _mpl()
+    inset = ax.inset_axes((0.56, 0.06, 0.4, 0.4))
+    levels = [0.0, 1e-5, 1e-4, 1e-3, 1e-2, 1e-1]
+    inset.contourf(
+        m_t,
+        m_p,
+        excess,
+        levels=levels,
+        cmap="viridis_r",
+        norm=mpl.colors.BoundaryNorm(levels, 256),
+        extend="max",
+    )
+    lines = inset.contour(m_t, m_p, excess, levels=levels[1:], colors="white", linewidths=0.6)
+    inset.clabel(lines, fmt=lambda v: f"{v:.0e}", fontsize=6)
+    inset.plot(*optimum, "*", color="gold", mec="black", ms=11)
+    inset.set_title("zoom: T / T_min - 1", fontsize=8, color="white")
+    inset.tick_params(labelsize=6, colors="white")
+    ax.indicate_inset_zoom(inset, edgecolor="white")
 
 
 # --------------------------------------------------------------------------- Fig 5, 7
