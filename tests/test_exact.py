@@ -130,3 +130,107 @@ def test_paper_case_with_exact_is_the_default():
     assert f"{traj.duration:.5f}" == "1.65942"
     apso = beztraj.plan_problem(paper.table1_problem(), solver="apso", seed=0)
     assert traj.duration <= apso.duration
+
+
+@pytest.mark.parametrize("shape", [(0.3, 0.5), (0.1, 0.9), (0.55, 0.25), (0.27, 0.18)])
+def test_piece_hessians_match_differences_of_the_certified_peaks(shape):
+    """Second order of a piece: the stencil (with the moving maximum) vs the peak itself."""
+    x = np.array([shape])
+    lm = profile.peaks_and_maxima(x[:, 0], x[:, 1])
+    refined = np.arange(lm.order.size) >= 3  # the first 3 entries are grid values
+    h = 1e-3
+    offsets = [(i, j) for i in (-1, 0, 1) for j in (-1, 0, 1)]
+    around = np.array([[shape[0] + i * h, shape[1] + j * h] for i, j in offsets])
+    peak = profile.normalized_peaks(around[:, 0], around[:, 1]).reshape(3, 3, 3)
+    for r in (1, 2, 3):
+        mine = refined & (lm.order == r)
+        if not mine.any():
+            continue
+        top = np.flatnonzero(mine)[np.argmax(lm.value[mine])]
+        if lm.value[top] < lm.peaks[r - 1, 0] * (1 - 1e-12):
+            continue  # S_r is a grid value here, not a refined maximum
+        sign = np.sign(profile.shape_derivatives(*shape, lm.t_r[top], max_order=3)[r])
+        ours = exact._piece_hessians(
+            x[:, 0], x[:, 1], lm.t_r[top : top + 1], lm.order[top : top + 1] * 0 + r, sign[None]
+        )[0]
+        f = peak[r - 1]
+        ref = (
+            np.array(
+                [
+                    [f[2, 1] - 2 * f[1, 1] + f[0, 1], (f[2, 2] - f[2, 0] - f[0, 2] + f[0, 0]) / 4],
+                    [0.0, f[1, 2] - 2 * f[1, 1] + f[1, 0]],
+                ]
+            )
+            / h**2
+        )
+        ref[1, 0] = ref[0, 1]
+        np.testing.assert_allclose(ours, ref, atol=2e-4 * np.abs(ref).max())
+
+
+def quadratic_pieces(d, pieces):
+    """Values, gradients, Hessians of quadratic pieces (v, g, H) at the point d."""
+    value = np.array([[v + g @ d + 0.5 * d @ H @ d for v, g, H in pieces]])
+    grad = np.array([[g + H @ d for _, g, H in pieces]])
+    hess = np.array([[H for *_, H in pieces]])
+    return value, grad, hess
+
+
+@pytest.mark.parametrize("n_pieces", [1, 2])
+def test_newton_steps_converge_quadratically_to_the_minimax(n_pieces):
+    from scipy.optimize import minimize as scipy_minimize
+
+    pieces = [
+        (1.0, np.array([0.03, -0.02]), np.array([[2.0, 0.3], [0.3, 1.0]])),
+        (1.001, np.array([-0.15, 0.04]), np.array([[0.5, 0.1], [0.1, 0.2]])),
+    ][:n_pieces]  # minimax within _RADIUS_START of the start: steps are not refused
+    d = np.zeros(2)
+    for _ in range(8):
+        value, grad, hess = quadratic_pieces(d, pieces)
+        step, ok = exact._newton_steps(value, grad, hess, np.ones((1, n_pieces), dtype=bool))
+        assert ok[0]
+        d = d + step[0]
+    assert np.abs(step).max() < 1e-12  # converged
+
+    def worst(z):
+        return max(piece_value(z, p) for p in pieces)
+
+    def piece_value(z, p):
+        return p[0] + p[1] @ z + 0.5 * z @ p[2] @ z
+
+    ref = scipy_minimize(
+        lambda z: z[2],
+        np.zeros(3),
+        constraints=[
+            {"type": "ineq", "fun": lambda z, p=p: z[2] - piece_value(z[:2], p)} for p in pieces
+        ],
+        method="SLSQP",
+        options={"ftol": 1e-15, "maxiter": 500},
+    )
+    assert worst(d) <= ref.fun + 1e-10
+    np.testing.assert_allclose(d, ref.x[:2], atol=1e-6)
+
+
+def test_newton_steps_refuse_saddles_and_vertices():
+    saddle = (1.0, np.array([0.3, -0.2]), np.array([[1.0, 0.0], [0.0, -1.0]]))
+    value, grad, hess = quadratic_pieces(np.zeros(2), [saddle])
+    assert not exact._newton_steps(value, grad, hess, np.ones((1, 1), dtype=bool))[1][0]
+    three = [saddle] * 3
+    value, grad, hess = quadratic_pieces(np.zeros(2), three)
+    value += np.array([[0.0, 1e-3, 2e-3]])  # three distinct binding pieces: the LP's vertex
+    assert not exact._newton_steps(value, grad, hess, np.ones((1, 3), dtype=bool))[1][0]
+
+
+def test_a_valley_converges_in_a_few_shape_evaluations(monkeypatch):
+    """Newton along the valley: the acceleration+jerk case took 19 evaluations with LP steps."""
+    calls = []
+    pieces = exact._pieces
+
+    def counting(x, coeffs):
+        calls.append(x.shape[0])
+        return pieces(x, coeffs)
+
+    monkeypatch.setattr(exact, "_pieces", counting)
+    one = np.ones(1)
+    sol = solve_exact(JointLimits(one, one, 2 * one, 5 * one))
+    assert len(calls) <= 6
+    assert round(float(sol.durations[0]), 8) == 2.06947778

@@ -28,8 +28,12 @@ pieces are equal (a valley), or a point where three are (a vertex). The solver:
    gradient by the envelope theorem, a central difference in the shape at the
    piece's fixed time), the 2-D minimax LP is solved exactly by enumerating its
    vertices, and a step is kept only if the *certified* duration decreases. The
-   LP resolves kinks to first order, so only the curvature along a valley remains,
-   and that error is quadratic in the trust radius.
+   LP resolves kinks to first order, but along a curved valley (two pieces equal)
+   or in a smooth minimum it zig-zags; so each iteration also tries a Newton step
+   on the KKT conditions of the one or two pieces that bind at the LP's step, with
+   the pieces' Hessians from a six-point stencil (the moving maximum in time
+   included). The better of the two certified trials is kept: a valley converges
+   in 2-3 iterations instead of about 18.
 3. **Table starts (the fast path of 2).** The optimal shapes of the direct solve
    are shipped on a 100 x 100 table over two coordinates of the coefficient ratios
    (:func:`table_coordinates`; ``data/exact_table.npz``, rebuilt by
@@ -85,6 +89,17 @@ _MAX_ITERATIONS = 200
 #: Step of the central difference of a piece in the shape parameters; the
 #: gradient error is ~ h^2 * (third derivative) + eps / h ~ 1e-10 relative.
 _FD_STEP = 1e-6
+#: Steps of the second-order stencil of a piece (:func:`_piece_hessians`): ``m_t``
+#: by a central second difference (error ~ a^2 f^(4) / 12 + eps |f| / a^2 ~ 1e-8
+#: relative); at a fixed time every piece is linear in ``m_p`` (the path's control
+#: points are, eq 13), so its ``m_p`` differences are exact for any step.
+_HESS_STEP_T = 1e-4
+_HESS_STEP_P = 1e-2
+#: Highest derivative order that is a piece (jerk); its stencil needs two more.
+_MAX_PIECE_ORDER = 3
+#: A piece binds at the LP's step when its linear model is this close (relative)
+#: to the model's maximum there; one or two binding pieces get a Newton step.
+_BINDING_RTOL = 1e-9
 #: Local minima of the coarse grid used as starting points of the local search.
 _BASIN_STARTS = 3
 #: Problems solved per chunk: bounds the memory of the vertex enumeration.
@@ -433,8 +448,8 @@ def _minimize_direct(
 
 def _pieces(
     x: FloatArray, coeffs: FloatArray
-) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
-    """Certified cost and its smooth pieces, linearized, at shapes ``x`` (K, 2).
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
+    """Certified cost and its smooth pieces, to second order, at shapes ``x`` (K, 2).
 
     Returns
     -------
@@ -447,6 +462,8 @@ def _pieces(
         padding.
     grad : ndarray, shape (K, P, 2)
         Its gradient in ``(m_t, m_p)``.
+    hess : ndarray, shape (K, P, 2, 2)
+        Its Hessian (:func:`_piece_hessians`, through the term's power).
     """
     k = x.shape[0]
     lm = profile.peaks_and_maxima(x[:, 0], x[:, 1])
@@ -460,12 +477,18 @@ def _pieces(
     at = d[np.tile(o, 4), np.arange(mt.size)].reshape(4, -1)
     sign = np.sign(at[0] + at[1])
     dval = np.stack([at[0] - at[1], at[2] - at[3]], axis=-1) * (sign / (2.0 * h))[:, None]
-    # Through the term's power: d(c S^e) = c e S^(e - 1) dS.
+    hval = _piece_hessians(x[s, 0], x[s, 1], t, o, sign)
+    # Through the term's power: d(c S^e) = c e S^(e - 1) dS, and
+    # d2(c S^e) = c e S^(e - 1) d2S + c e (e - 1) S^(e - 2) dS dS^T.
     e = _EXPONENTS[o - 1]
     c = coeffs[o - 1, s]
     val = c * lm.value**e
+    positive = lm.value > 0.0
     with np.errstate(divide="ignore", invalid="ignore"):
-        scale = np.where(lm.value > 0.0, c * e * lm.value ** (e - 1.0), 0.0)
+        scale = np.where(positive, c * e * lm.value ** (e - 1.0), 0.0)
+        scale2 = np.where(positive, c * e * (e - 1.0) * lm.value ** (e - 2.0), 0.0)
+    outer = dval[:, :, None] * dval[:, None, :]
+    hval = hval * scale[:, None, None] + outer * scale2[:, None, None]
     # Pad into (K, P): stable sort by shape keeps each shape's pieces together.
     order = np.argsort(s, kind="stable")
     counts = np.bincount(s, minlength=k)
@@ -473,9 +496,138 @@ def _pieces(
     slot = np.arange(s.size) - np.repeat(np.cumsum(counts) - counts, counts)
     value = np.full((k, p), -np.inf)
     grad = np.zeros((k, p, 2))
+    hess = np.zeros((k, p, 2, 2))
     value[s[order], slot] = val[order]
     grad[s[order], slot] = dval[order] * scale[order, None]
-    return cost, lm.peaks, value, grad
+    hess[s[order], slot] = hval[order]
+    return cost, lm.peaks, value, grad, hess
+
+
+def _piece_hessians(
+    m_t: FloatArray, m_p: FloatArray, t: FloatArray, order: IntArray, sign: FloatArray
+) -> FloatArray:
+    r"""Hessians in ``(m_t, m_p)`` of pieces :math:`\phi(x) = \max_t \sigma s^{(r)}(t; x)`.
+
+    With :math:`f = \sigma s^{(r)}` at its local maximum :math:`t^*(x)` in time,
+    :math:`\nabla^2 \phi = f_{xx} - f_{xt} f_{tx} / f_{tt}`: the maximum moves with
+    the shape (implicit differentiation of :math:`f_t(t^*(x), x) = 0`). All of it is
+    read from one kernel call on a six-point stencil around each piece.
+
+    Parameters
+    ----------
+    m_t, m_p, t, sign : ndarray, shape (M,)
+        Shape, time of the local maximum and sign of :math:`s^{(r)}` there.
+    order : ndarray of int, shape (M,)
+        ``r`` in ``{1, 2, 3}``.
+
+    Returns
+    -------
+    ndarray, shape (M, 2, 2)
+        Dimensionless, like the peaks.
+    """
+    a, b = _HESS_STEP_T, _HESS_STEP_P
+    m = order.size
+    mt = np.concatenate([m_t, m_t + a, m_t - a, m_t, m_t + a, m_t - a])
+    mp = np.concatenate([m_p, m_p, m_p, m_p + b, m_p + b, m_p + b])
+    d = profile.shape_derivatives(mt, mp, np.tile(t, 6), max_order=_MAX_PIECE_ORDER + 2)
+    cols = np.arange(6 * m)
+    sign6 = np.tile(sign, 6)
+    f = (sign6 * d[np.tile(order, 6), cols]).reshape(6, m)
+    g = (sign6 * d[np.tile(order + 1, 6), cols]).reshape(6, m)  # f_t on the stencil
+    f_tt = sign * d[order + 2, np.arange(m)]
+    hess = np.zeros((m, 2, 2))
+    hess[:, 0, 0] = (f[1] - 2.0 * f[0] + f[2]) / a**2
+    hess[:, 0, 1] = hess[:, 1, 0] = ((f[4] - f[1]) - (f[5] - f[2])) / (2.0 * a * b)
+    f_tx = np.stack([(g[1] - g[2]) / (2.0 * a), (g[3] - g[0]) / b], axis=-1)
+    with np.errstate(divide="ignore"):
+        inverse = np.where(f_tt < 0.0, 1.0 / f_tt, 0.0)  # 0: not a strict maximum in t
+    out: FloatArray = hess - f_tx[:, :, None] * f_tx[:, None, :] * inverse[:, None, None]
+    return out
+
+
+def _newton_steps(
+    value: FloatArray, grad: FloatArray, hess: FloatArray, binding: NDArray[np.bool_]
+) -> tuple[FloatArray, NDArray[np.bool_]]:
+    """Second-order step to the minimum of the max of the binding pieces.
+
+    One binding piece: Newton on its gradient. Two (a valley): Newton on the KKT
+    conditions of ``min max(f_a, f_b)``, ``lam g_a + (1 - lam) g_b = 0`` and
+    ``f_a = f_b``, with the Lagrangian's Hessian at the multiplier that best
+    cancels the gradients. Three or more binding pieces are a vertex, which the
+    LP step already solves.
+
+    Parameters
+    ----------
+    value : ndarray, shape (K, P)
+    grad : ndarray, shape (K, P, 2)
+    hess : ndarray, shape (K, P, 2, 2)
+    binding : ndarray of bool, shape (K, P)
+
+    Returns
+    -------
+    step : ndarray, shape (K, 2)
+        The step (0 where there is none).
+    ok : ndarray of bool, shape (K,)
+        Where a step exists: one or two binding pieces, a positive definite
+        Hessian (one piece) or a positive curvature along the valley and
+        ``0 <= lam <= 1`` (two), and a finite step no longer than ``_RADIUS_START``.
+    """
+    k = value.shape[0]
+    rows = np.arange(k)
+    # The same maximum can be a piece twice (the grid's largest value and its
+    # refined bracket): a later binding piece equal to an earlier one is dropped.
+    with np.errstate(invalid="ignore"):
+        same = (
+            np.abs(value[:, :, None] - value[:, None, :]) <= 1e-12 * np.abs(value[:, :, None])
+        ) & (
+            np.abs(grad[:, :, None] - grad[:, None, :]).max(axis=3)
+            <= 1e-9 * np.abs(grad[:, :, None]).max(axis=3)
+        )
+    earlier = np.tril(np.ones(value.shape[1:] * 2, dtype=bool), -1)  # [j, i]: i < j
+    binding = binding & ~(same.transpose(0, 2, 1) & earlier & binding[:, None, :]).any(axis=2)
+    count = binding.sum(axis=1)
+    first = np.argsort(~binding, axis=1, kind="stable")
+    a = first[:, 0]
+    b = first[:, 1] if value.shape[1] > 1 else first[:, 0]
+    g_a, g_b = grad[rows, a], grad[rows, b]
+    h_a, h_b = hess[rows, a], hess[rows, b]
+    step = np.zeros((k, 2))
+    ok = np.zeros(k, dtype=bool)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        # One piece: d = -H^-1 g with H positive definite.
+        det = h_a[:, 0, 0] * h_a[:, 1, 1] - h_a[:, 0, 1] * h_a[:, 1, 0]
+        one = np.flatnonzero((count == 1) & (det > 0.0) & (h_a[:, 0, 0] > 0.0))
+        ha, ga, dt = h_a[one], g_a[one], det[one]
+        step[one, 0] = -(ha[:, 1, 1] * ga[:, 0] - ha[:, 0, 1] * ga[:, 1]) / dt
+        step[one, 1] = -(ha[:, 0, 0] * ga[:, 1] - ha[:, 1, 0] * ga[:, 0]) / dt
+        ok[one] = True
+        # Two pieces: [[W, q], [q^T, 0]] [d; lam] = [-g_b; f_b - f_a], q = g_a - g_b.
+        two = np.flatnonzero(count == 2)
+        if two.size:
+            q = g_a[two] - g_b[two]
+            qq = np.einsum("kd,kd->k", q, q)
+            lam0 = np.clip(-np.einsum("kd,kd->k", g_b[two], q) / qq, 0.0, 1.0)
+            w = lam0[:, None, None] * h_a[two] + (1.0 - lam0)[:, None, None] * h_b[two]
+            system = np.zeros((two.size, 3, 3))
+            system[:, :2, :2] = w
+            system[:, :2, 2] = q
+            system[:, 2, :2] = q
+            rhs = np.concatenate(
+                [-g_b[two], (value[two, b[two]] - value[two, a[two]])[:, None]], axis=1
+            )
+            tangent = np.stack([-q[:, 1], q[:, 0]], axis=1)
+            curvature = np.einsum("kd,kde,ke->k", tangent, w, tangent)
+            det3 = np.linalg.det(system)
+            good = np.isfinite(det3) & (det3 != 0.0) & (curvature > 0.0) & (qq > 0.0)
+            sol = np.zeros((two.size, 3))
+            if good.any():
+                sol[good] = np.linalg.solve(system[good], rhs[good][:, :, None])[:, :, 0]
+            good &= np.all(np.isfinite(sol), axis=1) & (sol[:, 2] >= 0.0) & (sol[:, 2] <= 1.0)
+            step[two[good]] = sol[good, :2]
+            ok[two[good]] = True
+        ok &= np.all(np.isfinite(step), axis=1) & (np.abs(step).max(axis=1) <= _RADIUS_START)
+    step[~ok] = 0.0
+    return step, ok
 
 
 @functools.cache
@@ -598,10 +750,14 @@ def _slp(
     """Trust-region SLP on the pieces from shapes ``x`` (K, 2); returns shapes, peaks.
 
     ``radius`` (K,) is the initial trust radius of each start (``_RADIUS_START``
-    by default); it never grows beyond ``_RADIUS_START``.
+    by default); it never grows beyond ``_RADIUS_START``. Each iteration also tries
+    a second-order step on the pieces that bind at the LP's step
+    (:func:`_newton_steps`); of the two trial shapes the one with the lower
+    *certified* duration is kept if it lowers the duration. Newton converges
+    quadratically along a valley, where the LP alone zig-zags.
     """
     x = np.clip(x, _LOWER, _UPPER)
-    cost, peaks, value, grad = _pieces(x, coeffs)
+    cost, peaks, value, grad, hess = _pieces(x, coeffs)
     if radius is None:
         radius = np.full(x.shape[0], _RADIUS_START)
     else:
@@ -610,28 +766,50 @@ def _slp(
         active = np.flatnonzero(radius >= _RADIUS_STOP)
         if active.size == 0:
             break
+        m = active.size
         xa = x[active]
         r = radius[active, None]
         lo = np.maximum(-r, _LOWER - xa)
         hi = np.minimum(r, _UPPER - xa)
         step, model = _minimax_lp(value[active], grad[active], lo, hi)
-        trial = np.clip(xa + step, _LOWER, _UPPER)
-        t_cost, t_peaks, t_value, t_grad = _pieces(trial, coeffs[:, active])
+        with np.errstate(invalid="ignore"):  # -inf padding
+            at_step = value[active] + np.einsum("kpd,kd->kp", grad[active], step)
+        binding = at_step >= (model - _BINDING_RTOL * np.abs(model))[:, None]
+        newton, has_newton = _newton_steps(value[active], grad[active], hess[active], binding)
+        second = np.flatnonzero(has_newton)
+        trials = np.clip(np.concatenate([xa + step, xa[second] + newton[second]]), _LOWER, _UPPER)
+        t_cost, t_peaks, t_value, t_grad, t_hess = _pieces(
+            trials, coeffs[:, np.concatenate([active, active[second]])]
+        )
         predicted = cost[active] - model
-        gain = cost[active] - t_cost
+        gain = cost[active] - t_cost[:m]
         accept = gain > 0.0
         radius[active] = _next_radius(r[:, 0], np.abs(step).max(axis=1), predicted, gain)
         # A model that predicts no decrease means a stationary point: stop there.
         radius[active[predicted <= 1e-15 * cost[active]]] = 0.0
+        # Where the Newton trial is certified better than the LP's and than the
+        # current shape, it wins; its step's length sets the next radius (the next
+        # step is far shorter), and a step below the stopping radius ends the search.
+        n_cost = t_cost[m:]
+        wins = second[(n_cost < t_cost[second]) & (n_cost < cost[active[second]])]
+        pick = np.arange(m)
+        pick[wins] = m + np.flatnonzero(np.isin(second, wins))
+        accept[wins] = True
+        n_len = np.abs(newton[wins]).max(axis=1)
+        radius[active[wins]] = np.where(
+            n_len < _RADIUS_STOP, 0.0, np.minimum(2.0 * n_len, _RADIUS_START)
+        )
         keep = active[accept]
-        x[keep] = trial[accept]
-        cost[keep] = t_cost[accept]
-        peaks[:, keep] = t_peaks[:, accept]
+        chosen = pick[accept]
+        x[keep] = trials[chosen]
+        cost[keep] = t_cost[chosen]
+        peaks[:, keep] = t_peaks[:, chosen]
         width = max(value.shape[1], t_value.shape[1])
-        value, grad = _pad(value, grad, width)
-        t_value, t_grad = _pad(t_value, t_grad, width)
-        value[keep] = t_value[accept]
-        grad[keep] = t_grad[accept]
+        value, grad, hess = _pad(value, grad, hess, width)
+        t_value, t_grad, t_hess = _pad(t_value, t_grad, t_hess, width)
+        value[keep] = t_value[chosen]
+        grad[keep] = t_grad[chosen]
+        hess[keep] = t_hess[chosen]
     return x, peaks
 
 
@@ -669,14 +847,18 @@ def _next_radius(
     return out
 
 
-def _pad(value: FloatArray, grad: FloatArray, width: int) -> tuple[FloatArray, FloatArray]:
+def _pad(
+    value: FloatArray, grad: FloatArray, hess: FloatArray, width: int
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Pad pieces to ``width`` columns (``-inf`` values, zero derivatives)."""
     extra = width - value.shape[1]
     if extra == 0:
-        return value, grad
+        return value, grad, hess
     k = value.shape[0]
     return (
         np.concatenate([value, np.full((k, extra), -np.inf)], axis=1),
         np.concatenate([grad, np.zeros((k, extra, 2))], axis=1),
+        np.concatenate([hess, np.zeros((k, extra, 2, 2))], axis=1),
     )
 
 
