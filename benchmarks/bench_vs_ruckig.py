@@ -17,6 +17,7 @@ import ruckig
 from _common import PI, T1, machine, median_time
 
 import beztraj
+from beztraj import profile
 from beztraj.solvers import JointLimits, exact, solve_apso, solve_exact
 
 
@@ -30,12 +31,18 @@ def ruckig_duration(otg, inp, out, s, g, v, a, j) -> float:
     return out.duration
 
 
-def _needs_search(traj: beztraj.Trajectory) -> bool:
-    """Whether some moving joint had no single-limit certificate (the search ran)."""
+def _needs_search_joints(traj: beztraj.Trajectory) -> float:
+    """Share of the moving joints without a single-limit certificate (searched)."""
     single = exact.single_term_minimizers()[0]
     moving = traj.problem.displacement != 0.0
     shapes = np.stack([traj.m_t, traj.m_p], axis=1)[moving]
-    return not all((shape == single).all(axis=1).any() for shape in shapes)
+    searched = [not (shape == single).all(axis=1).any() for shape in shapes]
+    return float(np.mean(searched)) if searched else 0.0
+
+
+def _needs_search(traj: beztraj.Trajectory) -> bool:
+    """Whether some moving joint had no single-limit certificate (the search ran)."""
+    return _needs_search_joints(traj) > 0.0
 
 
 def random_problems(rng, n, dof):
@@ -112,6 +119,19 @@ def main() -> None:
     print(f"ratio batch/loop       {t_batch / t_loop:10.2f}  (target < 1)")
     gap6 = res.duration / np.array(T_loop)
     print(f"6-DOF gap T_bezier/T_ruckig: median {np.median(gap6):.4f}, max {gap6.max():.4f}")
+    # The floor of any search on this kernel: each joint without a single-limit
+    # certificate needs at least one certified peak evaluation at its final shape.
+    shapes = np.random.default_rng(3).uniform((0.0, 0.0), (0.75, 1.5), (10_000, 2))
+    t0 = time.perf_counter()
+    profile.normalized_peaks(shapes[:, 0], shapes[:, 1])
+    per_shape = (time.perf_counter() - t0) / shapes.shape[0]
+    mixed_share = float(np.mean([_needs_search_joints(res.trajectory(i)) for i in range(200)]))
+    floor = mixed_share * 6 * per_shape
+    print(
+        f"one certified peak evaluation: {per_shape * 1e6:.1f} us/shape (10,000 shapes); "
+        f"{mixed_share:.0%} of joints need a search, so even one evaluation each costs "
+        f"{floor * 1e6:.1f} us/problem against the loop's {t_loop / args.batch * 1e6:.1f}"
+    )
 
     # --- time-optimality gap, 1-DOF, split by active limit ------------------------
     o1, i1, r1 = ruckig.Ruckig(1), ruckig.InputParameter(1), ruckig.Trajectory(1)

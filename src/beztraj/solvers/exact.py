@@ -754,10 +754,13 @@ def _slp(
     a second-order step on the pieces that bind at the LP's step
     (:func:`_newton_steps`); of the two trial shapes the one with the lower
     *certified* duration is kept if it lowers the duration. Newton converges
-    quadratically along a valley, where the LP alone zig-zags.
+    quadratically along a valley, where the LP alone zig-zags; after a Newton trial
+    that lost, the next one is at most half as long. A full Newton step shorter
+    than the stopping radius ends the search of that start.
     """
     x = np.clip(x, _LOWER, _UPPER)
     cost, peaks, value, grad, hess = _pieces(x, coeffs)
+    cap = np.full(x.shape[0], np.inf)  # longest Newton step of the next iteration
     if radius is None:
         radius = np.full(x.shape[0], _RADIUS_START)
     else:
@@ -776,6 +779,12 @@ def _slp(
             at_step = value[active] + np.einsum("kpd,kd->kp", grad[active], step)
         binding = at_step >= (model - _BINDING_RTOL * np.abs(model))[:, None]
         newton, has_newton = _newton_steps(value[active], grad[active], hess[active], binding)
+        # Backtracking across iterations: after a Newton trial that lost, the next
+        # one is at most half as long (a step that overshoots into a new piece is
+        # often good shorter).
+        length = np.abs(newton).max(axis=1)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            newton *= np.minimum(1.0, cap[active] / length)[:, None]
         second = np.flatnonzero(has_newton)
         trials = np.clip(np.concatenate([xa + step, xa[second] + newton[second]]), _LOWER, _UPPER)
         t_cost, t_peaks, t_value, t_grad, t_hess = _pieces(
@@ -792,13 +801,16 @@ def _slp(
         # step is far shorter), and a step below the stopping radius ends the search.
         n_cost = t_cost[m:]
         wins = second[(n_cost < t_cost[second]) & (n_cost < cost[active[second]])]
+        cap[active[second]] = 0.5 * np.abs(newton[second]).max(axis=1)
+        cap[active[wins]] = np.inf
         pick = np.arange(m)
         pick[wins] = m + np.flatnonzero(np.isin(second, wins))
         accept[wins] = True
-        n_len = np.abs(newton[wins]).max(axis=1)
-        radius[active[wins]] = np.where(
-            n_len < _RADIUS_STOP, 0.0, np.minimum(2.0 * n_len, _RADIUS_START)
-        )
+        radius[active[wins]] = np.minimum(2.0 * np.abs(newton[wins]).max(axis=1), _RADIUS_START)
+        # A full Newton step below the stopping radius means the KKT conditions of
+        # the binding pieces hold here: done, whether or not it still lowered the
+        # duration (at that scale rounding decides).
+        radius[active[has_newton & (length < _RADIUS_STOP)]] = 0.0
         keep = active[accept]
         chosen = pick[accept]
         x[keep] = trials[chosen]
