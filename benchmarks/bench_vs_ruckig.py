@@ -121,14 +121,22 @@ def main() -> None:
     print(f"6-DOF gap T_bezier/T_ruckig: median {np.median(gap6):.4f}, max {gap6.max():.4f}")
     # The floor of any search on this kernel: each joint without a single-limit
     # certificate needs at least one certified peak evaluation at its final shape.
-    shapes = np.random.default_rng(3).uniform((0.0, 0.0), (0.75, 1.5), (10_000, 2))
-    t0 = time.perf_counter()
-    profile.normalized_peaks(shapes[:, 0], shapes[:, 1])
-    per_shape = (time.perf_counter() - t0) / shapes.shape[0]
+    shapes = np.random.default_rng(3).uniform((0.0, 0.0), (0.75, 1.5), (3000, 2))
+    costs = {}  # per shape, at the call size where the kernel is cheapest
+    for size in (100, 300, 1000, 3000):
+        calls = shapes.shape[0] // size
+        t0 = time.perf_counter()
+        for c in range(calls):
+            part = shapes[c * size : (c + 1) * size]
+            profile.normalized_peaks(part[:, 0], part[:, 1])
+        costs[size] = (time.perf_counter() - t0) / (calls * size)
+    best = min(costs, key=costs.__getitem__)
+    per_shape = costs[best]
     mixed_share = float(np.mean([_needs_search_joints(res.trajectory(i)) for i in range(200)]))
     floor = mixed_share * 6 * per_shape
     print(
-        f"one certified peak evaluation: {per_shape * 1e6:.1f} us/shape (10,000 shapes); "
+        f"one certified peak evaluation: {per_shape * 1e6:.1f} us/shape (best call size "
+        f"{best}); "
         f"{mixed_share:.0%} of joints need a search, so even one evaluation each costs "
         f"{floor * 1e6:.1f} us/problem against the loop's {t_loop / args.batch * 1e6:.1f}"
     )
