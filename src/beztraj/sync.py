@@ -45,8 +45,8 @@ def time_synchronize(joint_durations: ArrayLike) -> tuple[float, FloatArray]:
     duration : float
         ``max(joint_durations)``, s.
     sync_factors : ndarray, shape (n,)
-        ``c_k = T_k / T_sync`` in ``[0, 1]``; 0 for a stationary joint, and all 0
-        when no joint moves.
+        ``c_k = T_k / T_sync`` in ``[0, 1]``, read-only; 0 for a stationary joint,
+        and all 0 when no joint moves.
 
     Examples
     --------
@@ -61,6 +61,7 @@ def time_synchronize(joint_durations: ArrayLike) -> tuple[float, FloatArray]:
     if duration <= 0.0:
         return 0.0, np.zeros_like(durations)
     factors: FloatArray = durations / duration
+    factors.setflags(write=False)  # a fresh array: the trajectory keeps it without a copy
     return duration, factors
 
 
