@@ -220,17 +220,9 @@ def test_newton_steps_refuse_saddles_and_vertices():
     assert not exact._newton_steps(value, grad, hess, np.ones((1, 3), dtype=bool))[1][0]
 
 
-def test_a_valley_converges_in_a_few_shape_evaluations(monkeypatch):
+def test_a_valley_converges_in_a_few_shape_evaluations(piece_rows):
     """Newton along the valley: the acceleration+jerk case took 19 evaluations with LP steps."""
-    calls = []
-    pieces = exact._pieces
-
-    def counting(x, coeffs):
-        calls.append(x.shape[0])
-        return pieces(x, coeffs)
-
-    monkeypatch.setattr(exact, "_pieces", counting)
     one = np.ones(1)
     sol = solve_exact(JointLimits(one, one, 2 * one, 5 * one))
-    assert len(calls) <= 6
+    assert len(piece_rows) <= 6
     assert round(float(sol.durations[0]), 8) == 2.06947778

@@ -98,16 +98,9 @@ def test_table_path_agrees_with_the_direct_solve(sample):
     )
 
 
-def test_table_path_is_cheaper(sample, monkeypatch):
+def test_table_path_is_cheaper(sample, piece_rows):
     coeffs = sample[0][:, :120]
-    rows = []
-    pieces = exact._pieces
-
-    def counting(x, c):
-        rows.append(x.shape[0])
-        return pieces(x, c)
-
-    monkeypatch.setattr(exact, "_pieces", counting)
+    rows = piece_rows
     exact.minimize_shapes(coeffs)
     fast = sum(rows)
     rows.clear()

@@ -508,7 +508,8 @@ def _piece_hessians(
 ) -> FloatArray:
     r"""Hessians in ``(m_t, m_p)`` of pieces :math:`\phi(x) = \max_t \sigma s^{(r)}(t; x)`.
 
-    With :math:`f = \sigma s^{(r)}` at its local maximum :math:`t^*(x)` in time,
+    The pieces are the local maxima behind the peaks :math:`S_r` of eq 14. With
+    :math:`f = \sigma s^{(r)}` (eq 11) at its local maximum :math:`t^*(x)` in time,
     :math:`\nabla^2 \phi = f_{xx} - f_{xt} f_{tx} / f_{tt}`: the maximum moves with
     the shape (implicit differentiation of :math:`f_t(t^*(x), x) = 0`). All of it is
     read from one kernel call on a six-point stencil around each piece.
@@ -548,7 +549,7 @@ def _piece_hessians(
 def _newton_steps(
     value: FloatArray, grad: FloatArray, hess: FloatArray, binding: NDArray[np.bool_]
 ) -> tuple[FloatArray, NDArray[np.bool_]]:
-    """Second-order step to the minimum of the max of the binding pieces.
+    """Second-order step to the minimum of the max of the binding pieces of eq 14.
 
     One binding piece: Newton on its gradient. Two (a valley): Newton on the KKT
     conditions of ``min max(f_a, f_b)``, ``lam g_a + (1 - lam) g_b = 0`` and
