@@ -226,3 +226,14 @@ def test_a_valley_converges_in_a_few_shape_evaluations(piece_rows):
     sol = solve_exact(JointLimits(one, one, 2 * one, 5 * one))
     assert len(piece_rows) <= 6
     assert round(float(sol.durations[0]), 8) == 2.06947778
+
+
+def test_the_newton_stop_needs_the_binding_pieces_at_the_top():
+    """From the velocity minimizer (a tiny velocity gradient) in a mixed regime the
+    search must go on to the optimum, not stop on the velocity piece's tiny step."""
+    coeffs = np.array([[1.0], [0.45685], [0.18504]])
+    start = exact.single_term_minimizers()[0][:1]
+    _, peaks = exact._slp(start.copy(), coeffs)
+    _, best = exact.minimize_shapes(coeffs, table=False)
+    ours = exact.shape_costs(peaks, coeffs).max()
+    assert ours <= exact.shape_costs(best, coeffs).max() * (1 + ROUNDING)

@@ -14,7 +14,7 @@ from _profiles import profile
 from hypothesis import given
 from hypothesis import strategies as st
 
-from beztraj import _compat
+from beztraj import _compat, plan, plan_batch
 from beztraj import profile as shape_profile
 from beztraj.motion import frozen_array
 from beztraj.problem import (
@@ -190,18 +190,59 @@ def test_time_synchronize_both_sizes(n):
 
 
 def test_frozen_array_shares_only_what_nobody_can_write():
-    owned = np.arange(3.0)
+    owned = np.array([0.0, 1.0, 2.0])
     owned.setflags(write=False)
-    assert frozen_array(owned) is owned
-    assert frozen_array(owned[1:]).base is owned  # a view of read-only data
+    view = owned[1:]
+    assert frozen_array(view) is view  # a view of read-only data: nobody can write it
+    # An array that owns its data can be made writable again by its owner: copied.
+    kept = frozen_array(owned)
+    assert kept is not owned
+    owned.setflags(write=True)
+    owned[0] = 5.0
+    assert kept[0] == 0.0
     writable = np.arange(3.0)
-    view = writable[:]
-    view.setflags(write=False)
-    assert frozen_array(view) is not view  # its base can still be written
-    assert frozen_array(writable) is not writable
+    ro_view = writable[:]
+    ro_view.setflags(write=False)
+    assert frozen_array(ro_view) is not ro_view  # its base can still be written
+    swapped = np.arange(3.0).astype(">f8")
+    swapped.setflags(write=False)
+    assert frozen_array(swapped[:]).dtype == np.dtype(np.float64)  # native, copied
     ints = np.arange(3)
     ints.setflags(write=False)
     assert frozen_array(ints).dtype == np.float64
+
+
+def test_a_trajectory_keeps_the_planner_arrays_without_copies():
+    traj = plan([0, 0], [1, 2], [10, 10], [10, 10], [1, 1])  # two certified joints
+    assert traj.m_t is traj.solution.m_t and traj.start is traj.problem.start
+    for array in (traj.m_t, traj.start, traj.sync_factors, traj.joint_durations):
+        assert not array.flags.writeable
+        with pytest.raises(ValueError):
+            array.setflags(write=True)  # views of read-only data stay read-only
+
+
+def test_near_ties_of_the_certificate_go_to_the_array_path():
+    """At a tie the float path defers, so plan and plan_batch decide alike (bit for bit)."""
+    one = np.ones(1)
+    tie = JointLimits(one, 0.9287020701322124 * one, 1.6661639254099843 * one, 1000.0 * one)
+    assert exact._certified_small(tie) is None
+    single = plan([0.0], [1.0], [0.9287020701322124], [1.6661639254099843], [1000.0])
+    batch = plan_batch(
+        *(np.full((40, 1), x) for x in (0.0, 1.0, 0.9287020701322124)),
+        np.full((40, 1), 1.6661639254099843),
+        np.full((40, 1), 1000.0),
+    )
+    assert single.duration == batch.duration[0]
+    assert single.m_t[0] == batch.m_t[0] and single.m_p[0] == batch.m_p[0]
+
+
+def test_edge_cases_of_the_fast_paths():
+    with pytest.raises(ValueError, match="start"):
+        make_problem(np.array(1.0), [1.0], [1.0], [1.0], [1.0])  # 0-d: the general checks
+    empty = JointLimits(*(np.zeros(0) for _ in range(4)))
+    assert solve_exact(empty).durations.shape == (0,)
+    duration, factors = time_synchronize([0.0, 0.0])
+    assert duration == 0.0 and not factors.flags.writeable and not factors.any()
 
 
 def test_cube_root_shim_of_python_3_10():

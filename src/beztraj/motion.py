@@ -22,26 +22,27 @@ FloatArray = NDArray[np.float64]
 #: Relative tolerance under which ``duration`` counts as a multiple of ``dt``
 #: (so no near-duplicate last row is appended by :func:`sample_times`).
 _GRID_RTOL = 1e-9
+_FLOAT64 = np.dtype(np.float64)
 
 
 def frozen_array(array: ArrayLike) -> FloatArray:
     """A read-only float64 array that nobody can write to: how motions hand out arrays.
 
-    A float64 array that is already read-only, and owns its data or views read-only
-    data, is returned as it is (the planner's own results); anything else is copied.
+    A read-only native float64 view of read-only data is returned as it is (the
+    planner's own results are such views); anything else is copied, also a
+    read-only array that owns its data, since its owner can make it writable again.
 
     Examples
     --------
     >>> a = frozen_array([1, 2])
-    >>> a.flags.writeable, frozen_array(a) is a
-    (False, True)
-    >>> b = np.ones(2)
-    >>> frozen_array(b[::-1].view()) is b
-    False
+    >>> a.flags.writeable, frozen_array(a) is a, frozen_array(a[:]).base is a
+    (False, False, True)
     """
-    if type(array) is np.ndarray and array.dtype.char == "d" and not array.flags.writeable:
+    if type(array) is np.ndarray and array.dtype is _FLOAT64 and not array.flags.writeable:
+        # A view of read-only data cannot be made writable again; an array that
+        # owns its data can (by its owner), so that one is copied.
         base = array.base
-        if base is None or (type(base) is np.ndarray and not base.flags.writeable):
+        if type(base) is np.ndarray and not base.flags.writeable:
             return array
     out = np.array(array, dtype=np.float64)
     out.setflags(write=False)

@@ -322,7 +322,12 @@ def _small_problem(vectors: tuple[Any, ...], joint_names: Sequence[str] | None) 
     ``(5, n)`` array whose rows the :class:`Problem` holds.
     """
     first = vectors[0]
-    n = len(first) if type(first) in (list, tuple, np.ndarray) else 0
+    if type(first) in (list, tuple):
+        n = len(first)
+    elif type(first) is np.ndarray and first.ndim == 1:
+        n = first.shape[0]
+    else:
+        return None
     if not 0 < n <= SMALL_DOF:
         return None
     plain = []

@@ -55,14 +55,14 @@ def time_synchronize(joint_durations: ArrayLike) -> tuple[float, FloatArray]:
     (2.0, [0.5, 1.0, 0.0])
     """
     durations = np.asarray(joint_durations, dtype=np.float64)
-    # The largest entry is exact either way; for a few joints max() of floats is
-    # the faster of the two.
-    duration = max(durations.tolist()) if durations.size <= 64 else float(durations.max())
-    if duration <= 0.0:
-        return 0.0, np.zeros_like(durations)
-    factors: FloatArray = durations / duration
-    factors.setflags(write=False)  # a fresh array: the trajectory keeps it without a copy
-    return duration, factors
+    # The largest entry is exact either way; for a few finite durations max() of
+    # floats is the faster of the two.
+    few = durations.ndim == 1 and 0 < durations.size <= 64
+    duration = max(durations.tolist()) if few else float(durations.max())
+    factors: FloatArray = durations / duration if duration > 0.0 else np.zeros_like(durations)
+    factors.setflags(write=False)
+    # A view of read-only data: the trajectory keeps it without a copy.
+    return (duration if duration > 0.0 else 0.0), factors[...]
 
 
 def phase_limits(limits: JointLimits) -> JointLimits:

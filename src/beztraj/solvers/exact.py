@@ -123,6 +123,10 @@ _SAME_BASIN = 0.05
 _TABLE_RADIUS_MIN = 1e-4
 #: Joints up to which :func:`solve_exact` first tries :func:`_certified_small`.
 _SMALL_DOF = 32
+#: :func:`_certified_small` takes a certificate decision only when it is clear by
+#: this much (relative); closer calls go to the array path, whose products differ
+#: from the float path's by a few ulp (it divides the coefficients by their largest).
+_TIE_RTOL = 1e-12
 
 
 def shape_costs(peaks: FloatArray, coeffs: FloatArray) -> FloatArray:
@@ -807,11 +811,20 @@ def _slp(
         pick = np.arange(m)
         pick[wins] = m + np.flatnonzero(np.isin(second, wins))
         accept[wins] = True
-        radius[active[wins]] = np.minimum(2.0 * np.abs(newton[wins]).max(axis=1), _RADIUS_START)
-        # A full Newton step below the stopping radius means the KKT conditions of
-        # the binding pieces hold here: done, whether or not it still lowered the
-        # duration (at that scale rounding decides).
-        radius[active[has_newton & (length < _RADIUS_STOP)]] = 0.0
+        # A winning step, however short (capped), never shrinks the LP's radius.
+        radius[active[wins]] = np.minimum(
+            np.maximum(2.0 * np.abs(newton[wins]).max(axis=1), radius[active[wins]]),
+            _RADIUS_START,
+        )
+        # Converged: the binding pieces are the maximum here (their values are the
+        # duration), their full Newton step is below the stopping radius (their KKT
+        # conditions hold here) and the LP's step found no decrease. Done, whether
+        # or not the tiny Newton step still lowered the duration by rounding.
+        at_top = value[active] >= (cost[active] * (1.0 - _BINDING_RTOL))[:, None]
+        converged = (
+            has_newton & (length < _RADIUS_STOP) & np.all(~binding | at_top, axis=1) & (gain <= 0.0)
+        )
+        radius[active[converged]] = 0.0
         keep = active[accept]
         chosen = pick[accept]
         x[keep] = trials[chosen]
@@ -925,7 +938,8 @@ def _certified_small(limits: JointLimits) -> ShapeSolution | None:
     """Step 1 of :func:`solve_exact` for a few joints, in float arithmetic.
 
     The certificate of :func:`minimize_shapes` (the first single-term minimizer
-    that no other term exceeds) without its ~30 numpy calls. At a certified shape
+    that no other term exceeds; near ties are left to it, so both decide alike)
+    without its ~30 numpy calls. At a certified shape
     the duration is the own term, :math:`c_r S_r^{1/r}`, rounded up as
     :func:`beztraj.profile.duration_from_peaks` rounds (this product and that
     function's ``sqrt``/``cbrt`` of a product differ by a few ulp, far inside the
@@ -944,6 +958,7 @@ def _certified_small(limits: JointLimits) -> ShapeSolution | None:
     """
     rows, ((p00, p01, p02), (p10, p11, p12), (p20, p21, p22)) = _certificates()
     sqrt, round_up = math.sqrt, profile.DURATION_ROUND_UP
+    below, above = 1.0 - _TIE_RTOL, 1.0 + _TIE_RTOL
     # One np.cbrt for all joints: unlike math.cbrt it is exact under scaling by
     # powers of 8, so durations scale exactly with units (tests/test_scale_invariance).
     cube_roots = np.cbrt(limits.distance / limits.max_jerk).tolist()
@@ -960,17 +975,30 @@ def _certified_small(limits: JointLimits) -> ShapeSolution | None:
             out.append((m_t, m_p, 0.0, s1, s2, s3))
             continue
         c1, c2 = d / v, sqrt(d / a)
-        # Certificate r: the other two terms at the minimizer of term r are not larger.
-        if p01 * c2 <= (own := p00 * c1) and p02 * c3 <= own:
-            m_t, m_p, s1, s2, s3 = rows[0]
-        elif p10 * c1 <= (own := p11 * c2) and p12 * c3 <= own:
-            m_t, m_p, s1, s2, s3 = rows[1]
-        elif p20 * c1 <= (own := p22 * c3) and p21 * c2 <= own:
-            m_t, m_p, s1, s2, s3 = rows[2]
+        # Certificate r: the other two terms at the minimizer of term r are not
+        # larger. minimize_shapes decides on coefficients divided by their largest,
+        # which moves each product by an ulp or so; so only decisions clear by
+        # _TIE_RTOL are taken here, and a near tie goes to the array path.
+        own, x, y = p00 * c1, p01 * c2, p02 * c3
+        if x <= own * below and y <= own * below:
+            row = rows[0]
+        elif x <= own * above and y <= own * above:
+            return None  # a near tie
         else:
-            return None
+            own, x, y = p11 * c2, p10 * c1, p12 * c3
+            if x <= own * below and y <= own * below:
+                row = rows[1]
+            elif x <= own * above and y <= own * above:
+                return None
+            else:
+                own, x, y = p22 * c3, p20 * c1, p21 * c2
+                if x <= own * below and y <= own * below:
+                    row = rows[2]
+                else:
+                    return None  # a near tie, or no certificate: the search
         if not 0.0 < own < math.inf:  # a zero or infinite coefficient: the array path
             return None
+        m_t, m_p, s1, s2, s3 = row
         out.append((m_t, m_p, own * round_up, s1, s2, s3))
     table = np.array(out)  # (n, 6): m_t, m_p, duration, S_1, S_2, S_3
     table.setflags(write=False)
@@ -998,7 +1026,7 @@ def solve_exact(limits: JointLimits) -> ShapeSolution:
     >>> round(float(sol.durations[0]), 5)
     2.06948
     """
-    if limits.distance.size <= _SMALL_DOF:
+    if 0 < limits.distance.size <= _SMALL_DOF:
         small = _certified_small(limits)
         if small is not None:
             return small
