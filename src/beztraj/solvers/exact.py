@@ -920,18 +920,20 @@ def _stationary_peaks() -> FloatArray:
 
 
 @functools.cache
-def _certificates() -> tuple[tuple[tuple[float, ...], ...], tuple[tuple[float, ...], ...]]:
+def _certificates() -> tuple[FloatArray, tuple[tuple[float, ...], ...]]:
     """Rows ``(m_t, m_p, S_1, S_2, S_3)`` of the certificate shapes, and the term powers.
 
     Rows 0-2 are the single-term minimizers with their certified peaks, row 3 the
-    stationary shape; the powers are :func:`_single_term_powers`, all as floats.
+    stationary shape, as a read-only ``(4, 5)`` array; the powers are
+    :func:`_single_term_powers`, as floats.
     """
     single, single_peaks = single_term_minimizers()
     rows = np.vstack(
         [np.hstack([single, single_peaks.T]), np.hstack([STATIONARY_SHAPE, _stationary_peaks()])]
     )
+    rows.setflags(write=False)
     powers = _single_term_powers()
-    return tuple(map(tuple, rows.tolist())), tuple(map(tuple, powers.tolist()))
+    return rows, tuple(map(tuple, powers.tolist()))
 
 
 def _certified_small(limits: JointLimits) -> ShapeSolution | None:
@@ -962,7 +964,7 @@ def _certified_small(limits: JointLimits) -> ShapeSolution | None:
     # One np.cbrt for all joints: unlike math.cbrt it is exact under scaling by
     # powers of 8, so durations scale exactly with units (tests/test_scale_invariance).
     cube_roots = np.cbrt(limits.distance / limits.max_jerk).tolist()
-    out = []
+    picks, durations = [], []  # per joint: the row of rows, the duration
     for d, v, a, c3 in zip(
         limits.distance.tolist(),
         limits.max_velocity.tolist(),
@@ -971,8 +973,8 @@ def _certified_small(limits: JointLimits) -> ShapeSolution | None:
         strict=True,
     ):
         if d == 0.0:
-            m_t, m_p, s1, s2, s3 = rows[3]
-            out.append((m_t, m_p, 0.0, s1, s2, s3))
+            picks.append(3)
+            durations.append(0.0)
             continue
         c1, c2 = d / v, sqrt(d / a)
         # Certificate r: the other two terms at the minimizer of term r are not
@@ -981,29 +983,31 @@ def _certified_small(limits: JointLimits) -> ShapeSolution | None:
         # _TIE_RTOL are taken here, and a near tie goes to the array path.
         own, x, y = p00 * c1, p01 * c2, p02 * c3
         if x <= own * below and y <= own * below:
-            row = rows[0]
+            pick = 0
         elif x <= own * above and y <= own * above:
             return None  # a near tie
         else:
             own, x, y = p11 * c2, p10 * c1, p12 * c3
             if x <= own * below and y <= own * below:
-                row = rows[1]
+                pick = 1
             elif x <= own * above and y <= own * above:
                 return None
             else:
                 own, x, y = p22 * c3, p20 * c1, p21 * c2
                 if x <= own * below and y <= own * below:
-                    row = rows[2]
+                    pick = 2
                 else:
                     return None  # a near tie, or no certificate: the search
         if not 0.0 < own < math.inf:  # a zero or infinite coefficient: the array path
             return None
-        m_t, m_p, s1, s2, s3 = row
-        out.append((m_t, m_p, own * round_up, s1, s2, s3))
-    table = np.array(out)  # (n, 6): m_t, m_p, duration, S_1, S_2, S_3
+        picks.append(pick)
+        durations.append(own * round_up)
+    table = rows.take(picks, axis=0)  # (n, 5): m_t, m_p, S_1, S_2, S_3
     table.setflags(write=False)
     columns = table.T
-    return ShapeSolution(columns[0], columns[1], columns[2], columns[3:], evaluations=0)
+    duration = np.array(durations)
+    duration.setflags(write=False)
+    return ShapeSolution(columns[0], columns[1], duration[...], columns[2:], evaluations=0)
 
 
 def solve_exact(limits: JointLimits) -> ShapeSolution:
