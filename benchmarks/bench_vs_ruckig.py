@@ -66,15 +66,26 @@ def main() -> None:
     # --- single plan, Table 1 ---------------------------------------------------
     otg, inp, out = ruckig.Ruckig(6), ruckig.InputParameter(6), ruckig.Trajectory(6)
     s, g, v, a, j = (T1[k] for k in ("start", "goal", "v", "a", "j"))
-    t_r = median_time(lambda: ruckig_duration(otg, inp, out, s, g, v, a, j), args.reps)
     beztraj.plan(s, g, v, a, j, solver="exact")  # warm the caches (first use only)
-    t_e = median_time(lambda: beztraj.plan(s, g, v, a, j, solver="exact"), args.reps // 4)
+    # Interleaved rounds: both tools see the same load on a shared machine; the
+    # ratio is the median of the rounds' ratios.
+    rounds = 20
+    per_round = max(args.reps // rounds, 10)
+    t_rs, t_es = [], []
+    for _ in range(rounds):
+        t_rs.append(median_time(lambda: ruckig_duration(otg, inp, out, s, g, v, a, j), per_round))
+        t_es.append(median_time(lambda: beztraj.plan(s, g, v, a, j, solver="exact"), per_round))
+    ratios = np.array(t_es) / np.array(t_rs)
+    t_r, t_e = float(np.median(t_rs)), float(np.median(t_es))
     t_a = median_time(lambda: beztraj.plan(s, g, v, a, j, solver="apso"), 5)
     T_e = beztraj.plan(s, g, v, a, j).duration
     T_r = ruckig_duration(otg, inp, out, s, g, v, a, j)
-    print("\n# single plan, Table 1 (median)")
+    print(f"\n# single plan, Table 1 (median of {rounds} interleaved rounds of {per_round} calls)")
     print(f"ruckig calculate       {t_r * 1e6:10.1f} us")
-    print(f"plan(solver='exact')   {t_e * 1e6:10.1f} us   ratio {t_e / t_r:8.1f}x  (target <= 10x)")
+    print(
+        f"plan(solver='exact')   {t_e * 1e6:10.1f} us   ratio {np.median(ratios):8.1f}x  "
+        f"(rounds {ratios.min():.1f}-{ratios.max():.1f}x; target <= 10x)"
+    )
     print(f"plan(solver='apso')    {t_a * 1e6:10.1f} us   ratio {t_a / t_r:8.1f}x")
     print(f"duration: bezier {T_e:.6f} s, ruckig {T_r:.6f} s, gap {T_e / T_r:.4f}")
 
