@@ -159,7 +159,7 @@ def test_float_certificate_equals_the_array_path(joints):
     np.testing.assert_array_equal(small.m_t, m_t)
     np.testing.assert_array_equal(small.m_p, m_p)
     np.testing.assert_array_equal(small.normalized_peaks, peaks)
-    np.testing.assert_allclose(small.durations, durations, rtol=1e-14, atol=0.0)
+    np.testing.assert_array_equal(small.durations, durations)  # to the bit
     # Certified as the array path is: the peaks at this duration are within the limits.
     moving = limits.distance > 0
     for r, limit in enumerate(vars_of(limits)[1:], start=1):
@@ -176,7 +176,7 @@ def test_solve_exact_takes_the_float_certificate_for_a_few_joints():
     assert not sol.durations.flags.writeable  # the float path's read-only table
     np.testing.assert_array_equal(sol.m_t, exact.single_term_minimizers()[0][2, 0])
     ref = shape_profile.duration_from_peaks(sol.normalized_peaks, *jerk_limited)
-    np.testing.assert_allclose(sol.durations, ref, rtol=1e-14)
+    np.testing.assert_array_equal(sol.durations, ref)
     mixed = solve_exact(JointLimits(one, one, 2 * one, 5 * one))  # the array path
     assert mixed.durations.flags.writeable
 
@@ -189,11 +189,11 @@ def test_time_synchronize_both_sizes(n):
     np.testing.assert_array_equal(factors, durations / durations.max())
 
 
-def test_frozen_array_shares_only_what_nobody_can_write():
+def test_frozen_array_shares_only_read_only_views_of_read_only_data():
     owned = np.array([0.0, 1.0, 2.0])
     owned.setflags(write=False)
     view = owned[1:]
-    assert frozen_array(view) is view  # a view of read-only data: nobody can write it
+    assert frozen_array(view) is view  # a read-only view of read-only data: shared
     # An array that owns its data can be made writable again by its owner: copied.
     kept = frozen_array(owned)
     assert kept is not owned
@@ -251,3 +251,40 @@ def test_cube_root_shim_of_python_3_10():
     np.testing.assert_allclose(ours**3, values, rtol=1e-15)
     both = np.array([_compat.cbrt(float(x)) for x in values])
     np.testing.assert_allclose(both, ours, rtol=1e-15)  # a few ulp, inside the 1e-14 margin
+
+
+def test_a_joint_plans_to_the_bit_alone_in_a_batch_and_beside_a_mixed_joint():
+    # Found in review: the float certificate's duration was 1-2 ulp off the array
+    # path's on half of random joints. Now both compute eq 14's own term alike.
+    rng = np.random.default_rng(11)
+    n = 2000
+    d = 10.0 ** rng.uniform(-3, 3, n)
+    v, a, j = (10.0 ** rng.uniform(-3, 3, n) for _ in range(3))
+    limits = JointLimits(d, v, a, j)
+    batch = solve_exact(limits)  # > 32 joints: the array path
+    alone = [
+        exact._certified_small(JointLimits(*(np.array([x[k]]) for x in (d, v, a, j))))
+        for k in range(n)
+    ]
+    taken = [k for k in range(n) if alone[k] is not None]
+    assert len(taken) > n // 2
+    for k in taken:
+        assert alone[k].durations[0] == batch.durations[k], k
+    # The reviewer's case, also through plan and plan_batch.
+    case = (1.1774154985086274, 504.4082462406216, 0.007327531200248026, 491.9224950758322)
+    single = plan([0.0], [case[0]], [case[1]], [case[2]], [case[3]])
+    many = plan_batch(np.zeros((40, 1)), np.full((40, 1), case[0]), *([x] for x in case[1:]))
+    assert np.all(many.duration == single.duration)
+    beside_mixed = plan([0.0, 0.0], [case[0], 1.0], [case[1], 1.0], [case[2], 2.0], [case[3], 5.0])
+    assert beside_mixed.joint_durations[0] == single.joint_durations[0]
+
+
+@pytest.mark.parametrize("n", [2, 100])
+@pytest.mark.parametrize("bad", [math.nan, math.inf, -math.inf, -1.0])
+def test_time_synchronize_refuses_non_finite_or_negative_durations(n, bad):
+    # Found in review: max() of floats skips a NaN depending on its position.
+    for position in (0, n - 1):
+        durations = np.ones(n)
+        durations[position] = bad
+        with pytest.raises(ValueError, match="joint_durations"):
+            time_synchronize(durations)

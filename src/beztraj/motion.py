@@ -26,11 +26,15 @@ _FLOAT64 = np.dtype(np.float64)
 
 
 def frozen_array(array: ArrayLike) -> FloatArray:
-    """A read-only float64 array that nobody can write to: how motions hand out arrays.
+    """A read-only float64 array: how motions keep and hand out arrays.
 
-    A read-only native float64 view of read-only data is returned as it is (the
-    planner's own results are such views); anything else is copied, also a
-    read-only array that owns its data, since its owner can make it writable again.
+    A read-only native float64 view of read-only data is returned as it is: the
+    planner's own results are such views, so they pass from solver to trajectory
+    without copies. Anything else is copied, also a read-only array that owns
+    its data (its holder can make it writable again) and a read-only view of
+    writable data. numpy's flag guards against accidents, not intent: whoever
+    holds the owner of shared data (``.base``) can make it writable again, so a
+    caller who means to reuse such an owner passes a copy.
 
     Examples
     --------

@@ -19,9 +19,12 @@ single *virtual joint* with coefficients :math:`\max_k c_{r,k}`
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from beztraj.errors import InputError
 from beztraj.solvers.base import JointLimits
 
 __all__ = ["SYNC_MODES", "phase_limits", "time_synchronize"]
@@ -55,10 +58,19 @@ def time_synchronize(joint_durations: ArrayLike) -> tuple[float, FloatArray]:
     (2.0, [0.5, 1.0, 0.0])
     """
     durations = np.asarray(joint_durations, dtype=np.float64)
-    # The largest entry is exact either way; for a few finite durations max() of
-    # floats is the faster of the two.
-    few = durations.ndim == 1 and 0 < durations.size <= 64
-    duration = max(durations.tolist()) if few else float(durations.max())
+    # The largest entry is exact either way; for a few durations the float
+    # built-ins are the faster. max() and min() of floats may skip a NaN, the sum
+    # cannot: it is NaN when an entry is (an inf of either sign fails the range).
+    if durations.ndim == 1 and 0 < durations.size <= 64:
+        values = durations.tolist()
+        total = sum(values)
+        duration, lowest = max(values), min(values)
+        finite = total == total and duration < math.inf
+    else:
+        duration, lowest = float(durations.max()), float(durations.min())
+        finite = duration < math.inf  # numpy's max is NaN when an entry is
+    if not (finite and lowest >= 0.0):
+        raise InputError("joint_durations: must be finite and >= 0")
     factors: FloatArray = durations / duration if duration > 0.0 else np.zeros_like(durations)
     factors.setflags(write=False)
     # A view of read-only data: the trajectory keeps it without a copy.

@@ -788,8 +788,9 @@ def _slp(
         # one is at most half as long (a step that overshoots into a new piece is
         # often good shorter).
         length = np.abs(newton).max(axis=1)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            newton *= np.minimum(1.0, cap[active] / length)[:, None]
+        # (A zero step stays zero: no 0/0 when the cap is zero too.)
+        scale = np.divide(cap[active], length, out=np.ones_like(length), where=length > 0.0)
+        newton *= np.minimum(1.0, scale)[:, None]
         second = np.flatnonzero(has_newton)
         trials = np.clip(np.concatenate([xa + step, xa[second] + newton[second]]), _LOWER, _UPPER)
         t_cost, t_peaks, t_value, t_grad, t_hess = _pieces(
@@ -920,20 +921,26 @@ def _stationary_peaks() -> FloatArray:
 
 
 @functools.cache
-def _certificates() -> tuple[FloatArray, tuple[tuple[float, ...], ...]]:
-    """Rows ``(m_t, m_p, S_1, S_2, S_3)`` of the certificate shapes, and the term powers.
+def _certificates() -> tuple[
+    FloatArray, tuple[tuple[float, ...], ...], tuple[tuple[float, ...], ...]
+]:
+    """The certificate shapes, and the terms of eq 14 at them for unit coefficients.
 
-    Rows 0-2 are the single-term minimizers with their certified peaks, row 3 the
-    stationary shape, as a read-only ``(4, 5)`` array; the powers are
-    :func:`_single_term_powers`, as floats.
+    Returns the rows ``(m_t, m_p, S_1, S_2, S_3)`` (rows 0-2 the single-term
+    minimizers with their certified peaks, row 3 the stationary shape) as a
+    read-only ``(4, 5)`` array and as tuples of floats; and
+    :func:`_single_term_powers` as floats, with its jerk column divided by the
+    jerk term at row 2 (so that ``terms[r][2] * T_3`` is row ``r``'s jerk term
+    when ``T_3`` is row 2's).
     """
     single, single_peaks = single_term_minimizers()
     rows = np.vstack(
         [np.hstack([single, single_peaks.T]), np.hstack([STATIONARY_SHAPE, _stationary_peaks()])]
     )
     rows.setflags(write=False)
-    powers = _single_term_powers()
-    return rows, tuple(map(tuple, powers.tolist()))
+    terms = _single_term_powers().copy()
+    terms[:, 2] /= terms[2, 2]
+    return rows, tuple(map(tuple, rows.tolist())), tuple(map(tuple, terms.tolist()))
 
 
 def _certified_small(limits: JointLimits) -> ShapeSolution | None:
@@ -941,12 +948,13 @@ def _certified_small(limits: JointLimits) -> ShapeSolution | None:
 
     The certificate of :func:`minimize_shapes` (the first single-term minimizer
     that no other term exceeds; near ties are left to it, so both decide alike)
-    without its ~30 numpy calls. At a certified shape
-    the duration is the own term, :math:`c_r S_r^{1/r}`, rounded up as
-    :func:`beztraj.profile.duration_from_peaks` rounds (this product and that
-    function's ``sqrt``/``cbrt`` of a product differ by a few ulp, far inside the
-    ``1e-14`` rounding up). ``None`` when a joint needs the search (mixed regime):
-    the array version then solves all joints.
+    without its ~30 numpy calls. A certified joint's duration (eq 14) is its own
+    term, computed as :func:`beztraj.profile.duration_from_peaks` computes it,
+    operation by operation (one ``np.cbrt`` for all jerk terms), so it equals the
+    array path's to the bit: the other two terms are smaller by at least
+    ``_TIE_RTOL``, far more than the few ulp by which the terms of the decision
+    differ. ``None`` when a joint needs the search (mixed regime): the array
+    version then solves all joints.
 
     Parameters
     ----------
@@ -958,18 +966,21 @@ def _certified_small(limits: JointLimits) -> ShapeSolution | None:
     ShapeSolution or None
         Read-only arrays of shape (n,) and (3, n).
     """
-    rows, ((p00, p01, p02), (p10, p11, p12), (p20, p21, p22)) = _certificates()
+    rows, row_values, terms = _certificates()
+    (p00, p01, p02), (p10, p11, p12), (p20, p21, _) = terms
+    s1_velocity, s2_acceleration, s3_jerk = row_values[0][2], row_values[1][3], row_values[2][4]
     sqrt, round_up = math.sqrt, profile.DURATION_ROUND_UP
     below, above = 1.0 - _TIE_RTOL, 1.0 + _TIE_RTOL
-    # One np.cbrt for all joints: unlike math.cbrt it is exact under scaling by
-    # powers of 8, so durations scale exactly with units (tests/test_scale_invariance).
-    cube_roots = np.cbrt(limits.distance / limits.max_jerk).tolist()
+    distance = limits.distance
+    # The jerk term at the jerk minimizer, for all joints in one np.cbrt (as the
+    # array path: math.cbrt differs from it in the last bit).
+    jerk_terms = np.cbrt(distance * s3_jerk / limits.max_jerk).tolist()
     picks, durations = [], []  # per joint: the row of rows, the duration
     for d, v, a, c3 in zip(
-        limits.distance.tolist(),
+        distance.tolist(),
         limits.max_velocity.tolist(),
         limits.max_acceleration.tolist(),
-        cube_roots,
+        jerk_terms,
         strict=True,
     ):
         if d == 0.0:
@@ -977,37 +988,37 @@ def _certified_small(limits: JointLimits) -> ShapeSolution | None:
             durations.append(0.0)
             continue
         c1, c2 = d / v, sqrt(d / a)
-        # Certificate r: the other two terms at the minimizer of term r are not
+        # Certificate r: at the minimizer of term r the other two terms are not
         # larger. minimize_shapes decides on coefficients divided by their largest,
-        # which moves each product by an ulp or so; so only decisions clear by
+        # which moves each term by an ulp or so; so only decisions clear by
         # _TIE_RTOL are taken here, and a near tie goes to the array path.
         own, x, y = p00 * c1, p01 * c2, p02 * c3
         if x <= own * below and y <= own * below:
-            pick = 0
+            pick, duration = 0, d * s1_velocity / v
         elif x <= own * above and y <= own * above:
             return None  # a near tie
         else:
             own, x, y = p11 * c2, p10 * c1, p12 * c3
             if x <= own * below and y <= own * below:
-                pick = 1
+                pick, duration = 1, sqrt(d * s2_acceleration / a)
             elif x <= own * above and y <= own * above:
                 return None
             else:
-                own, x, y = p22 * c3, p20 * c1, p21 * c2
+                own, x, y = c3, p20 * c1, p21 * c2
                 if x <= own * below and y <= own * below:
-                    pick = 2
+                    pick, duration = 2, c3
                 else:
                     return None  # a near tie, or no certificate: the search
-        if not 0.0 < own < math.inf:  # a zero or infinite coefficient: the array path
+        if not 0.0 < own < math.inf:  # a zero or infinite term: the array path
             return None
         picks.append(pick)
-        durations.append(own * round_up)
+        durations.append(duration * round_up)
     table = rows.take(picks, axis=0)  # (n, 5): m_t, m_p, S_1, S_2, S_3
     table.setflags(write=False)
-    columns = table.T
-    duration = np.array(durations)
-    duration.setflags(write=False)
-    return ShapeSolution(columns[0], columns[1], duration[...], columns[2:], evaluations=0)
+    duration_array = np.array(durations)
+    duration_array.setflags(write=False)
+    columns = table.T  # read-only views of read-only data: the trajectory keeps them
+    return ShapeSolution(columns[0], columns[1], duration_array[...], columns[2:], evaluations=0)
 
 
 def solve_exact(limits: JointLimits) -> ShapeSolution:
