@@ -43,8 +43,8 @@ def frozen_array(array: ArrayLike) -> FloatArray:
     (False, False, True)
     """
     if type(array) is np.ndarray and array.dtype is _FLOAT64 and not array.flags.writeable:
-        # A view of read-only data cannot be made writable again; an array that
-        # owns its data can (by its owner), so that one is copied.
+        # Shared: a read-only view of read-only data (see the docstring for who can
+        # still write to it). Copied: an owner (its holder can make it writable).
         base = array.base
         if type(base) is np.ndarray and not base.flags.writeable:
             return array

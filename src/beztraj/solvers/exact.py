@@ -972,8 +972,9 @@ def _certified_small(limits: JointLimits) -> ShapeSolution | None:
     sqrt, round_up = math.sqrt, profile.DURATION_ROUND_UP
     below, above = 1.0 - _TIE_RTOL, 1.0 + _TIE_RTOL
     distance = limits.distance
-    # The jerk term at the jerk minimizer, for all joints in one np.cbrt (as the
-    # array path: math.cbrt differs from it in the last bit).
+    # The jerk term at the jerk minimizer, for all joints in one np.cbrt as in the
+    # array path (math.cbrt differs from it in the last bit, and only np.cbrt is
+    # exact under scaling by powers of 8: tests/test_scale_invariance).
     jerk_terms = np.cbrt(distance * s3_jerk / limits.max_jerk).tolist()
     picks, durations = [], []  # per joint: the row of rows, the duration
     for d, v, a, c3 in zip(
