@@ -101,6 +101,7 @@ def _commit() -> str:
 
 
 def main() -> int:
+    """Print the digest; with --check, exit 1 unless it matches the stored one."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--n", type=int, default=10_000)
     parser.add_argument("--seed", type=int, default=11)
