@@ -1,0 +1,38 @@
+"""Type stub of the compiled kernel (``_ckernel.pyx`` over ``csrc/``)."""
+
+import numpy as np
+from numpy.typing import NDArray
+
+_F = NDArray[np.float64]
+
+DURATION_ROUND_UP: float
+MAX_PIECES: int
+
+def normalized_peaks(m_t: _F, m_p: _F, out: _F) -> None: ...
+def local_maxima(
+    m_t: float, m_p: float
+) -> tuple[list[float], list[int], list[float], list[float]]: ...
+def shape_derivatives(m_t: _F, m_p: _F, t: _F, max_order: int, out: _F) -> None: ...
+def durations(peaks: _F, distance: _F, v: _F, a: _F, j: _F, out: _F) -> None: ...
+def cbrt(x: _F, out: _F) -> None: ...
+
+class ExactSolver:
+    def __init__(
+        self,
+        single: _F,
+        single_peaks: _F,
+        powers: _F,
+        stationary: _F,
+        stationary_peaks: _F,
+        table_x: _F,
+        table_z: _F,
+        table_shapes: _F,
+        table_z_min: float,
+        grid_shapes: _F,
+        grid_terms: _F,
+        grid_nt: int,
+        grid_np: int,
+    ) -> None: ...
+    def solve(
+        self, distance: _F, v: _F, a: _F, j: _F, out: _F, status: NDArray[np.int8]
+    ) -> int: ...

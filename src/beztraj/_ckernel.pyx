@@ -1,0 +1,162 @@
+# cython: language_level=3, boundscheck=False, wraparound=False, initializedcheck=False
+# cython: cdivision=True, embedsignature=False
+"""Thin wrapper over the C99 kernel in ``csrc/`` (see ``bz_kernel.h``).
+
+Every function takes C-contiguous float64 arrays the caller has validated and
+shaped (``beztraj.kernel``, ``beztraj.solvers.compiled`` do that) and writes into
+output arrays it is given; the loops run without the GIL.
+"""
+
+cdef extern from "bz_kernel.h" nogil:
+    ctypedef struct bz_piece:
+        int order
+        double t
+        double value
+
+    ctypedef struct bz_context:
+        double single[3][2]
+        double single_peaks[3][3]
+        double powers[3][3]
+        double stationary[2]
+        double stationary_peaks[3]
+        int table_nx, table_nz
+        const double *table_x
+        const double *table_z
+        const double *table_shapes
+        double table_z_min
+        int grid_nt, grid_np
+        const double *grid_shapes
+        const double *grid_terms
+
+    void bz_init()
+    int BZ_MAX_PIECES
+    double BZ_DURATION_ROUND_UP
+    int BZ_OK
+    void bz_shape_derivatives(double m_t, double m_p, double t, int max_order, double *out)
+    int bz_peaks_and_maxima(double m_t, double m_p, double *peaks, bz_piece *pieces,
+                            int capacity)
+    double bz_cbrt(double x)
+    double bz_duration(const double *peaks, double distance, double v, double a, double j)
+    int bz_solve_joint(const bz_context *ctx, double distance, double v, double a, double j,
+                       double *out)
+
+bz_init()  # the kernel's constant tables, once, before any thread runs
+
+DURATION_ROUND_UP = BZ_DURATION_ROUND_UP
+MAX_PIECES = BZ_MAX_PIECES
+
+
+def normalized_peaks(const double[::1] m_t, const double[::1] m_p, double[:, ::1] out):
+    """Certified S_1, S_2, S_3 of shapes (n,) into out (3, n)."""
+    cdef Py_ssize_t i, n = m_t.shape[0]
+    cdef double p[3]
+    with nogil:
+        for i in range(n):
+            bz_peaks_and_maxima(m_t[i], m_p[i], p, NULL, 0)
+            out[0, i] = p[0]
+            out[1, i] = p[1]
+            out[2, i] = p[2]
+
+
+def local_maxima(double m_t, double m_p):
+    """Peaks of one shape and its local maxima: (peaks, orders, times, values)."""
+    cdef bz_piece pieces[64]
+    cdef double p[3]
+    cdef int k, count = bz_peaks_and_maxima(m_t, m_p, p, pieces, 64)
+    if count < 0:
+        raise RuntimeError("local_maxima: more than 64 local maxima")
+    return (
+        [p[0], p[1], p[2]],
+        [pieces[k].order for k in range(count)],
+        [pieces[k].t for k in range(count)],
+        [pieces[k].value for k in range(count)],
+    )
+
+
+def shape_derivatives(const double[::1] m_t, const double[::1] m_p, const double[::1] t,
+                      int max_order, double[:, ::1] out):
+    """Derivatives 0..max_order of shapes at times, all (n,), into out (max_order + 1, n)."""
+    cdef Py_ssize_t i, r, n = t.shape[0]
+    cdef double d[6]
+    with nogil:
+        for i in range(n):
+            bz_shape_derivatives(m_t[i], m_p[i], t[i], max_order, d)
+            for r in range(max_order + 1):
+                out[r, i] = d[r]
+
+
+def durations(const double[:, ::1] peaks, const double[::1] distance,
+              const double[::1] v, const double[::1] a, const double[::1] j,
+              double[::1] out):
+    """Eq 14 with the round-up, for peaks (3, n) and (n,) distances and limits."""
+    cdef Py_ssize_t i, n = distance.shape[0]
+    cdef double p[3]
+    with nogil:
+        for i in range(n):
+            p[0] = peaks[0, i]
+            p[1] = peaks[1, i]
+            p[2] = peaks[2, i]
+            out[i] = bz_duration(p, distance[i], v[i], a[i], j[i])
+
+
+def cbrt(const double[::1] x, double[::1] out):
+    """The kernel's cube root of x (n,) into out (n,)."""
+    cdef Py_ssize_t i, n = x.shape[0]
+    with nogil:
+        for i in range(n):
+            out[i] = bz_cbrt(x[i])
+
+
+cdef class ExactSolver:
+    """The exact solver's read-only data (certificates, table, grid) and its loop."""
+
+    cdef bz_context ctx
+    cdef object _keep
+
+    def __init__(self, const double[:, ::1] single, const double[:, ::1] single_peaks,
+                 const double[:, ::1] powers, const double[::1] stationary,
+                 const double[::1] stationary_peaks, const double[::1] table_x,
+                 const double[::1] table_z, const double[:, :, ::1] table_shapes,
+                 double table_z_min, const double[:, ::1] grid_shapes,
+                 const double[:, ::1] grid_terms, int grid_nt, int grid_np):
+        cdef int r, i
+        if (table_shapes.shape[0] != table_x.shape[0] or table_shapes.shape[1] != table_z.shape[0]
+                or grid_shapes.shape[0] != grid_nt * grid_np
+                or grid_terms.shape[0] != grid_nt * grid_np):
+            raise ValueError("ExactSolver: inconsistent table or grid shapes")
+        for r in range(3):
+            self.ctx.single[r][0] = single[r, 0]
+            self.ctx.single[r][1] = single[r, 1]
+            self.ctx.stationary_peaks[r] = stationary_peaks[r]
+            for i in range(3):
+                self.ctx.single_peaks[r][i] = single_peaks[r, i]
+                self.ctx.powers[r][i] = powers[r, i]
+        self.ctx.stationary[0] = stationary[0]
+        self.ctx.stationary[1] = stationary[1]
+        self.ctx.table_nx = <int>table_x.shape[0]
+        self.ctx.table_nz = <int>table_z.shape[0]
+        self.ctx.table_x = &table_x[0]
+        self.ctx.table_z = &table_z[0]
+        self.ctx.table_shapes = &table_shapes[0, 0, 0]
+        self.ctx.table_z_min = table_z_min
+        self.ctx.grid_nt = grid_nt
+        self.ctx.grid_np = grid_np
+        self.ctx.grid_shapes = &grid_shapes[0, 0]
+        self.ctx.grid_terms = &grid_terms[0, 0]
+        # The C context points into these buffers: keep them alive.
+        self._keep = (table_x, table_z, table_shapes, grid_shapes, grid_terms)
+
+    def solve(self, const double[::1] distance, const double[::1] v, const double[::1] a,
+              const double[::1] j, double[:, ::1] out, signed char[::1] status):
+        """Solve joints (n,) into out (n, 6) = (m_t, m_p, T, S_1, S_2, S_3); returns the
+        count of joints the compiled search did not certify (status 1 there)."""
+        cdef Py_ssize_t i, n = distance.shape[0]
+        cdef int failed = 0
+        cdef int s
+        with nogil:
+            for i in range(n):
+                s = bz_solve_joint(&self.ctx, distance[i], v[i], a[i], j[i], &out[i, 0])
+                status[i] = <signed char>s
+                if s != BZ_OK:
+                    failed += 1
+        return failed

@@ -1,0 +1,74 @@
+/* beztraj compiled kernel: the certified peaks of the paper's shape, eq 14's final
+ * arithmetic and the exact shape solver (Han, Song & Pak 2026, eq 6-14).
+ *
+ * C99, libm only, no global state: every function is reentrant and may run on
+ * several threads at once. The algorithms mirror the numpy reference
+ * (beztraj.profile.peaks_and_maxima, beztraj.solvers.exact), which the tests
+ * compare against.
+ */
+#ifndef BZ_KERNEL_H
+#define BZ_KERNEL_H
+
+/* Durations are rounded up by this factor (about 45 ulp) so that peaks recomputed
+ * from them never exceed a limit through rounding alone (profile.DURATION_ROUND_UP). */
+#define BZ_DURATION_ROUND_UP (1.0 + 1e-14)
+
+/* Local maxima one shape may have (grid maxima plus refined brackets); a shape with
+ * more is reported as an overflow (never seen: typical shapes have 4-8). */
+#define BZ_MAX_PIECES 48
+
+/* One local maximum of |s^(order)| in time: a smooth piece of the peak S_order. */
+typedef struct {
+    int order;     /* 1, 2 or 3 */
+    double t;      /* normalized time in [0, 1/2] */
+    double value;  /* |s^(order)(t)|, at T = 1 */
+} bz_piece;
+
+/* Computes the kernel's constant tables; call once before anything else (idempotent,
+ * not thread-safe: the wrapper calls it at import). */
+void bz_init(void);
+
+/* Normalized position and its time derivatives 0..max_order (<= 5) at time t. */
+void bz_shape_derivatives(double m_t, double m_p, double t, int max_order, double out[6]);
+
+/* Certified peaks S_1, S_2, S_3 of one shape. With pieces != NULL also the local
+ * maxima behind them (grid maxima first, then every refined bracket); returns their
+ * count, or -1 if there are more than capacity (the peaks are still right). */
+int bz_peaks_and_maxima(double m_t, double m_p, double peaks[3], bz_piece *pieces,
+                        int capacity);
+
+/* Cube root, the one used by every runtime path: faithful (error < 1 ulp, correctly
+ * rounded but for near-halfway cases), deterministic and exact under scaling by
+ * powers of 8 (glibc's cbrt is not: cbrt(8 x) != 2 cbrt(x) for some x). */
+double bz_cbrt(double x);
+
+/* Eq 14: max(|D| S1 / v, sqrt(|D| S2 / a), cbrt(|D| S3 / j)) * BZ_DURATION_ROUND_UP. */
+double bz_duration(const double peaks[3], double distance, double v, double a, double j);
+
+/* Everything the exact solver reads; filled once by the wrapper, then read-only. */
+typedef struct {
+    double single[3][2];        /* minimizers of S_1, S_2, S_3 alone (m_t, m_p) */
+    double single_peaks[3][3];  /* [r][i]: S_{i+1} at minimizer r */
+    double powers[3][3];        /* [r][i]: S_{i+1}^(1/(i+1)) at minimizer r */
+    double stationary[2];       /* shape of a joint that does not move */
+    double stationary_peaks[3];
+    int table_nx, table_nz;
+    const double *table_x;      /* (nx,) */
+    const double *table_z;      /* (nz,) increasing */
+    const double *table_shapes; /* (nx, nz, 2) */
+    double table_z_min;
+    int grid_nt, grid_np;
+    const double *grid_shapes;  /* (nt * np, 2), m_t-major */
+    const double *grid_terms;   /* (nt * np, 3): S_1, sqrt(S_2), cbrt(S_3) */
+} bz_context;
+
+/* Status of a solved joint. */
+#define BZ_OK 0
+#define BZ_NOT_CERTIFIED 1 /* the compiled search gave up: the caller falls back */
+
+/* Optimal shape of one joint (eq 14 over the box) with certified peaks and its
+ * duration. out = (m_t, m_p, duration, S_1, S_2, S_3). Returns a status. */
+int bz_solve_joint(const bz_context *ctx, double distance, double v, double a, double j,
+                   double out[6]);
+
+#endif

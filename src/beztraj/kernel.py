@@ -1,0 +1,140 @@
+r"""The compiled kernel's array functions: certified peaks and eq 14's final arithmetic.
+
+Thin typed wrappers over :mod:`beztraj._ckernel` (C99 in ``csrc/``, built at install
+by ``setup.py``): they broadcast and lay out the arrays, the C loops do the work.
+:func:`duration_from_peaks` is the one implementation of eq 14's final arithmetic
+(cube root included) that every runtime path uses, so that a plan equals a batch
+plan and scales by powers of two to the bit. The numpy implementation in
+:mod:`beztraj.profile` is the reference the tests compare against.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+try:
+    from beztraj import _ckernel
+except ImportError as exc:  # pragma: no cover - only without a build
+    raise ImportError(
+        "beztraj._ckernel (the compiled kernel) is not built: install beztraj with "
+        "`pip install .` or `pip install -e .`, which needs a C compiler (gcc or clang) "
+        "and the Python headers"
+    ) from exc
+
+__all__ = ["normalized_peaks", "duration_from_peaks", "cbrt", "DURATION_ROUND_UP"]
+
+FloatArray = NDArray[np.float64]
+
+#: Durations are rounded up by this factor (about 45 ulp) so that peaks recomputed
+#: from them, ``|D| S_r / T**r``, never exceed a limit through rounding alone.
+DURATION_ROUND_UP: float = _ckernel.DURATION_ROUND_UP
+
+
+def _flat(x: ArrayLike) -> FloatArray:
+    return np.ascontiguousarray(x, dtype=np.float64).reshape(-1)
+
+
+def normalized_peaks(m_t: ArrayLike, m_p: ArrayLike) -> FloatArray:
+    r"""Certified suprema :math:`S_1, S_2, S_3` of :math:`|s'|, |s''|, |s'''|` (eq 14, T = 1).
+
+    The algorithm of :func:`beztraj.profile.normalized_peaks` (a 32-cell bracketing
+    grid on ``[0, 1/2]``, safeguarded Newton on each bracket), compiled.
+
+    Parameters
+    ----------
+    m_t, m_p : array_like, shape (...)
+        Shape parameters (broadcast together), inside their bounds.
+
+    Returns
+    -------
+    ndarray, shape (3, ...)
+        ``S_1, S_2, S_3`` (dimensionless).
+
+    Examples
+    --------
+    >>> [round(float(x), 6) for x in normalized_peaks(0.0, 0.5)]
+    [2.460938, 12.922832, 105.248939]
+    """
+    m_t, m_p = np.broadcast_arrays(
+        np.asarray(m_t, dtype=np.float64), np.asarray(m_p, dtype=np.float64)
+    )
+    out = np.empty((3, m_t.size))
+    _ckernel.normalized_peaks(_flat(m_t), _flat(m_p), out)
+    return out.reshape((3,) + m_t.shape)
+
+
+def duration_from_peaks(
+    peaks: ArrayLike,
+    distance: ArrayLike,
+    max_velocity: ArrayLike,
+    max_acceleration: ArrayLike,
+    max_jerk: ArrayLike,
+) -> FloatArray:
+    r"""Minimal feasible duration of a shape under velocity, acceleration, jerk limits (eq 14).
+
+    .. math::
+        T = \max\left(\frac{|D| S_1}{v_{max}},\ \sqrt{\frac{|D| S_2}{a_{max}}},\
+        \sqrt[3]{\frac{|D| S_3}{j_{max}}}\right) \cdot (1 + 10^{-14})
+
+    The cube root is the kernel's own (:func:`cbrt`), exact under scaling by powers
+    of 8.
+
+    Parameters
+    ----------
+    peaks : array_like, shape (3, ...)
+        ``S_1, S_2, S_3`` from :func:`normalized_peaks`.
+    distance : array_like, shape (...)
+        Displacement ``D`` (position units); its sign does not matter.
+    max_velocity, max_acceleration, max_jerk : array_like, shape (...)
+        Limits, units/s, units/s², units/s³, all ``> 0``.
+
+    Returns
+    -------
+    ndarray, shape (...)
+        Duration, s; ``0`` where ``D == 0``. Rounded up by a relative ``1e-14`` so
+        that the peaks recomputed from it stay within the limits exactly.
+
+    Examples
+    --------
+    >>> round(float(duration_from_peaks([1.5, 6.0, 48.0], 2.0, 3.0, 12.0, 96.0)), 12)
+    1.0
+    """
+    s = np.asarray(peaks, dtype=np.float64)
+    d, v, a, j = np.broadcast_arrays(
+        *(
+            np.asarray(x, dtype=np.float64)
+            for x in (distance, max_velocity, max_acceleration, max_jerk)
+        ),
+        s[0],
+    )[:4]
+    shape = d.shape
+    # Each S_r broadcasts against the distances like the limits do.
+    lead = (1,) * (len(shape) - (s.ndim - 1))
+    s = s.reshape((3,) + lead + s.shape[1:])
+    flat_peaks = np.ascontiguousarray(np.broadcast_to(s, (3,) + shape).reshape(3, -1))
+    out = np.empty(d.size)
+    _ckernel.durations(flat_peaks, _flat(d), _flat(v), _flat(a), _flat(j), out)
+    return out.reshape(shape)
+
+
+def cbrt(x: ArrayLike) -> FloatArray:
+    """The kernel's cube root: faithful, deterministic, exact under scaling by 8.
+
+    Parameters
+    ----------
+    x : array_like, shape (...)
+
+    Returns
+    -------
+    ndarray, shape (...)
+
+    Examples
+    --------
+    >>> cbrt([27.0, -8.0, 0.0]).tolist()
+    [3.0, -2.0, 0.0]
+    """
+    arr = np.asarray(x, dtype=np.float64)
+    out = np.empty(arr.size)
+    _ckernel.cbrt(_flat(arr), out)
+    return out.reshape(arr.shape)
