@@ -1,0 +1,166 @@
+"""The exact shape solver, compiled (the search in C, ``csrc/bz_solver.c``).
+
+:func:`solve_compiled` has the contract of :func:`beztraj.solvers.exact.solve_exact`.
+
+The C solver runs the algorithm of :mod:`beztraj.solvers.exact` joint by joint: the
+single-limit certificate, the SLP from the shipped table's cell corners (one start
+per basin they hold) with Newton/KKT steps on the binding pieces, and the direct
+multi-start outside the table. Its data (certificate shapes, table, coarse grid)
+are the numpy solver's; only the peaks are recomputed by the compiled kernel. Each
+joint is solved alone, so the result of a joint never depends on the batch or on
+the number of threads. A joint the compiled search cannot certify (an evaluation
+that is not finite, more local maxima than the kernel holds, the iteration cap)
+goes to the numpy solver; :attr:`CompiledSolution.fallbacks` counts them.
+"""
+
+from __future__ import annotations
+
+import functools
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from beztraj import _ckernel, kernel, profile
+from beztraj.solvers import exact
+from beztraj.solvers.base import STATIONARY_SHAPE, JointLimits, ShapeSolution
+
+__all__ = ["CompiledSolution", "solve_compiled"]
+
+FloatArray = NDArray[np.float64]
+
+#: Joints per thread below which extra threads cost more than they save (a thread
+#: start is ~50 us, a mixed joint ~10 us).
+_MIN_JOINTS_PER_THREAD = 2048
+
+
+@dataclass(frozen=True, eq=False, slots=True)
+class CompiledSolution(ShapeSolution):
+    """A :class:`~beztraj.solvers.base.ShapeSolution` with the fallback count.
+
+    Attributes
+    ----------
+    fallbacks : int
+        Joints the compiled search could not certify, solved by the numpy solver.
+    """
+
+    fallbacks: int = 0
+
+
+@functools.cache
+def _solver() -> _ckernel.ExactSolver:
+    """The C solver's read-only data, built once (about 10 ms: the grid's peaks)."""
+    data = exact._table_file()
+    single = np.ascontiguousarray(data["single_shapes"], dtype=np.float64)
+    single_peaks = np.ascontiguousarray(kernel.normalized_peaks(single[:, 0], single[:, 1]).T)
+    exponents = np.array([1.0, 0.5, 1.0 / 3.0])
+    powers = np.ascontiguousarray(single_peaks**exponents)  # [r, i] = S_i(r)^(1/i)
+    stationary = np.array(STATIONARY_SHAPE, dtype=np.float64)
+    stationary_peaks = np.ascontiguousarray(kernel.normalized_peaks(*stationary))
+    table_x, table_z = exact.table_nodes()
+    shapes = np.ascontiguousarray(exact._table(), dtype=np.float64)
+    nt, n_p = exact._GRID_SHAPE
+    mt = np.linspace(*profile.M_T_BOUNDS, nt)
+    mp = np.linspace(*profile.M_P_BOUNDS, n_p)
+    grid = np.ascontiguousarray(
+        np.stack(np.meshgrid(mt, mp, indexing="ij"), axis=-1).reshape(-1, 2)
+    )
+    grid_peaks = kernel.normalized_peaks(grid[:, 0], grid[:, 1])
+    grid_terms = np.ascontiguousarray(
+        np.stack([grid_peaks[0], np.sqrt(grid_peaks[1]), kernel.cbrt(grid_peaks[2])], axis=1)
+    )
+    return _ckernel.ExactSolver(
+        single,
+        single_peaks,
+        powers,
+        stationary,
+        stationary_peaks,
+        np.ascontiguousarray(table_x),
+        np.ascontiguousarray(table_z),
+        shapes,
+        exact._TABLE_Z_MIN,
+        grid,
+        grid_terms,
+        nt,
+        n_p,
+    )
+
+
+def solve_compiled(limits: JointLimits, threads: int = 1) -> CompiledSolution:
+    """Globally optimal shape of every joint (deterministic), with certified peaks.
+
+    Parameters
+    ----------
+    limits : JointLimits
+        ``|D|`` and limits, shape (n,).
+    threads : int, optional
+        Threads the C loop runs on (the GIL is released); the result does not
+        depend on it.
+
+    Returns
+    -------
+    CompiledSolution
+        ``durations`` (s) from eq 14 (:func:`beztraj.kernel.duration_from_peaks`) at
+        the certified peaks of the returned shapes; ``fallbacks`` counts the joints
+        the numpy solver solved.
+
+    Examples
+    --------
+    >>> one = np.ones(1)
+    >>> sol = solve_compiled(JointLimits(one, one, 2 * one, 5 * one))
+    >>> round(float(sol.durations[0]), 5), sol.fallbacks
+    (2.06948, 0)
+    """
+    columns = [
+        np.ascontiguousarray(x, dtype=np.float64)
+        for x in (limits.distance, limits.max_velocity, limits.max_acceleration, limits.max_jerk)
+    ]
+    n = columns[0].size
+    out = np.empty((n, 6))
+    status = np.zeros(n, dtype=np.int8)
+    solver = _solver()
+    chunks = max(1, min(threads, n // _MIN_JOINTS_PER_THREAD))
+    if chunks == 1:
+        failed = solver.solve(*columns, out, status)
+    else:
+        bounds = np.linspace(0, n, chunks + 1).astype(int)
+        with ThreadPoolExecutor(chunks) as pool:
+            failed = sum(
+                pool.map(
+                    lambda lo_hi: solver.solve(
+                        *(c[lo_hi[0] : lo_hi[1]] for c in columns),
+                        out[lo_hi[0] : lo_hi[1]],
+                        status[lo_hi[0] : lo_hi[1]],
+                    ),
+                    zip(bounds[:-1], bounds[1:], strict=True),
+                )
+            )
+    if failed:
+        _fall_back(limits, out, np.flatnonzero(status))
+    peaks = np.ascontiguousarray(out[:, 3:].T)
+    return CompiledSolution(
+        m_t=out[:, 0].copy(),
+        m_p=out[:, 1].copy(),
+        durations=out[:, 2].copy(),
+        normalized_peaks=peaks,
+        evaluations=0,
+        fallbacks=int(failed),
+    )
+
+
+def _fall_back(limits: JointLimits, out: FloatArray, index: NDArray[np.intp]) -> None:
+    """Solve the joints ``index`` with the numpy solver into ``out`` (n, 6)."""
+    sub = JointLimits(
+        limits.distance[index],
+        limits.max_velocity[index],
+        limits.max_acceleration[index],
+        limits.max_jerk[index],
+    )
+    shapes, peaks = exact.minimize_shapes(exact.joint_coefficients(sub))
+    out[index, 0] = shapes[:, 0]
+    out[index, 1] = shapes[:, 1]
+    out[index, 2] = kernel.duration_from_peaks(
+        peaks, sub.distance, sub.max_velocity, sub.max_acceleration, sub.max_jerk
+    )
+    out[index, 3:] = peaks.T
