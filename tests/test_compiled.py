@@ -134,7 +134,7 @@ def test_stationary_and_extreme_joints():
 
 def test_the_fallback_solves_like_the_numpy_reference(joints):
     index = np.flatnonzero(regimes(joints) >= 3)[:5]
-    out = np.zeros((joints.distance.size, 6))
+    out = np.zeros((joints.distance.size, 7))
     _fall_back(joints, out, index)
     ref = solve_exact(
         JointLimits(*(getattr(joints, f)[index] for f in joints.__dataclass_fields__))

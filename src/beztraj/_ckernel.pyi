@@ -7,6 +7,7 @@ _F = NDArray[np.float64]
 
 DURATION_ROUND_UP: float
 MAX_PIECES: int
+REACHED_RTOL: float
 
 def normalized_peaks(m_t: _F, m_p: _F, out: _F) -> None: ...
 def local_maxima(

@@ -28,7 +28,7 @@ cdef extern from "bz_kernel.h" nogil:
         const double *grid_shapes
         const double *grid_terms
 
-    void bz_init()
+    int bz_init()
     int BZ_MAX_PIECES
     double BZ_DURATION_ROUND_UP
     int BZ_OK
@@ -37,13 +37,20 @@ cdef extern from "bz_kernel.h" nogil:
                             int capacity)
     double bz_cbrt(double x)
     double bz_duration(const double *peaks, double distance, double v, double a, double j)
+    void bz_limit_terms(const double *peaks, double distance, double v, double a, double j,
+                        double *terms)
+    int bz_regime(const double *terms)
+    double BZ_REACHED_RTOL
     int bz_solve_joint(const bz_context *ctx, double distance, double v, double a, double j,
                        double *out)
 
-bz_init()  # the kernel's constant tables, once, before any thread runs
+# The kernel's constant tables, once, before any thread runs.
+if bz_init() != 0:
+    raise ImportError("beztraj._ckernel: the kernel's tables lack their symmetry")
 
 DURATION_ROUND_UP = BZ_DURATION_ROUND_UP
 MAX_PIECES = BZ_MAX_PIECES
+REACHED_RTOL = BZ_REACHED_RTOL
 
 
 def normalized_peaks(const double[::1] m_t, const double[::1] m_p, double[:, ::1] out):
@@ -148,10 +155,12 @@ cdef class ExactSolver:
 
     def solve(self, const double[::1] distance, const double[::1] v, const double[::1] a,
               const double[::1] j, double[:, ::1] out, signed char[::1] status):
-        """Solve joints (n,) into out (n, 6) = (m_t, m_p, T, S_1, S_2, S_3); returns the
-        count of joints the compiled search did not certify (status 1 there)."""
+        """Solve joints (n,) into out (n, 7) = (m_t, m_p, T, S_1, S_2, S_3, regime);
+        returns the count of joints the compiled search did not certify (status 1)."""
         cdef Py_ssize_t i, n = distance.shape[0]
         cdef int failed = 0
+        if out.shape[1] != 7:
+            raise ValueError("solve: out must have shape (n, 7)")
         cdef int s
         with nogil:
             for i in range(n):

@@ -24,9 +24,10 @@ typedef struct {
     double value;  /* |s^(order)(t)|, at T = 1 */
 } bz_piece;
 
-/* Computes the kernel's constant tables; call once before anything else (idempotent,
- * not thread-safe: the wrapper calls it at import). */
-void bz_init(void);
+/* Computes the kernel's constant tables; call once before anything else (not
+ * thread-safe: the wrapper calls it at import). Returns 0, or -1 if the tables lack
+ * the symmetry the evaluation relies on (never, in exact dyadic arithmetic). */
+int bz_init(void);
 
 /* Normalized position and its time derivatives 0..max_order (<= 5) at time t. */
 void bz_shape_derivatives(double m_t, double m_p, double t, int max_order, double out[6]);
@@ -42,8 +43,22 @@ int bz_peaks_and_maxima(double m_t, double m_p, double peaks[3], bz_piece *piece
  * powers of 8 (glibc's cbrt is not: cbrt(8 x) != 2 cbrt(x) for some x). */
 double bz_cbrt(double x);
 
-/* Eq 14: max(|D| S1 / v, sqrt(|D| S2 / a), cbrt(|D| S3 / j)) * BZ_DURATION_ROUND_UP. */
+/* Eq 14's three terms: |D| S1 / v, sqrt(|D| S2 / a), cbrt(|D| S3 / j) (s). */
+void bz_limit_terms(const double peaks[3], double distance, double v, double a, double j,
+                    double terms[3]);
+
+/* Eq 14: the largest term times BZ_DURATION_ROUND_UP (s). */
 double bz_duration(const double peaks[3], double distance, double v, double a, double j);
+
+/* A limit counts as reached when its term is within this (relative) of the largest
+ * (solvers.base.REACHED_RTOL). */
+#define BZ_REACHED_RTOL 1e-6
+/* Regime codes (solvers.base.Regime): 0, 1, 2 the one reached limit (v, a, j). */
+#define BZ_REGIME_MIXED 3
+#define BZ_REGIME_NONE 4
+
+/* The regime of a joint from its three terms (solvers.base.regimes_from_terms). */
+int bz_regime(const double terms[3]);
 
 /* Everything the exact solver reads; filled once by the wrapper, then read-only. */
 typedef struct {
@@ -66,9 +81,9 @@ typedef struct {
 #define BZ_OK 0
 #define BZ_NOT_CERTIFIED 1 /* the compiled search gave up: the caller falls back */
 
-/* Optimal shape of one joint (eq 14 over the box) with certified peaks and its
- * duration. out = (m_t, m_p, duration, S_1, S_2, S_3). Returns a status. */
+/* Optimal shape of one joint (eq 14 over the box) with certified peaks, its duration
+ * and regime: out = (m_t, m_p, duration, S_1, S_2, S_3, regime). Returns a status. */
 int bz_solve_joint(const bz_context *ctx, double distance, double v, double a, double j,
-                   double out[6]);
+                   double out[7]);
 
 #endif

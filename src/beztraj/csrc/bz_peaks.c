@@ -25,13 +25,16 @@
 
 /* Both curves in the power basis about their centre, w = x - 1/2: the path's
  * Bernstein form of degree 10 and the time law's of degree 4 become
- * sum_k c_k w^k with c_k = base_k + m slope_k. The base and slope coefficients are
- * dyadic rationals with small numerators, exact in double (bz_init computes them);
- * at |w| <= 1/2 the form is well conditioned, and by the curves' point symmetry
- * (s(1 - u) = 1 - s(u)) only odd powers remain besides c_0 = 1/2. */
-static double path_base[PATH_DEGREE + 1], path_slope[PATH_DEGREE + 1];
-static double time_base[TIME_DEGREE + 1], time_slope[TIME_DEGREE + 1];
-static int initialized = 0;
+ * 1/2 + sum_k c_k w^k with c_k = base_k + m slope_k. The base and slope
+ * coefficients are dyadic rationals with small numerators, exact in double
+ * (bz_init computes them from the control points); at |w| <= 1/2 the form is well
+ * conditioned. By the curves' point symmetry (s(1 - u) = 1 - s(u)) only odd powers
+ * remain: c_1, c_3, ..., c_9 for the path and c_1, c_3 for the time law (its
+ * fourth difference vanishes: u(t) is cubic). Each derivative is then a short
+ * polynomial in w^2, evaluated by Horner's rule in straight-line code. */
+#define PATH_ODD 5 /* c_1, c_3, c_5, c_7, c_9 */
+static double path_base[PATH_ODD], path_slope[PATH_ODD];
+static double time_base[2], time_slope[2]; /* c_1, c_3 */
 
 static void centered_power(const double *control, int degree, double *out) {
     double binom = 1.0; /* C(degree, i) */
@@ -51,95 +54,92 @@ static void centered_power(const double *control, int degree, double *out) {
     }
 }
 
-void bz_init(void) {
-    if (initialized) return;
+int bz_init(void) {
     const double pb[PATH_DEGREE + 1] = {0, 0, 0, 0, 0, 0.5, 1, 1, 1, 1, 1};
     const double ps[PATH_DEGREE + 1] = {0, 0, 0, 0, 1, 0, -1, 0, 0, 0, 0};
     const double tb[TIME_DEGREE + 1] = {0, 0, 0.5, 1, 1};
     const double ts[TIME_DEGREE + 1] = {0, 1, 0, -1, 0};
-    centered_power(pb, PATH_DEGREE, path_base);
-    centered_power(ps, PATH_DEGREE, path_slope);
-    centered_power(tb, TIME_DEGREE, time_base);
-    centered_power(ts, TIME_DEGREE, time_slope);
-    initialized = 1;
+    double b[PATH_DEGREE + 1], s[PATH_DEGREE + 1];
+    centered_power(pb, PATH_DEGREE, b);
+    centered_power(ps, PATH_DEGREE, s);
+    /* The symmetry the evaluation relies on, exactly. */
+    if (b[0] != 0.5 || s[0] != 0.0) return -1;
+    for (int k = 2; k <= PATH_DEGREE; k += 2)
+        if (b[k] != 0.0 || s[k] != 0.0) return -1;
+    for (int j = 0; j < PATH_ODD; ++j) {
+        path_base[j] = b[2 * j + 1];
+        path_slope[j] = s[2 * j + 1];
+    }
+    centered_power(tb, TIME_DEGREE, b);
+    centered_power(ts, TIME_DEGREE, s);
+    if (b[0] != 0.5 || s[0] != 0.0 || b[2] != 0.0 || s[2] != 0.0 || b[4] != 0.0 || s[4] != 0.0)
+        return -1;
+    time_base[0] = b[1];
+    time_slope[0] = s[1];
+    time_base[1] = b[3];
+    time_slope[1] = s[3];
+    return 0;
 }
 
 typedef struct {
-    /* path[r][k]: coefficient of w^k in the r-th derivative, (k + r)!/k! c_{k+r} */
-    double path[MAX_ORDER + 1][PATH_DEGREE + 1];
-    double time[TIME_DEGREE + 1][TIME_DEGREE + 1];
+    /* s^(r) as a polynomial in w^2 (times w for even r): p[r][j] */
+    double p[MAX_ORDER + 1][PATH_ODD];
+    double t1, t3; /* u(t) = 1/2 + t1 tau + t3 tau^3, tau = t - 1/2 */
 } shape_rows;
 
-static void derivative_rows(const double *base, const double *slope, double m, int degree,
-                            int max_order, double *rows, int stride) {
-    for (int k = 0; k <= degree; ++k) rows[k] = base[k] + m * slope[k];
-    for (int r = 1; r <= max_order; ++r)
-        for (int k = 0; k <= degree - r; ++k)
-            rows[r * stride + k] = (double)(k + 1) * rows[(r - 1) * stride + k + 1];
-}
-
 static void shape_init(shape_rows *rows, double m_t, double m_p) {
-    derivative_rows(path_base, path_slope, m_p, PATH_DEGREE, MAX_ORDER, &rows->path[0][0],
-                    PATH_DEGREE + 1);
-    derivative_rows(time_base, time_slope, m_t, TIME_DEGREE, TIME_DEGREE, &rows->time[0][0],
-                    TIME_DEGREE + 1);
-}
-
-/* Derivatives 0..max_order at w of a curve: Horner's rule on w^2 over the powers of
- * one parity (the curve minus its centre value is odd, so its r-th derivative has
- * only odd powers for even r and only even powers for odd r). */
-static void curve_derivatives(const double *rows, int stride, int degree, int max_order,
-                              double w, double *out) {
-    const double w2 = w * w;
-    const int top = degree < max_order ? degree : max_order;
-    for (int r = 0; r <= top; ++r) {
-        const double *row = rows + r * stride;
-        const int start = (r % 2 == 0) ? 1 : 0;
-        int k = degree - r;
-        if ((k - start) % 2 != 0) --k;
-        double acc = 0.0;
-        for (; k >= start; k -= 2) acc = acc * w2 + row[k];
-        if (start == 1) acc *= w;
-        out[r] = r == 0 ? row[0] + acc : acc;
+    double c[PATH_ODD];
+    for (int j = 0; j < PATH_ODD; ++j) c[j] = path_base[j] + m_p * path_slope[j];
+    /* w^k -> its derivatives: k!/(k-r)! w^(k-r), k = 2j + 1 */
+    for (int j = 0; j < PATH_ODD; ++j) {
+        const double k = (double)(2 * j + 1);
+        rows->p[0][j] = c[j];
+        rows->p[1][j] = k * c[j];
+        rows->p[2][j] = j >= 1 ? k * (k - 1.0) * c[j] : 0.0;
+        rows->p[3][j] = j >= 1 ? k * (k - 1.0) * (k - 2.0) * c[j] : 0.0;
+        rows->p[4][j] = j >= 2 ? k * (k - 1.0) * (k - 2.0) * (k - 3.0) * c[j] : 0.0;
+        rows->p[5][j] = j >= 2 ? k * (k - 1.0) * (k - 2.0) * (k - 3.0) * (k - 4.0) * c[j] : 0.0;
     }
-    for (int r = top + 1; r <= max_order; ++r) out[r] = 0.0;
+    rows->t1 = time_base[0] + m_t * time_slope[0];
+    rows->t3 = time_base[1] + m_t * time_slope[1];
 }
 
-static void faa_di_bruno(const double s[6], const double u[6], int max_order, double out[6]) {
-    const double s0 = s[0], s1 = s[1], s2 = s[2], s3 = s[3], s4 = s[4], s5 = s[5];
-    const double u1 = u[1], u2 = u[2], u3 = u[3], u4 = u[4], u5 = u[5];
+static double horner5(const double *p, double x) {
+    return (((p[4] * x + p[3]) * x + p[2]) * x + p[1]) * x + p[0];
+}
+
+/* Position and derivatives 0..5 at t (eq 11 and Faa di Bruno; out has 6 slots). */
+static void shape_eval(const shape_rows *rows, double t, double out[6]) {
+    const double tau = t - 0.5, tau2 = tau * tau;
+    const double u1 = rows->t1 + 3.0 * rows->t3 * tau2;
+    const double u2 = 6.0 * rows->t3 * tau;
+    const double u3 = 6.0 * rows->t3;
+    /* u^(4) = u^(5) = 0: the time law is cubic. */
+    const double w = tau * (rows->t1 + rows->t3 * tau2), w2 = w * w; /* u(t) - 1/2 */
+    const double *p0 = rows->p[0], *p1 = rows->p[1], *p2 = rows->p[2];
+    const double *p3 = rows->p[3], *p4 = rows->p[4], *p5 = rows->p[5];
+    const double s0 = 0.5 + w * horner5(p0, w2);
+    const double s1 = horner5(p1, w2);
+    const double s2 = w * (((p2[4] * w2 + p2[3]) * w2 + p2[2]) * w2 + p2[1]);
+    const double s3 = ((p3[4] * w2 + p3[3]) * w2 + p3[2]) * w2 + p3[1];
+    const double s4 = w * ((p4[4] * w2 + p4[3]) * w2 + p4[2]);
+    const double s5 = (p5[4] * w2 + p5[3]) * w2 + p5[2];
+    const double u1_2 = u1 * u1, u1_3 = u1_2 * u1, u1u2 = u1 * u2, u2_2 = u2 * u2;
     out[0] = s0;
-    if (max_order >= 1) out[1] = s1 * u1;
-    const double u1_2 = u1 * u1;
-    if (max_order >= 2) out[2] = s2 * u1_2 + s1 * u2;
-    const double u1_3 = u1_2 * u1, u1u2 = u1 * u2;
-    if (max_order >= 3) out[3] = s3 * u1_3 + 3.0 * s2 * u1u2 + s1 * u3;
-    if (max_order >= 4) {
-        const double u2_2 = u2 * u2;
-        out[4] = s4 * (u1_2 * u1_2) + 6.0 * s3 * (u1_2 * u2) + s2 * (4.0 * u1 * u3 + 3.0 * u2_2);
-        out[4] += s1 * u4;
-    }
-    if (max_order >= 5) {
-        out[5] = s5 * (u1_3 * u1_2) + 10.0 * s4 * (u1_3 * u2) +
-                 s3 * (10.0 * u1_2 * u3 + 15.0 * u1u2 * u2) + s2 * (5.0 * u1 * u4 + 10.0 * u2 * u3) +
-                 s1 * u5;
-    }
-}
-
-static void shape_eval(const shape_rows *rows, double t, int max_order, double out[6]) {
-    double u[6], s[6];
-    curve_derivatives(&rows->time[0][0], TIME_DEGREE + 1, TIME_DEGREE, max_order, t - 0.5, u);
-    for (int r = TIME_DEGREE + 1; r <= MAX_ORDER; ++r) u[r] = 0.0;
-    curve_derivatives(&rows->path[0][0], PATH_DEGREE + 1, PATH_DEGREE, max_order,
-                      u[0] - 0.5, s);
-    for (int r = max_order + 1; r <= MAX_ORDER; ++r) s[r] = u[r] = 0.0;
-    faa_di_bruno(s, u, max_order, out);
+    out[1] = s1 * u1;
+    out[2] = s2 * u1_2 + s1 * u2;
+    out[3] = s3 * u1_3 + 3.0 * s2 * u1u2 + s1 * u3;
+    out[4] = s4 * (u1_2 * u1_2) + 6.0 * s3 * (u1_2 * u2) + s2 * (4.0 * u1 * u3 + 3.0 * u2_2);
+    out[5] = s5 * (u1_3 * u1_2) + 10.0 * s4 * (u1_3 * u2) +
+             s3 * (10.0 * u1_2 * u3 + 15.0 * u1u2 * u2) + s2 * (10.0 * u2 * u3);
 }
 
 void bz_shape_derivatives(double m_t, double m_p, double t, int max_order, double out[6]) {
     shape_rows rows;
+    double d[6];
     shape_init(&rows, m_t, m_p);
-    shape_eval(&rows, t, max_order, out);
+    shape_eval(&rows, t, d);
+    for (int r = 0; r <= max_order && r <= MAX_ORDER; ++r) out[r] = d[r];
 }
 
 /* Refine the local maximum of |s^(order)| bracketed in [lo, hi] (slope of |s^(order)|
@@ -150,7 +150,7 @@ static double refine_maximum(const shape_rows *rows, int order, double lo, doubl
     double best = 0.0, x = start, d[6];
     *where = start;
     for (int step = 0; step < MAX_REFINE_STEPS; ++step) {
-        shape_eval(rows, x, MAX_ORDER, d);
+        shape_eval(rows, x, d);
         const double f = d[order];
         if (fabs(f) > best) {
             best = fabs(f);
@@ -174,7 +174,7 @@ static double refine_maximum(const shape_rows *rows, int order, double lo, doubl
         x = take ? clipped : 0.5 * (lo + hi);
         if ((take && fabs(newton) <= STEP_TOL) || hi - lo <= STEP_TOL) break;
     }
-    shape_eval(rows, x, 3, d);
+    shape_eval(rows, x, d);
     if (fabs(d[order]) > best) {
         best = fabs(d[order]);
         *where = x;
@@ -189,7 +189,7 @@ int bz_peaks_and_maxima(double m_t, double m_p, double peaks[3], bz_piece *piece
     double slope[3][GRID_CELLS + 1];
     int at[3] = {0, 0, 0};
     shape_init(&rows, m_t, m_p);
-    for (int g = 0; g <= GRID_CELLS; ++g) shape_eval(&rows, g * (0.5 / GRID_CELLS), 4, d[g]);
+    for (int g = 0; g <= GRID_CELLS; ++g) shape_eval(&rows, g * (0.5 / GRID_CELLS), d[g]);
     /* At t = 0 the motion rests (eq 12): s, s', s'', s''' vanish exactly, so the
      * slopes there are known exactly too (rounding in the centred power form would
      * otherwise give them a random sign and could hide the jerk's first bracket). */
@@ -272,12 +272,32 @@ double bz_cbrt(double x) {
     return copysign(ldexp(y, q), x);
 }
 
-double bz_duration(const double peaks[3], double distance, double v, double a, double j) {
+void bz_limit_terms(const double peaks[3], double distance, double v, double a, double j,
+                    double terms[3]) {
     const double dist = fabs(distance);
-    const double t1 = dist * peaks[0] / v;
-    const double t2 = sqrt(dist * peaks[1] / a);
-    const double t3 = bz_cbrt(dist * peaks[2] / j);
-    double t = t1 > t2 ? t1 : t2;
-    if (t3 > t) t = t3;
+    terms[0] = dist * peaks[0] / v;
+    terms[1] = sqrt(dist * peaks[1] / a);
+    terms[2] = bz_cbrt(dist * peaks[2] / j);
+}
+
+double bz_duration(const double peaks[3], double distance, double v, double a, double j) {
+    double terms[3];
+    bz_limit_terms(peaks, distance, v, a, j, terms);
+    double t = terms[0] > terms[1] ? terms[0] : terms[1];
+    if (terms[2] > t) t = terms[2];
     return t * BZ_DURATION_ROUND_UP;
+}
+
+int bz_regime(const double terms[3]) {
+    double top = terms[0] > terms[1] ? terms[0] : terms[1];
+    if (terms[2] > top) top = terms[2];
+    if (!(top > 0.0)) return BZ_REGIME_NONE;
+    int count = 0, which = 0;
+    for (int r = 2; r >= 0; --r) {
+        if (terms[r] >= top * (1.0 - BZ_REACHED_RTOL)) {
+            ++count;
+            which = r;
+        }
+    }
+    return count == 1 ? which : BZ_REGIME_MIXED;
 }

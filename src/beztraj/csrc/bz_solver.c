@@ -550,7 +550,7 @@ static int direct(const bz_context *ctx, const double c[3], double out[6]) {
 }
 
 int bz_solve_joint(const bz_context *ctx, double distance, double v, double a, double j,
-                   double out[6]) {
+                   double out[7]) {
     const double d = fabs(distance);
     if (d == 0.0) {
         out[0] = ctx->stationary[0];
@@ -559,6 +559,7 @@ int bz_solve_joint(const bz_context *ctx, double distance, double v, double a, d
         out[3] = ctx->stationary_peaks[0];
         out[4] = ctx->stationary_peaks[1];
         out[5] = ctx->stationary_peaks[2];
+        out[6] = BZ_REGIME_NONE;
         return BZ_OK;
     }
     /* exact.joint_coefficients, divided by their largest (only ratios matter). */
@@ -596,7 +597,10 @@ int bz_solve_joint(const bz_context *ctx, double distance, double v, double a, d
             status = direct(ctx, c, out);
     }
     if (status != 0) return BZ_NOT_CERTIFIED;
+    double terms[3];
+    bz_limit_terms(out + 3, d, v, a, j, terms);
     out[2] = bz_duration(out + 3, d, v, a, j);
+    out[6] = bz_regime(terms);
     if (!(isfinite(out[2]) && out[2] > 0.0)) return BZ_NOT_CERTIFIED;
     return BZ_OK;
 }

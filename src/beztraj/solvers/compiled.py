@@ -117,7 +117,7 @@ def solve_compiled(limits: JointLimits, threads: int = 1) -> CompiledSolution:
         for x in (limits.distance, limits.max_velocity, limits.max_acceleration, limits.max_jerk)
     ]
     n = columns[0].size
-    out = np.empty((n, 6))
+    out = np.empty((n, 7))
     status = np.zeros(n, dtype=np.int8)
     solver = _solver()
     chunks = max(1, min(threads, n // _MIN_JOINTS_PER_THREAD))
@@ -138,7 +138,7 @@ def solve_compiled(limits: JointLimits, threads: int = 1) -> CompiledSolution:
             )
     if failed:
         _fall_back(limits, out, np.flatnonzero(status))
-    peaks = np.ascontiguousarray(out[:, 3:].T)
+    peaks = np.ascontiguousarray(out[:, 3:6].T)
     return CompiledSolution(
         m_t=out[:, 0].copy(),
         m_p=out[:, 1].copy(),
@@ -150,7 +150,7 @@ def solve_compiled(limits: JointLimits, threads: int = 1) -> CompiledSolution:
 
 
 def _fall_back(limits: JointLimits, out: FloatArray, index: NDArray[np.intp]) -> None:
-    """Solve the joints ``index`` with the numpy solver into ``out`` (n, 6)."""
+    """Solve the joints ``index`` with the numpy solver into ``out`` (n, 7)."""
     sub = JointLimits(
         limits.distance[index],
         limits.max_velocity[index],
@@ -163,4 +163,4 @@ def _fall_back(limits: JointLimits, out: FloatArray, index: NDArray[np.intp]) ->
     out[index, 2] = kernel.duration_from_peaks(
         peaks, sub.distance, sub.max_velocity, sub.max_acceleration, sub.max_jerk
     )
-    out[index, 3:] = peaks.T
+    out[index, 3:6] = peaks.T
