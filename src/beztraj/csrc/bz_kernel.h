@@ -32,6 +32,10 @@ int bz_init(void);
 /* Normalized position and its time derivatives 0..max_order (<= 5) at time t. */
 void bz_shape_derivatives(double m_t, double m_p, double t, int max_order, double out[6]);
 
+/* Derivatives 0..5 of the normalized position in m_p at a fixed time (exact: the
+ * path is linear in m_p). */
+void bz_shape_derivatives_dmp(double m_t, double t, double out[6]);
+
 /* Certified peaks S_1, S_2, S_3 of one shape. With pieces != NULL also the local
  * maxima behind them (grid maxima first, then every refined bracket); returns their
  * count, or -1 if there are more than capacity (the peaks are still right). */

@@ -87,9 +87,8 @@ typedef struct {
     double t1, t3; /* u(t) = 1/2 + t1 tau + t3 tau^3, tau = t - 1/2 */
 } shape_rows;
 
-static void shape_init(shape_rows *rows, double m_t, double m_p) {
-    double c[PATH_ODD];
-    for (int j = 0; j < PATH_ODD; ++j) c[j] = path_base[j] + m_p * path_slope[j];
+/* Rows of the path with odd power coefficients c and of the time law at m_t. */
+static void rows_init(shape_rows *rows, const double c[PATH_ODD], double m_t) {
     /* w^k -> its derivatives: k!/(k-r)! w^(k-r), k = 2j + 1 */
     for (int j = 0; j < PATH_ODD; ++j) {
         const double k = (double)(2 * j + 1);
@@ -102,6 +101,12 @@ static void shape_init(shape_rows *rows, double m_t, double m_p) {
     }
     rows->t1 = time_base[0] + m_t * time_slope[0];
     rows->t3 = time_base[1] + m_t * time_slope[1];
+}
+
+static void shape_init(shape_rows *rows, double m_t, double m_p) {
+    double c[PATH_ODD];
+    for (int j = 0; j < PATH_ODD; ++j) c[j] = path_base[j] + m_p * path_slope[j];
+    rows_init(rows, c, m_t);
 }
 
 static double horner5(const double *p, double x) {
@@ -140,6 +145,16 @@ void bz_shape_derivatives(double m_t, double m_p, double t, int max_order, doubl
     shape_init(&rows, m_t, m_p);
     shape_eval(&rows, t, d);
     for (int r = 0; r <= max_order && r <= MAX_ORDER; ++r) out[r] = d[r];
+}
+
+void bz_shape_derivatives_dmp(double m_t, double t, double out[6]) {
+    /* The path is linear in m_p (eq 13) and the chain rule is linear in the path's
+     * derivatives, so the path of the slope coefficients alone gives d/dm_p exactly
+     * (its constant 1/2 enters only the position, which is not asked for). */
+    shape_rows rows;
+    rows_init(&rows, path_slope, m_t);
+    shape_eval(&rows, t, out);
+    out[0] -= 0.5;
 }
 
 /* Refine the local maximum of |s^(order)| bracketed in [lo, hi] (slope of |s^(order)|

@@ -35,6 +35,8 @@
 #define TABLE_RADIUS_MIN 1e-4
 /* Starts of one problem at most: 4 table groups, or 3 grid basins + 1 single term. */
 #define MAX_STARTS 4
+/* Width of a cell of the peak search's grid (bz_peaks.c: 1/2 over 32 cells). */
+#define GRID_CELL (0.5 / 32)
 
 static const double EXPONENTS[3] = {1.0, 0.5, 1.0 / 3.0};
 
@@ -70,23 +72,39 @@ static int evaluate(state *s, double m_t, double m_p, const double c[3]) {
     s->x[1] = m_p;
     s->n = bz_peaks_and_maxima(m_t, m_p, s->peaks, s->piece, BZ_MAX_PIECES);
     if (s->n < 0) return -1;
+    /* The first three pieces are the grid's largest values; a refined maximum of the
+     * same order within one grid cell and not below it is the same maximum, located
+     * better: the grid piece is then dropped (the numpy solver keeps it as a near
+     * duplicate plane; only the LP's and the steps' work differ). */
+    int kept = 0;
+    for (int p = 0; p < s->n; ++p) {
+        int drop = 0;
+        if (p < 3) {
+            for (int q = 3; q < s->n && !drop; ++q)
+                drop = s->piece[q].order == s->piece[p].order &&
+                       s->piece[q].value >= s->piece[p].value &&
+                       fabs(s->piece[q].t - s->piece[p].t) <= GRID_CELL;
+        }
+        if (!drop) s->piece[kept++] = s->piece[p];
+    }
+    s->n = kept;
     s->cost = shape_cost(s->peaks, c);
     if (!isfinite(s->cost)) return -1;
     const double h = FD_STEP;
     for (int p = 0; p < s->n; ++p) {
         const int o = s->piece[p].order;
         const double t = s->piece[p].t;
-        double d0[6], d1[6], d2[6], d3[6];
+        /* Envelope theorem: d|s^(r)(t*)|/dx = sign * ds^(r)/dx at the fixed t*; in m_t
+         * a central difference, in m_p exact (the path is linear in m_p). */
+        double d0[6], d1[6], dmp[6];
         bz_shape_derivatives(m_t + h, m_p, t, 3, d0);
         bz_shape_derivatives(m_t - h, m_p, t, 3, d1);
-        bz_shape_derivatives(m_t, m_p + h, t, 3, d2);
-        bz_shape_derivatives(m_t, m_p - h, t, 3, d3);
+        bz_shape_derivatives_dmp(m_t, t, dmp);
         const double sum = d0[o] + d1[o];
         const double sign = sum > 0.0 ? 1.0 : (sum < 0.0 ? -1.0 : 0.0);
-        const double k = sign / (2.0 * h);
         s->sign[p] = sign;
-        s->dval[p][0] = (d0[o] - d1[o]) * k;
-        s->dval[p][1] = (d2[o] - d3[o]) * k;
+        s->dval[p][0] = (d0[o] - d1[o]) * (sign / (2.0 * h));
+        s->dval[p][1] = sign * dmp[o];
         const double e = EXPONENTS[o - 1], cc = c[o - 1], v = s->piece[p].value;
         s->value[p] = cc * pow(v, e);
         if (v > 0.0) {
