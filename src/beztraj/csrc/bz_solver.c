@@ -357,6 +357,10 @@ static int slp(state *cur, state *work, double m_t, double m_p, double radius, c
         const double hi[2] = {fmin(radius, M_T_UPPER - x[0]), fmin(radius, M_P_UPPER - x[1])};
         double step[2], newton[2];
         const double model = minimax_lp(cur, lo, hi, step);
+        /* A model that predicts no decrease means a stationary point: stop there
+         * (the numpy solver evaluates the trials first and may still take one that
+         * wins by rounding alone; the certified cost differs by ~1e-15 at most). */
+        if (cur->cost - model <= 1e-15 * cur->cost) return 0;
         int binding[BZ_MAX_PIECES];
         const double threshold = model - BINDING_RTOL * fabs(model);
         for (int p = 0; p < cur->n; ++p)
@@ -373,11 +377,26 @@ static int slp(state *cur, state *work, double m_t, double m_p, double radius, c
             newton[0] *= scale;
             newton[1] *= scale;
         }
-        if (evaluate(trial_lp, clip(x[0] + step[0], M_T_LOWER, M_T_UPPER),
-                     clip(x[1] + step[1], M_P_LOWER, M_P_UPPER), c))
-            return -1;
         if (has_newton && evaluate(trial_nt, clip(x[0] + newton[0], M_T_LOWER, M_T_UPPER),
                                    clip(x[1] + newton[1], M_P_LOWER, M_P_UPPER), c))
+            return -1;
+        /* A Newton trial that lowers the certified cost is taken at once, without the
+         * LP trial (the numpy solver evaluates both and keeps the better; the LP gets
+         * its turn at the next iteration): near an optimum Newton wins almost every
+         * time, and this halves the evaluations. The radius is then at least twice the
+         * step, as after a win there. Not at the last step: the stop needs the LP's. */
+        if (has_newton && length >= RADIUS_STOP && trial_nt->cost < cur->cost) {
+            const double capped = fmax(fabs(newton[0]), fabs(newton[1]));
+            cap = INFINITY;
+            radius = fmin(fmax(2.0 * capped, 0.5 * radius), RADIUS_START);
+            state tmp;
+            memcpy(&tmp, cur, sizeof(state));
+            memcpy(cur, trial_nt, sizeof(state));
+            memcpy(trial_nt, &tmp, sizeof(state));
+            continue;
+        }
+        if (evaluate(trial_lp, clip(x[0] + step[0], M_T_LOWER, M_T_UPPER),
+                     clip(x[1] + step[1], M_P_LOWER, M_P_UPPER), c))
             return -1;
         const double predicted = cur->cost - model;
         const double gain = cur->cost - trial_lp->cost;
