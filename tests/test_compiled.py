@@ -134,10 +134,10 @@ def test_stationary_and_extreme_joints():
 
 def test_the_fallback_solves_like_the_numpy_reference(joints):
     index = np.flatnonzero(regimes(joints) >= 3)[:5]
-    out = np.zeros((joints.distance.size, 7))
+    out = np.zeros((7, joints.distance.size))
     _fall_back(joints, out, index)
     ref = solve_exact(
         JointLimits(*(getattr(joints, f)[index] for f in joints.__dataclass_fields__))
     )
-    np.testing.assert_array_equal(out[index, 0], ref.m_t)
-    np.testing.assert_allclose(out[index, 2], ref.durations, rtol=1e-15)
+    np.testing.assert_array_equal(out[0, index], ref.m_t)
+    np.testing.assert_allclose(out[2, index], ref.durations, rtol=1e-15)

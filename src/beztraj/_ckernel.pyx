@@ -7,6 +7,14 @@ shaped (``beztraj.kernel``, ``beztraj.solvers.compiled`` do that) and writes int
 output arrays it is given; the loops run without the GIL.
 """
 
+from cpython.buffer cimport (
+    PyBUF_C_CONTIGUOUS,
+    PyBUF_FORMAT,
+    PyBUF_WRITABLE,
+    PyBuffer_Release,
+    PyObject_GetBuffer,
+)
+
 cdef extern from "bz_kernel.h" nogil:
     ctypedef struct bz_piece:
         int order
@@ -153,19 +161,68 @@ cdef class ExactSolver:
         # The C context points into these buffers: keep them alive.
         self._keep = (table_x, table_z, table_shapes, grid_shapes, grid_terms)
 
-    def solve(self, const double[::1] distance, const double[::1] v, const double[::1] a,
-              const double[::1] j, double[:, ::1] out, signed char[::1] status):
-        """Solve joints (n,) into out (n, 7) = (m_t, m_p, T, S_1, S_2, S_3, regime);
-        returns the count of joints the compiled search did not certify (status 1)."""
-        cdef Py_ssize_t i, n = distance.shape[0]
-        cdef int failed = 0
-        if out.shape[1] != 7:
-            raise ValueError("solve: out must have shape (n, 7)")
-        cdef int s
-        with nogil:
-            for i in range(n):
-                s = bz_solve_joint(&self.ctx, distance[i], v[i], a[i], j[i], &out[i, 0])
-                status[i] = <signed char>s
-                if s != BZ_OK:
-                    failed += 1
+    def solve(self, object distance, object v, object a, object j, object out,
+              Py_ssize_t lo, Py_ssize_t hi):
+        """Solve joints lo..hi-1 of (n,) float64 arrays into out (7, n):
+        m_t, m_p, T, S_1, S_2, S_3, regime (-1 where the compiled search did not
+        certify the joint). Returns the count of those joints."""
+        cdef Py_buffer bd, bv, ba, bj, bo
+        cdef Py_ssize_t i, n
+        cdef int failed = 0, status, k
+        cdef double res[7]
+        cdef double *o
+        cdef const double *pd
+        cdef const double *pv
+        cdef const double *pa
+        cdef const double *pj
+        _acquire(distance, &bd, 0)
+        try:
+            _acquire(v, &bv, 0)
+            try:
+                _acquire(a, &ba, 0)
+                try:
+                    _acquire(j, &bj, 0)
+                    try:
+                        _acquire(out, &bo, 1)
+                        try:
+                            n = bd.len // 8
+                            if (bv.len != bd.len or ba.len != bd.len or bj.len != bd.len
+                                    or bo.len != 7 * bd.len or not 0 <= lo <= hi <= n):
+                                raise ValueError("solve: inconsistent array sizes")
+                            pd = <const double *>bd.buf
+                            pv = <const double *>bv.buf
+                            pa = <const double *>ba.buf
+                            pj = <const double *>bj.buf
+                            o = <double *>bo.buf
+                            with nogil:
+                                for i in range(lo, hi):
+                                    status = bz_solve_joint(&self.ctx, pd[i], pv[i], pa[i],
+                                                            pj[i], res)
+                                    if status != BZ_OK:
+                                        failed += 1
+                                        res[6] = -1.0
+                                    for k in range(7):
+                                        o[k * n + i] = res[k]
+                        finally:
+                            PyBuffer_Release(&bo)
+                    finally:
+                        PyBuffer_Release(&bj)
+                finally:
+                    PyBuffer_Release(&ba)
+            finally:
+                PyBuffer_Release(&bv)
+        finally:
+            PyBuffer_Release(&bd)
         return failed
+
+
+cdef int _acquire(object obj, Py_buffer *buf, bint writable) except -1:
+    """A C-contiguous float64 buffer of obj (cheaper than a typed memoryview)."""
+    cdef int flags = PyBUF_C_CONTIGUOUS | PyBUF_FORMAT
+    if writable:
+        flags |= PyBUF_WRITABLE
+    PyObject_GetBuffer(obj, buf, flags)
+    if buf.itemsize != 8 or buf.format == NULL or buf.format[0] != b'd' or buf.format[1] != 0:
+        PyBuffer_Release(buf)
+        raise ValueError("solve: arrays must be C-contiguous float64")
+    return 0

@@ -117,40 +117,34 @@ def solve_compiled(limits: JointLimits, threads: int = 1) -> CompiledSolution:
         for x in (limits.distance, limits.max_velocity, limits.max_acceleration, limits.max_jerk)
     ]
     n = columns[0].size
-    out = np.empty((n, 7))
-    status = np.zeros(n, dtype=np.int8)
+    out = np.empty((7, n))  # rows: m_t, m_p, T, S_1, S_2, S_3, regime (-1: not certified)
     solver = _solver()
     chunks = max(1, min(threads, n // _MIN_JOINTS_PER_THREAD))
     if chunks == 1:
-        failed = solver.solve(*columns, out, status)
+        failed = solver.solve(*columns, out, 0, n)
     else:
-        bounds = np.linspace(0, n, chunks + 1).astype(int)
+        bounds = np.linspace(0, n, chunks + 1).astype(int).tolist()
         with ThreadPoolExecutor(chunks) as pool:
             failed = sum(
                 pool.map(
-                    lambda lo_hi: solver.solve(
-                        *(c[lo_hi[0] : lo_hi[1]] for c in columns),
-                        out[lo_hi[0] : lo_hi[1]],
-                        status[lo_hi[0] : lo_hi[1]],
-                    ),
-                    zip(bounds[:-1], bounds[1:], strict=True),
+                    lambda lo, hi: solver.solve(*columns, out, lo, hi), bounds[:-1], bounds[1:]
                 )
             )
     if failed:
-        _fall_back(limits, out, np.flatnonzero(status))
-    peaks = np.ascontiguousarray(out[:, 3:6].T)
+        _fall_back(limits, out, np.flatnonzero(out[6] < 0.0))
+    out.setflags(write=False)  # the rows below are read-only views of it
     return CompiledSolution(
-        m_t=out[:, 0].copy(),
-        m_p=out[:, 1].copy(),
-        durations=out[:, 2].copy(),
-        normalized_peaks=peaks,
+        m_t=out[0],
+        m_p=out[1],
+        durations=out[2],
+        normalized_peaks=out[3:6],
         evaluations=0,
         fallbacks=int(failed),
     )
 
 
 def _fall_back(limits: JointLimits, out: FloatArray, index: NDArray[np.intp]) -> None:
-    """Solve the joints ``index`` with the numpy solver into ``out`` (n, 7)."""
+    """Solve the joints ``index`` with the numpy solver into ``out`` (7, n)."""
     sub = JointLimits(
         limits.distance[index],
         limits.max_velocity[index],
@@ -158,9 +152,10 @@ def _fall_back(limits: JointLimits, out: FloatArray, index: NDArray[np.intp]) ->
         limits.max_jerk[index],
     )
     shapes, peaks = exact.minimize_shapes(exact.joint_coefficients(sub))
-    out[index, 0] = shapes[:, 0]
-    out[index, 1] = shapes[:, 1]
-    out[index, 2] = kernel.duration_from_peaks(
+    out[0, index] = shapes[:, 0]
+    out[1, index] = shapes[:, 1]
+    out[2, index] = kernel.duration_from_peaks(
         peaks, sub.distance, sub.max_velocity, sub.max_acceleration, sub.max_jerk
     )
-    out[index, 3:6] = peaks.T
+    out[3:6, index] = peaks
+    out[6, index] = 3.0  # regime MIXED: only mixed joints reach the search
