@@ -35,6 +35,10 @@
 #define TABLE_RADIUS_MIN 1e-4
 /* Starts of one problem at most: 4 table groups, or 3 grid basins + 1 single term. */
 #define MAX_STARTS 4
+/* A step whose decrease is at least this share of the predicted one grows the trust
+ * radius by up to FAST_GROWTH (next_radius). */
+#define GOOD_MODEL 0.9
+#define FAST_GROWTH 8.0
 /* Width of a cell of the peak search's grid (bz_peaks.c: 1/2 over 32 cells). */
 #define GRID_CELL (0.5 / 32)
 
@@ -338,7 +342,11 @@ static double next_radius(double radius, double step, double predicted, double g
     const double curvature = predicted - gain;
     const double alpha = curvature > 0.0 ? predicted / (2.0 * curvature) : INFINITY;
     const double target = step > 0.0 ? alpha * step : radius;
-    const double out = gain > 0.0 ? clip(target, 0.25 * radius, 2.0 * radius)
+    /* A step that went to the edge of the region and whose linear model predicted
+     * its decrease well grows the radius faster than the numpy rule's doubling: a
+     * start in a cell crossed by a basin switch has a radius far too small. */
+    const double grow = gain >= GOOD_MODEL * predicted ? FAST_GROWTH : 2.0;
+    const double out = gain > 0.0 ? clip(target, 0.25 * radius, grow * radius)
                                   : clip(target, 0.1 * radius, 0.5 * radius);
     return fmin(out, RADIUS_START);
 }
