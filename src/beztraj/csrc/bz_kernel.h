@@ -36,6 +36,11 @@ void bz_shape_derivatives(double m_t, double m_p, double t, int max_order, doubl
  * path is linear in m_p). */
 void bz_shape_derivatives_dmp(double m_t, double t, double out[6]);
 
+/* For each piece, s^(order) at its time for the shapes (m_t + h, m_p) and
+ * (m_t - h, m_p), and its exact derivative in m_p at (m_t, m_p). */
+void bz_piece_derivatives(double m_t, double m_p, double h, int n, const bz_piece *pieces,
+                          double *plus, double *minus, double *dmp);
+
 /* Certified peaks S_1, S_2, S_3 of one shape. With pieces != NULL also the local
  * maxima behind them (grid maxima first, then every refined bracket); returns their
  * count, or -1 if there are more than capacity (the peaks are still right). */

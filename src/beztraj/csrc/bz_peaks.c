@@ -157,6 +157,28 @@ void bz_shape_derivatives_dmp(double m_t, double t, double out[6]) {
     out[0] -= 0.5;
 }
 
+void bz_piece_derivatives(double m_t, double m_p, double h, int n, const bz_piece *pieces,
+                          double *plus, double *minus, double *dmp) {
+    /* One set of rows per shape, shared by all pieces: m_t + h and m_t - h differ in
+     * the time law only; d/dm_p is the slope coefficients' path (see above). */
+    shape_rows up, down, slope;
+    shape_init(&up, m_t + h, m_p);
+    down = up;
+    down.t1 = time_base[0] + (m_t - h) * time_slope[0];
+    down.t3 = time_base[1] + (m_t - h) * time_slope[1];
+    rows_init(&slope, path_slope, m_t);
+    for (int p = 0; p < n; ++p) {
+        double d[6];
+        const int o = pieces[p].order;
+        shape_eval(&up, pieces[p].t, d);
+        plus[p] = d[o];
+        shape_eval(&down, pieces[p].t, d);
+        minus[p] = d[o];
+        shape_eval(&slope, pieces[p].t, d);
+        dmp[p] = d[o];
+    }
+}
+
 /* Refine the local maximum of |s^(order)| bracketed in [lo, hi] (slope of |s^(order)|
  * > 0 at lo, <= 0 at hi) from start by safeguarded Newton steps on s^(order+1) = 0
  * (profile._refine_maxima). Returns the largest |s^(order)| met; *where its time. */

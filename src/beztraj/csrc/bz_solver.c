@@ -95,20 +95,17 @@ static int evaluate(state *s, double m_t, double m_p, const double c[3]) {
     s->cost = shape_cost(s->peaks, c);
     if (!isfinite(s->cost)) return -1;
     const double h = FD_STEP;
+    /* Envelope theorem: d|s^(r)(t*)|/dx = sign * ds^(r)/dx at the fixed t*; in m_t a
+     * central difference, in m_p exact (the path is linear in m_p). */
+    double plus[BZ_MAX_PIECES], minus[BZ_MAX_PIECES], dmp[BZ_MAX_PIECES];
+    bz_piece_derivatives(m_t, m_p, h, s->n, s->piece, plus, minus, dmp);
     for (int p = 0; p < s->n; ++p) {
         const int o = s->piece[p].order;
-        const double t = s->piece[p].t;
-        /* Envelope theorem: d|s^(r)(t*)|/dx = sign * ds^(r)/dx at the fixed t*; in m_t
-         * a central difference, in m_p exact (the path is linear in m_p). */
-        double d0[6], d1[6], dmp[6];
-        bz_shape_derivatives(m_t + h, m_p, t, 3, d0);
-        bz_shape_derivatives(m_t - h, m_p, t, 3, d1);
-        bz_shape_derivatives_dmp(m_t, t, dmp);
-        const double sum = d0[o] + d1[o];
+        const double sum = plus[p] + minus[p];
         const double sign = sum > 0.0 ? 1.0 : (sum < 0.0 ? -1.0 : 0.0);
         s->sign[p] = sign;
-        s->dval[p][0] = (d0[o] - d1[o]) * (sign / (2.0 * h));
-        s->dval[p][1] = sign * dmp[o];
+        s->dval[p][0] = (plus[p] - minus[p]) * (sign / (2.0 * h));
+        s->dval[p][1] = sign * dmp[p];
         const double e = EXPONENTS[o - 1], cc = c[o - 1], v = s->piece[p].value;
         s->value[p] = cc * pow(v, e);
         if (v > 0.0) {
