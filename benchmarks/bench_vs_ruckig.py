@@ -206,25 +206,23 @@ def main() -> None:
 
     # --- mixed-regime joints: table starts vs the full direct solve ----------------
     coeffs = exact.joint_coefficients(lim)
-    c = coeffs / coeffs.max(axis=0)
-    terms = exact._single_term_powers()[:, :, None] * c[None]
-    certified = ((terms <= terms[[0, 1, 2], [0, 1, 2]][:, None]).all(axis=1) & (c > 0)).any(0)
+    certified, _ = exact.certificate.certify(coeffs / coeffs.max(axis=0))
     mix = coeffs[:, ~certified]
     rows = []
-    pieces = exact._pieces
+    pieces = exact.search.evaluate_pieces
 
     def counting(x, cc):  # type: ignore[no-untyped-def]
         rows.append(x.shape[0])
         return pieces(x, cc)
 
-    exact._pieces = counting
+    exact.search.evaluate_pieces = counting
     stats = {}
     for name, table in (("table", True), ("direct", False)):
         rows.clear()
         t0 = time.perf_counter()
         _, pk = exact.minimize_shapes(mix, table=table)
         stats[name] = (time.perf_counter() - t0, sum(rows), exact.shape_costs(pk, mix).max(0))
-    exact._pieces = pieces
+    exact.search.evaluate_pieces = pieces
     (t_tab, n_tab, T_tab), (t_dir, n_dir, T_dir) = stats["table"], stats["direct"]
     m = mix.shape[1]
     print(f"\n# {m} mixed-regime joints of the {args.gap} (no single-limit certificate)")

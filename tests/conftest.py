@@ -12,14 +12,14 @@ def piece_rows(monkeypatch):
 
     A deterministic count of the search's work (not a timing).
     """
-    from beztraj.solvers import exact
+    from beztraj.solvers.exact import search
 
     rows: list[int] = []
-    pieces = exact._pieces
+    pieces = search.evaluate_pieces
 
     def counting(x, coeffs):
         rows.append(x.shape[0])
         return pieces(x, coeffs)
 
-    monkeypatch.setattr(exact, "_pieces", counting)
+    monkeypatch.setattr(search, "evaluate_pieces", counting)
     return rows

@@ -38,7 +38,9 @@ def test_plan_json_matches_python_api(capsys):
     for k, joint in enumerate(doc["joints"]):
         assert joint["duration"] == traj.joint_durations[k]
         assert joint["peak_jerk"] == traj.peak_jerk[k]
+        assert joint["regime"] in {"velocity", "acceleration", "jerk", "mixed", "none"}
         assert set(joint) == {
+            "regime",
             "name",
             "duration",
             "m_t",

@@ -150,7 +150,7 @@ def test_piece_hessians_match_differences_of_the_certified_peaks(shape):
         if lm.value[top] < lm.peaks[r - 1, 0] * (1 - 1e-12):
             continue  # S_r is a grid value here, not a refined maximum
         sign = np.sign(profile.shape_derivatives(*shape, lm.t_r[top], max_order=3)[r])
-        ours = exact._piece_hessians(
+        ours = exact.pieces.piece_hessians(
             x[:, 0], x[:, 1], lm.t_r[top : top + 1], lm.order[top : top + 1] * 0 + r, sign[None]
         )[0]
         f = peak[r - 1]
@@ -186,7 +186,7 @@ def test_newton_steps_converge_quadratically_to_the_minimax(n_pieces):
     d = np.zeros(2)
     for _ in range(8):
         value, grad, hess = quadratic_pieces(d, pieces)
-        step, ok = exact._newton_steps(value, grad, hess, np.ones((1, n_pieces), dtype=bool))
+        step, ok = exact.steps.newton_steps(value, grad, hess, np.ones((1, n_pieces), dtype=bool))
         assert ok[0]
         d = d + step[0]
     assert np.abs(step).max() < 1e-12  # converged
@@ -213,11 +213,11 @@ def test_newton_steps_converge_quadratically_to_the_minimax(n_pieces):
 def test_newton_steps_refuse_saddles_and_vertices():
     saddle = (1.0, np.array([0.3, -0.2]), np.array([[1.0, 0.0], [0.0, -1.0]]))
     value, grad, hess = quadratic_pieces(np.zeros(2), [saddle])
-    assert not exact._newton_steps(value, grad, hess, np.ones((1, 1), dtype=bool))[1][0]
+    assert not exact.steps.newton_steps(value, grad, hess, np.ones((1, 1), dtype=bool))[1][0]
     three = [saddle] * 3
     value, grad, hess = quadratic_pieces(np.zeros(2), three)
     value += np.array([[0.0, 1e-3, 2e-3]])  # three distinct binding pieces: the LP's vertex
-    assert not exact._newton_steps(value, grad, hess, np.ones((1, 3), dtype=bool))[1][0]
+    assert not exact.steps.newton_steps(value, grad, hess, np.ones((1, 3), dtype=bool))[1][0]
 
 
 def test_a_valley_converges_in_a_few_shape_evaluations(piece_rows):
@@ -233,7 +233,43 @@ def test_the_newton_stop_needs_the_binding_pieces_at_the_top():
     search must go on to the optimum, not stop on the velocity piece's tiny step."""
     coeffs = np.array([[1.0], [0.45685], [0.18504]])
     start = exact.single_term_minimizers()[0][:1]
-    _, peaks = exact._slp(start.copy(), coeffs)
+    _, peaks = exact.search.slp(start.copy(), coeffs)
     _, best = exact.minimize_shapes(coeffs, table=False)
     ours = exact.shape_costs(peaks, coeffs).max()
     assert ours <= exact.shape_costs(best, coeffs).max() * (1 + ROUNDING)
+
+
+#: A limit is reached when the joint's own peak (at its own duration) is this close to it.
+REACHED = 1e-6
+
+
+@pytest.mark.parametrize("solver", ["exact", "apso"])
+def test_regime_names_the_limits_a_joint_reaches(solver):
+    """Each joint alone: its regime names exactly the limits its certified peaks reach."""
+    from beztraj.solvers.base import Regime
+
+    rng = np.random.default_rng(1107)
+    n = 40
+    d = rng.uniform(0.01, 3.0, n) * rng.choice([-1.0, 1.0], n)
+    v, a, j = (10.0 ** rng.uniform(-1.0, 1.0, n) for _ in range(3))
+    d[:2] = 0.0  # stationary joints reach nothing
+    seen = set()
+    for k in range(n):
+        traj = beztraj.plan([0.0], [d[k]], [v[k]], [a[k]], [j[k]], solver=solver)
+        regime = Regime(int(traj.solution.regimes[0]))
+        ratios = np.array(
+            [
+                traj.peak_velocity[0] / v[k],
+                traj.peak_acceleration[0] / a[k],
+                traj.peak_jerk[0] / j[k],
+            ]
+        )
+        reached = np.flatnonzero(ratios >= 1.0 - REACHED)
+        if d[k] == 0.0:
+            assert regime is Regime.NONE
+        elif reached.size == 1:
+            assert regime == Regime(int(reached[0])), (k, ratios)
+        else:
+            assert regime is Regime.MIXED, (k, ratios)
+        seen.add(regime)
+    assert {Regime.NONE, Regime.MIXED} <= seen and len(seen) >= 4

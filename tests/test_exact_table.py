@@ -6,6 +6,9 @@ duration), also in cells crossed by a basin switch, and that the shipped file is
 what ``benchmarks/build_exact_table.py`` produces.
 """
 
+import importlib.util
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -17,12 +20,22 @@ from beztraj.solvers import exact
 AGREE_RTOL = 1e-9
 #: Shapes regenerated on the same code: identical up to rounding.
 NODE_ATOL = 1e-9
+BUILD_SCRIPT = Path(__file__).resolve().parents[1] / "benchmarks" / "build_exact_table.py"
+
+
+def build_script():
+    """The table's build script (a build-time tool, not part of the package)."""
+    spec = importlib.util.spec_from_file_location("build_exact_table", BUILD_SCRIPT)
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
 
 
 def mixed_mask(coeffs):
     """Columns of ``coeffs`` (3, M) where no single-limit certificate holds."""
     c = coeffs / coeffs.max(axis=0)
-    terms = exact._single_term_powers()[:, :, None] * c[None]
+    terms = exact.data.single_term_powers()[:, :, None] * c[None]
     own = terms[[0, 1, 2], [0, 1, 2]]
     ok = (terms <= own[:, None, :]).all(axis=1) & (c > 0.0)
     return ~ok.any(axis=0)
@@ -38,8 +51,8 @@ def duration(coeffs, peaks):
 
 def corner_spread(x, z):
     """Largest distance between the optimal shapes at the corners of each cell."""
-    shapes = exact._table()
-    nx, nz = exact.table_nodes()
+    shapes = exact.data.table_shapes()
+    nx, nz = exact.data.table_nodes()
     i = np.clip(np.searchsorted(nx, x, side="right") - 1, 0, nx.size - 2)
     k = np.clip(np.searchsorted(nz, z, side="right") - 1, 0, nz.size - 2)
     c = np.stack([shapes[i, k], shapes[i + 1, k], shapes[i, k + 1], shapes[i + 1, k + 1]], 1)
@@ -47,8 +60,8 @@ def corner_spread(x, z):
 
 
 def test_shipped_table_is_reproducible():
-    shapes = exact._table()
-    nx, nz = exact.table_nodes()
+    shapes = exact.data.table_shapes()
+    nx, nz = exact.data.table_nodes()
     assert shapes.shape == (nx.size, nz.size, 2) and shapes.nbytes < 1_000_000
     rng = np.random.default_rng(11)
     # a sample of nodes, most of them mixed-regime (direct solve), a few certified
@@ -70,11 +83,11 @@ def sample():
     """Random mixed problems inside the table, a third of them in basin-switch cells."""
     rng = np.random.default_rng(2026)
     x = rng.uniform(0.0, 1.0, 6000)
-    z = exact._TABLE_Z_MIN * rng.uniform(0.0, 1.0, 6000) ** 2
+    z = exact.data.TABLE_Z_MIN * rng.uniform(0.0, 1.0, 6000) ** 2
     c = exact.table_node_coefficients(x, z)
     keep = mixed_mask(c)
     c, x, z = c[:, keep], x[keep], z[keep]
-    switch = corner_spread(x, z) > exact._SAME_BASIN
+    switch = corner_spread(x, z) > exact.table.SAME_BASIN
     # physical units as well: (|D|/v, sqrt(|D|/a), cbrt(|D|/j)) of random joints
     n = 3000
     d = np.abs(rng.uniform(-np.pi, np.pi, n) - rng.uniform(-np.pi, np.pi, n))
@@ -87,7 +100,7 @@ def test_table_path_agrees_with_the_direct_solve(sample):
     coeffs, switch = sample
     assert coeffs.shape[1] >= 300 and switch.sum() >= 100
     x, z = exact.table_coordinates(coeffs)
-    assert np.all((z >= exact._TABLE_Z_MIN) & (z <= 0.0))  # all take the table path
+    assert np.all((z >= exact.data.TABLE_Z_MIN) & (z <= 0.0))  # all take the table path
     fast_shapes, fast_peaks = exact.minimize_shapes(coeffs)
     slow_shapes, slow_peaks = exact.minimize_shapes(coeffs, table=False)
     fast, slow = duration(coeffs, fast_peaks), duration(coeffs, slow_peaks)
@@ -113,7 +126,7 @@ def test_outside_the_table_is_the_direct_solve():
     # velocity+acceleration with a negligible jerk term: z < _TABLE_Z_MIN
     coeffs = np.array([[1.0, 1.0], [0.6, 0.62], [1e-3, 0.0]])
     _, z = exact.table_coordinates(coeffs)
-    assert np.all(z < exact._TABLE_Z_MIN)
+    assert np.all(z < exact.data.TABLE_Z_MIN)
     assert mixed(coeffs).shape[1] == 2
     a = exact.minimize_shapes(coeffs)
     b = exact.minimize_shapes(coeffs, table=False)
@@ -125,5 +138,7 @@ def test_shipped_single_term_minimizers_are_reproducible():
     """The shipped minimizers of S1, S2, S3 alone equal a fresh multi-start solve,
     and the peaks used with them are recomputed by the current kernel."""
     shipped, peaks = exact.single_term_minimizers()
-    np.testing.assert_allclose(exact.solve_single_term_minimizers(), shipped, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(
+        build_script().solve_single_term_minimizers(), shipped, rtol=0, atol=1e-9
+    )
     np.testing.assert_array_equal(peaks, profile.normalized_peaks(shipped[:, 0], shipped[:, 1]))

@@ -147,11 +147,11 @@ def vars_of(limits):
 def test_float_certificate_equals_the_array_path(joints):
     n = len(joints)
     limits = JointLimits(*(np.array(col) for col in zip(*joints, strict=True)))
-    small = exact._certified_small(limits)
+    small = exact.certificate.certified_small(limits)
     m_t, m_p, durations, peaks = array_path(limits, n)
     if small is None:
         # Some moving joint is mixed: the array path searched it (no certificate shape).
-        certified = {(r[0], r[1]) for r in exact._certificates()[0][:3]}
+        certified = {(r[0], r[1]) for r in exact.certificate.certificate_rows()[0][:3]}
         moving = limits.distance > 0
         found = {(float(a), float(b)) for a, b in zip(m_t[moving], m_p[moving], strict=True)}
         assert not found <= certified
@@ -225,7 +225,7 @@ def test_near_ties_of_the_certificate_go_to_the_array_path():
     """At a tie the float path defers, so plan and plan_batch decide alike (bit for bit)."""
     one = np.ones(1)
     tie = JointLimits(one, 0.9287020701322124 * one, 1.6661639254099843 * one, 1000.0 * one)
-    assert exact._certified_small(tie) is None
+    assert exact.certificate.certified_small(tie) is None
     single = plan([0.0], [1.0], [0.9287020701322124], [1.6661639254099843], [1000.0])
     batch = plan_batch(
         *(np.full((40, 1), x) for x in (0.0, 1.0, 0.9287020701322124)),
@@ -263,7 +263,7 @@ def test_a_joint_plans_to_the_bit_alone_in_a_batch_and_beside_a_mixed_joint():
     limits = JointLimits(d, v, a, j)
     batch = solve_exact(limits)  # > 32 joints: the array path
     alone = [
-        exact._certified_small(JointLimits(*(np.array([x[k]]) for x in (d, v, a, j))))
+        exact.certificate.certified_small(JointLimits(*(np.array([x[k]]) for x in (d, v, a, j))))
         for k in range(n)
     ]
     taken = [k for k in range(n) if alone[k] is not None]

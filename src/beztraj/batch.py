@@ -45,6 +45,8 @@ class BatchResult:
         Optimal shape of each joint.
     normalized_peaks : ndarray, shape (3, N, n_dof)
         Certified ``S_1, S_2, S_3`` of each joint's shape.
+    regimes : ndarray of int8, shape (N, n_dof)
+        :class:`~beztraj.solvers.base.Regime` of each joint.
 
     Examples
     --------
@@ -66,6 +68,7 @@ class BatchResult:
     m_t: FloatArray
     m_p: FloatArray
     normalized_peaks: FloatArray
+    regimes: NDArray[np.int8]
 
     def __len__(self) -> int:
         return int(self.duration.shape[0])
@@ -88,6 +91,7 @@ class BatchResult:
             durations=self.joint_durations[i],
             normalized_peaks=self.normalized_peaks[:, i],
             evaluations=0,
+            regimes=self.regimes[i],
         )
         return Trajectory(problem, solution, float(self.duration[i]), self.sync_factors[i], "exact")
 
@@ -176,4 +180,12 @@ def plan_batch(
         m_t=frozen_array(sol.m_t.reshape(shape)),
         m_p=frozen_array(sol.m_p.reshape(shape)),
         normalized_peaks=frozen_array(sol.normalized_peaks.reshape((3,) + shape)),
+        regimes=_regimes(sol).reshape(shape),
     )
+
+
+def _regimes(solution: ShapeSolution) -> NDArray[np.int8]:
+    """The solver's regimes (:func:`~beztraj.solvers.exact.solve_exact` always sets them)."""
+    if solution.regimes is None:
+        raise RuntimeError("solve_exact returned no regimes")
+    return solution.regimes

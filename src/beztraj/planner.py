@@ -8,7 +8,6 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike
 
-from beztraj import profile
 from beztraj.errors import InputError
 from beztraj.problem import Problem, as_seed, make_problem
 from beztraj.solvers import (
@@ -19,7 +18,9 @@ from beztraj.solvers import (
     solve_apso,
     solve_exact,
 )
+from beztraj.solvers.base import regimes_from_terms
 from beztraj.sync import SYNC_MODES, phase_limits, time_synchronize
+from beztraj.timing import duration_from_terms, limit_terms
 from beztraj.trajectory import Trajectory
 
 if TYPE_CHECKING:
@@ -171,15 +172,16 @@ def _share_shape(shared: ShapeSolution, limits: JointLimits) -> ShapeSolution:
     """
     n = limits.distance.size
     peaks = np.repeat(shared.normalized_peaks, n, axis=1)
-    durations = profile.duration_from_peaks(
+    terms = limit_terms(
         peaks, limits.distance, limits.max_velocity, limits.max_acceleration, limits.max_jerk
     )
     return ShapeSolution(
         m_t=np.full(n, shared.m_t[0]),
         m_p=np.full(n, shared.m_p[0]),
-        durations=np.where(limits.distance > 0.0, durations, 0.0),
+        durations=np.where(limits.distance > 0.0, duration_from_terms(terms), 0.0),
         normalized_peaks=peaks,
         evaluations=shared.evaluations,
+        regimes=regimes_from_terms(terms),
         cost_history=shared.cost_history,
         best_path=shared.best_path,
     )

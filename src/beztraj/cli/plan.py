@@ -33,6 +33,7 @@ from beztraj.motion import sample_times
 from beztraj.planner import DEFAULT_SOLVER, plan_problem
 from beztraj.problem import as_seed
 from beztraj.solvers import SOLVERS
+from beztraj.solvers.base import Regime
 from beztraj.trajectory import Trajectory
 
 __all__ = [
@@ -117,6 +118,7 @@ def register(sub: Any) -> None:
 def trajectory_summary(traj: Trajectory) -> dict[str, Any]:
     """The ``--json`` document: duration, solver and one entry per joint (SI units)."""
     joints = []
+    regimes = traj.solution.regimes
     for k, name in enumerate(traj.joint_names):
         joints.append(
             {
@@ -125,6 +127,7 @@ def trajectory_summary(traj: Trajectory) -> dict[str, Any]:
                 "m_t": float(traj.m_t[k]),
                 "m_p": float(traj.m_p[k]),
                 "sync_factor": float(traj.sync_factors[k]),
+                "regime": None if regimes is None else Regime(int(regimes[k])).label,
                 "peak_velocity": float(traj.peak_velocity[k]),
                 "peak_acceleration": float(traj.peak_acceleration[k]),
                 "peak_jerk": float(traj.peak_jerk[k]),

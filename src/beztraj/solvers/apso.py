@@ -26,7 +26,14 @@ import numpy as np
 
 from beztraj import profile
 from beztraj.errors import InputError
-from beztraj.solvers.base import STATIONARY_SHAPE, JointLimits, ShapeSolution, joint_durations
+from beztraj.solvers.base import (
+    STATIONARY_SHAPE,
+    JointLimits,
+    ShapeSolution,
+    joint_durations,
+    regimes_from_terms,
+)
+from beztraj.timing import limit_terms
 
 __all__ = ["APSOSettings", "solve_apso"]
 
@@ -131,12 +138,17 @@ def solve_apso(
     moving = limits.distance > 0.0
     m_t = np.where(moving, g[:, 0], STATIONARY_SHAPE[0])
     m_p = np.where(moving, g[:, 1], STATIONARY_SHAPE[1])
+    peaks = profile.normalized_peaks(m_t, m_p)
+    terms = limit_terms(
+        peaks, limits.distance, limits.max_velocity, limits.max_acceleration, limits.max_jerk
+    )
     return ShapeSolution(
         m_t=m_t,
         m_p=m_p,
         durations=np.where(moving, g_cost, 0.0),
-        normalized_peaks=profile.normalized_peaks(m_t, m_p),
+        normalized_peaks=peaks,
         evaluations=p * (settings.n_iterations + 1),
+        regimes=regimes_from_terms(terms),
         cost_history=np.array(history),
         best_path=np.array(path),
     )

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import enum
 from dataclasses import dataclass
 
 import numpy as np
@@ -9,9 +10,48 @@ from numpy.typing import NDArray
 
 from beztraj import profile
 
-__all__ = ["ShapeSolution", "JointLimits", "joint_durations", "STATIONARY_SHAPE"]
+__all__ = [
+    "REACHED_RTOL",
+    "Regime",
+    "ShapeSolution",
+    "JointLimits",
+    "joint_durations",
+    "regimes_from_terms",
+    "STATIONARY_SHAPE",
+]
 
 FloatArray = NDArray[np.float64]
+RegimeArray = NDArray[np.int8]
+
+#: A limit counts as reached when its term of eq 14 is within this (relative) of
+#: the joint's duration: the search converges the equal terms of a valley far
+#: closer (to about 1e-9), and a term farther below leaves its limit unreached.
+REACHED_RTOL = 1e-6
+
+
+class Regime(enum.IntEnum):
+    """Which limits a joint reaches at its optimal shape (ruckig's ``ReachedLimits``).
+
+    The value of a single-limit regime is the index ``r - 1`` of its term in eq 14.
+    """
+
+    VELOCITY = 0
+    ACCELERATION = 1
+    JERK = 2
+    #: Two or three limits at once.
+    MIXED = 3
+    #: The joint does not move: no limit is reached.
+    NONE = 4
+
+    @property
+    def label(self) -> str:
+        """Lower-case name, as in ``beztraj plan --json``.
+
+        >>> Regime.JERK.label
+        'jerk'
+        """
+        return self.name.lower()
+
 
 #: Shape reported for a joint that does not move: any shape gives the same (zero)
 #: motion, so the centre of the parameter box is reported.
@@ -45,6 +85,9 @@ class ShapeSolution:
         Certified ``S_1, S_2, S_3`` at the returned shapes.
     evaluations : int
         Shape evaluations per joint that the solver spent.
+    regimes : ndarray of int8, shape (n,) or None
+        :class:`Regime` of each joint (which limits its shape reaches); ``None``
+        when the solution's maker did not classify them.
     cost_history : ndarray, shape (k, n) or None
         Best duration after each iteration (iterative solvers), s.
     best_path : ndarray, shape (k, n, 2) or None
@@ -56,6 +99,7 @@ class ShapeSolution:
     durations: FloatArray
     normalized_peaks: FloatArray
     evaluations: int
+    regimes: RegimeArray | None = None
     cost_history: FloatArray | None = None
     best_path: FloatArray | None = None
 
@@ -84,3 +128,31 @@ def joint_durations(m_t: FloatArray, m_p: FloatArray, limits: JointLimits) -> Fl
         limits.max_acceleration.reshape(-1, *extra),
         limits.max_jerk.reshape(-1, *extra),
     )
+
+
+def regimes_from_terms(terms: FloatArray) -> RegimeArray:
+    """The :class:`Regime` of each joint from its three terms of eq 14.
+
+    Parameters
+    ----------
+    terms : ndarray, shape (3, n)
+        ``|D| S_1 / v``, ``sqrt(|D| S_2 / a)``, ``cbrt(|D| S_3 / j)`` (s).
+
+    Returns
+    -------
+    ndarray of int8, shape (n,)
+        A term within :data:`REACHED_RTOL` of the largest reaches its limit; one
+        such term gives its limit's regime, several give ``MIXED``, all zero ``NONE``.
+
+    Examples
+    --------
+    >>> regimes_from_terms(np.array([[1.0, 1.0, 0.0], [0.5, 1.0, 0.0], [0.2, 0.3, 0.0]])).tolist()
+    [0, 3, 4]
+    """
+    top = terms.max(axis=0)
+    reached = terms >= top * (1.0 - REACHED_RTOL)
+    single = reached.sum(axis=0) == 1
+    codes = np.where(single, np.argmax(reached, axis=0), int(Regime.MIXED))
+    out: RegimeArray = np.where(top > 0.0, codes, int(Regime.NONE)).astype(np.int8)
+    out.setflags(write=False)
+    return out
