@@ -80,7 +80,7 @@ def _oracle_peaks(motion: object, n: int = 40_001) -> np.ndarray:
     triangular acceleration of an S-curve) peaks there, where Brent converges only
     to sqrt(eps) relative.
     """
-    cuts = np.asarray(motion.breakpoints)  # type: ignore[attr-defined]
+    cuts = np.asarray(motion.breakpoints)
     t = np.sort(
         np.concatenate(
             [

@@ -36,7 +36,7 @@ def _ivp_x(motion: beztraj.Motion, model: BaseModel, t_eval: np.ndarray) -> np.n
         acc = float(motion.at_time(t)[2][0])
         return [y[1], mu * acc - 2.0 * xi * wn * y[1] - wn * wn * y[0]]
 
-    cuts = np.union1d(getattr(motion, "breakpoints", [0.0, motion.duration]), [t_eval[-1]])
+    cuts = np.union1d(motion.breakpoints, [t_eval[-1]])
     y = np.zeros(2)
     out = np.empty(t_eval.size)
     # Integrate piece by piece so that acceleration kinks and jumps are stepped on.

@@ -15,10 +15,10 @@ from __future__ import annotations
 
 __version__ = "0.1.0"
 
+from beztraj.api import plan, plan_problem
 from beztraj.batch import BatchResult, plan_batch
 from beztraj.errors import InputError
 from beztraj.motion import Motion
-from beztraj.planner import plan, plan_problem
 from beztraj.problem import Problem, make_problem
 from beztraj.solvers import APSOSettings
 from beztraj.trajectory import Trajectory

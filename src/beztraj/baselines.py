@@ -34,7 +34,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from beztraj import profile
 from beztraj.errors import InputError
-from beztraj.motion import Motion, WrappedMotion, frozen_array
+from beztraj.motion import Immutable, Motion, WrappedMotion, frozen_array
 from beztraj.problem import as_limit, as_vector, make_problem
 
 __all__ = [
@@ -337,13 +337,11 @@ def _polynomial_joint(
 # ------------------------------------------------------------------ the motions
 
 
-class _SynchronizedBaseline(Motion):
+class _SynchronizedBaseline(Immutable, Motion):
     """Joints in their own minimal times, stretched to the slowest (eq 18-20)."""
 
     __slots__ = ("start", "goal", "joint_durations", "sync_factors", "_joints", "_duration")
 
-    #: ``False`` only for profiles whose jerk is impulsive.
-    jerk_is_bounded: bool = True
     #: Profile name used by the CLI and the JSON output.
     name: str = ""
 
@@ -365,9 +363,6 @@ class _SynchronizedBaseline(Motion):
         set_(self, "sync_factors", frozen_array(factors))
         set_(self, "_joints", tuple(joints))
         set_(self, "_duration", duration)
-
-    def __setattr__(self, name: str, value: object) -> None:
-        raise AttributeError(f"{type(self).__name__} is immutable; cannot set {name!r}")
 
     def __repr__(self) -> str:
         return f"{type(self).__name__}(n_dof={self.n_dof}, duration={self.duration:.6g} s)"
@@ -410,7 +405,10 @@ class _SynchronizedBaseline(Motion):
                 cuts.extend(x / c for x in jp.breakpoints)
         return frozen_array(np.unique(np.clip(cuts, 0.0, self.duration)))
 
-    def _evaluate(self, t: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    def evaluate_unchecked(
+        self, t: FloatArray
+    ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+        """q, qd, qdd, qddd at trusted times ``t`` (:meth:`Motion.evaluate_unchecked`)."""
         flat = t.ravel()
         out = np.zeros((4, flat.size, self.n_dof))
         moving = (flat >= 0.0) & (flat < self.duration)
@@ -594,7 +592,11 @@ class TrapezoidalVelocity(_SynchronizedBaseline):
 
     __slots__ = ()
     name = "trapezoid"
-    jerk_is_bounded = False
+
+    @property
+    def jerk_is_bounded(self) -> bool:
+        """``False``: the acceleration jumps, so the jerk is impulsive."""
+        return False
 
     def __init__(
         self,
@@ -687,11 +689,13 @@ class TimeScaled(WrappedMotion):
     @property
     def breakpoints(self) -> FloatArray:
         """Breakpoints of the inner motion, rescaled, s."""
-        inner_cuts = getattr(self.inner, "breakpoints", np.array([0.0, self.inner.duration]))
-        return frozen_array(np.asarray(inner_cuts) / self.factor)
+        return frozen_array(np.asarray(self.inner.breakpoints) / self.factor)
 
-    def _evaluate(self, t: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
-        q, qd, qdd, qddd = self.inner._evaluate(t * self.factor)
+    def evaluate_unchecked(
+        self, t: FloatArray
+    ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+        """q, qd, qdd, qddd at trusted times ``t`` (:meth:`Motion.evaluate_unchecked`)."""
+        q, qd, qdd, qddd = self.inner.evaluate_unchecked(t * self.factor)
         c = self.factor
         return q, qd * c, qdd * c * c, qddd * c**3
 

@@ -15,7 +15,14 @@ from numpy.typing import ArrayLike, NDArray
 
 from beztraj.errors import InputError
 
-__all__ = ["Motion", "WrappedMotion", "check_times", "frozen_array", "sample_times"]
+__all__ = [
+    "Immutable",
+    "Motion",
+    "WrappedMotion",
+    "check_times",
+    "frozen_array",
+    "sample_times",
+]
 
 FloatArray = NDArray[np.float64]
 
@@ -118,10 +125,25 @@ def check_times(t: ArrayLike) -> FloatArray:
     return arr
 
 
+class Immutable:
+    """Mixin: instances refuse attribute assignment once built.
+
+    A class sets its attributes in ``__init__`` with ``object.__setattr__``; any
+    later assignment raises :class:`AttributeError`.
+    """
+
+    __slots__ = ()
+
+    def __setattr__(self, name: str, value: object) -> None:
+        raise AttributeError(f"{type(self).__name__} is immutable; cannot set {name!r}")
+
+
 class Motion(abc.ABC):
     """A rest-to-rest motion of ``n_dof`` joints over ``[0, duration]``.
 
     Before ``t = 0`` the motion rests at its start, after ``duration`` at its goal.
+    Subclasses provide the abstract members; :attr:`breakpoints` and
+    :attr:`jerk_is_bounded` have defaults for a motion smooth on ``(0, duration)``.
     """
 
     __slots__ = ()
@@ -151,9 +173,35 @@ class Motion(abc.ABC):
     def peak_jerk(self) -> FloatArray:
         """Certified supremum of ``|qddd|`` per joint, shape (n_dof,)."""
 
+    @property
+    def breakpoints(self) -> FloatArray:
+        """Sorted times in ``[0, duration]``, s, where a derivative may jump; shape (k,).
+
+        The default is the two ends: the motion is smooth in between.
+        """
+        return np.array([0.0, self.duration])
+
+    @property
+    def jerk_is_bounded(self) -> bool:
+        """Whether the jerk has a finite supremum (``False`` for an acceleration jump)."""
+        return True
+
     @abc.abstractmethod
-    def _evaluate(self, t: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
-        """Return q, qd, qdd, qddd, each shape ``t.shape + (n_dof,)``, for trusted ``t``."""
+    def evaluate_unchecked(
+        self, t: FloatArray
+    ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+        """:meth:`at_time` without validating ``t`` (for callers that built ``t`` themselves).
+
+        Parameters
+        ----------
+        t : ndarray of float64
+            Finite times, s, any shape.
+
+        Returns
+        -------
+        q, qd, qdd, qddd : ndarray
+            Each of shape ``t.shape + (n_dof,)``.
+        """
 
     def at_time(self, t: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
         """Position, velocity, acceleration and jerk at time ``t``.
@@ -169,7 +217,7 @@ class Motion(abc.ABC):
             Shape ``(n_dof,)`` for scalar ``t``, ``(n, n_dof)`` for an array; units of
             position, per s, per s², per s³.
         """
-        return self._evaluate(check_times(t))
+        return self.evaluate_unchecked(check_times(t))
 
     def sample(
         self, dt: float
@@ -184,11 +232,11 @@ class Motion(abc.ABC):
             Position, velocity, acceleration, jerk.
         """
         t = sample_times(self.duration, dt)
-        q, qd, qdd, qddd = self._evaluate(t)
+        q, qd, qdd, qddd = self.evaluate_unchecked(t)
         return t, q, qd, qdd, qddd
 
 
-class WrappedMotion(Motion):
+class WrappedMotion(Immutable, Motion):
     """A motion derived from another one, ``inner`` (time-scaled, input-shaped, ...).
 
     Immutable; it has the inner motion's joints and jerk kind. Subclasses set
@@ -199,9 +247,6 @@ class WrappedMotion(Motion):
 
     inner: Motion
 
-    def __setattr__(self, name: str, value: object) -> None:
-        raise AttributeError(f"{type(self).__name__} is immutable; cannot set {name!r}")
-
     @property
     def n_dof(self) -> int:
         """Number of joints."""
@@ -210,4 +255,4 @@ class WrappedMotion(Motion):
     @property
     def jerk_is_bounded(self) -> bool:
         """Whether the inner motion's jerk is bounded (``False`` for impulsive jerk)."""
-        return bool(getattr(self.inner, "jerk_is_bounded", True))
+        return self.inner.jerk_is_bounded

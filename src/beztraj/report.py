@@ -23,10 +23,10 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from beztraj import __version__, paper
+from beztraj.api import plan, plan_problem
 from beztraj.baselines import SCurve, SineJerkSCurve, TimeScaled
 from beztraj.errors import InputError
 from beztraj.motion import Motion
-from beztraj.planner import plan, plan_problem
 from beztraj.trajectory import Trajectory
 from beztraj.vibration import (
     BaseModel,

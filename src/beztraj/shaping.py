@@ -35,9 +35,9 @@ from numpy.typing import ArrayLike, NDArray
 from beztraj import profile
 from beztraj.errors import InputError
 from beztraj.motion import Motion, WrappedMotion, frozen_array
+from beztraj.planner import plan_problem
 from beztraj.problem import make_problem
 from beztraj.trajectory import BezierMotion
-from beztraj.vibration import PiecewiseSmooth
 
 __all__ = [
     "SHAPER_NAMES",
@@ -138,12 +138,6 @@ def make_shaper(name: str, natural_frequency: float, damping_ratio: float = 0.0)
     return Shaper(name, tuple(amplitudes), times, mode.natural_frequency, xi)
 
 
-def _breakpoints(motion: Motion) -> FloatArray:
-    if isinstance(motion, PiecewiseSmooth):
-        return np.asarray(motion.breakpoints, dtype=np.float64)
-    return np.array([0.0, motion.duration])
-
-
 def _golden_max(func: object, lo: FloatArray, hi: FloatArray) -> FloatArray:
     """Vectorized golden-section maximization of unimodal ``func`` on brackets; returns max."""
     f = func  # callable: (n,) -> (n,)
@@ -193,7 +187,7 @@ def certified_suprema(motion: Motion, cuts: FloatArray) -> FloatArray:
     t = lo_edge[:, None] + (hi_edge - lo_edge)[:, None] * u[None, :]
     t[:, 0] = np.nextafter(lo_edge, np.inf)
     t[:, -1] = np.nextafter(hi_edge, -np.inf)
-    _, qd, qdd, qddd = motion._evaluate(t)
+    _, qd, qdd, qddd = motion.evaluate_unchecked(t)
     values = np.abs(np.stack([qd, qdd, qddd]))  # (3, pieces, samples, n_dof)
     best = values.max(axis=(1, 2))
     mid = values[:, :, 1:-1, :]
@@ -204,7 +198,7 @@ def certified_suprema(motion: Motion, cuts: FloatArray) -> FloatArray:
         hi = t[piece, sample + 2]
 
         def abs_derivative(x: FloatArray) -> FloatArray:
-            q = motion._evaluate(x)
+            q = motion.evaluate_unchecked(x)
             rows = np.stack(q[1:])  # (3, m, n_dof)
             out: FloatArray = np.abs(rows[order, np.arange(order.size), joint])
             return out
@@ -271,7 +265,8 @@ class ShapedTrajectory(WrappedMotion):
     @property
     def breakpoints(self) -> FloatArray:
         """Inner breakpoints shifted by every impulse time, s; shape (k,)."""
-        inner_cuts = np.union1d(_breakpoints(self.inner), [0.0, self.inner.duration])
+        inner = np.asarray(self.inner.breakpoints, dtype=np.float64)
+        inner_cuts = np.union1d(inner, [0.0, self.inner.duration])
         cuts = (inner_cuts[None, :] + np.array(self.shaper.times)[:, None]).ravel()
         return frozen_array(np.unique(cuts))
 
@@ -292,10 +287,13 @@ class ShapedTrajectory(WrappedMotion):
             return self.inner.peak_jerk  # raises for impulsive jerk
         return frozen_array(self._peaks[2])
 
-    def _evaluate(self, t: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    def evaluate_unchecked(
+        self, t: FloatArray
+    ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+        """q, qd, qdd, qddd at trusted times ``t`` (:meth:`Motion.evaluate_unchecked`)."""
         out = None
         for amp, shift in zip(self.shaper.amplitudes, self.shaper.times, strict=True):
-            parts = self.inner._evaluate(t - shift)
+            parts = self.inner.evaluate_unchecked(t - shift)
             out = (
                 [amp * p for p in parts]
                 if out is None
@@ -305,8 +303,8 @@ class ShapedTrajectory(WrappedMotion):
         q, qd, qdd, qddd = out
         # Exact rest values at and beyond the ends (the sum of amplitudes is 1 only
         # to rounding).
-        start, _, _, _ = self.inner._evaluate(np.zeros(1))
-        goal, _, _, _ = self.inner._evaluate(np.full(1, self.inner.duration + 1.0))
+        start, _, _, _ = self.inner.evaluate_unchecked(np.zeros(1))
+        goal, _, _, _ = self.inner.evaluate_unchecked(np.full(1, self.inner.duration + 1.0))
         before = (t <= 0.0)[..., None]
         after = (t >= self.duration)[..., None]
         q = np.where(before, start[0], np.where(after, goal[0], q))
@@ -475,8 +473,6 @@ def plan_shaped(
     >>> bool(m.peak_jerk[0] <= 80.0), round(m.duration - m.inner.duration, 6)
     (True, 0.020842)
     """
-    from beztraj.planner import plan_problem  # noqa: PLC0415 - avoid an import cycle
-
     problem = make_problem(start, goal, max_velocity, max_acceleration, max_jerk)
     if not isinstance(reoptimize, bool):
         raise InputError(f"reoptimize: must be True or False, got {reoptimize!r}")

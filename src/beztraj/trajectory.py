@@ -8,7 +8,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from beztraj import profile
-from beztraj.motion import Motion, frozen_array
+from beztraj.motion import Immutable, Motion, frozen_array
 
 if TYPE_CHECKING:
     from beztraj.problem import Problem
@@ -19,7 +19,7 @@ __all__ = ["BezierMotion", "Trajectory"]
 FloatArray = NDArray[np.float64]
 
 
-class BezierMotion(Motion):
+class BezierMotion(Immutable, Motion):
     r"""The paper's Bezier motion of ``n_dof`` joints with given shapes and duration.
 
     Joint ``k`` follows :math:`q_k(t) = q_{0,k} + D_k\, s_k(u_k(t / T))` with its own
@@ -73,9 +73,6 @@ class BezierMotion(Motion):
             normalized_peaks = profile.normalized_peaks(self.m_t, self.m_p)
         setattr_(self, "normalized_peaks", frozen_array(normalized_peaks))
 
-    def __setattr__(self, name: str, value: object) -> None:
-        raise AttributeError(f"{type(self).__name__} is immutable; cannot set {name!r}")
-
     @property
     def duration(self) -> float:
         """Duration ``T``, s."""
@@ -108,7 +105,10 @@ class BezierMotion(Motion):
         """Certified peak ``|qddd|`` per joint, units/s³, shape (n_dof,)."""
         return self._peaks(3, self.duration)
 
-    def _evaluate(self, t: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    def evaluate_unchecked(
+        self, t: FloatArray
+    ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+        """q, qd, qdd, qddd at trusted times ``t`` (:meth:`Motion.evaluate_unchecked`)."""
         start = self.start
         goal = self.goal
         dist = goal - start

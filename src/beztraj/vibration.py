@@ -33,7 +33,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Protocol, runtime_checkable
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -44,7 +43,6 @@ from beztraj.motion import Motion
 __all__ = [
     "BaseModel",
     "BaseResponse",
-    "PiecewiseSmooth",
     "ResidualVibration",
     "SensitivityCurve",
     "TABLE4_BASE",
@@ -71,15 +69,6 @@ _PHI_SERIES_RADIUS = 0.5
 _PHI_SERIES_TERMS = 20
 #: Most samples one simulation may use.
 _MAX_SAMPLES = 20_000_000
-
-
-@runtime_checkable
-class PiecewiseSmooth(Protocol):
-    """A motion that reports the times where its acceleration is not smooth."""
-
-    @property
-    def breakpoints(self) -> FloatArray:
-        """Sorted times in ``[0, duration]``, s, where a derivative jumps; shape (k,)."""
 
 
 def _finite_number(
@@ -325,12 +314,6 @@ def _grid(duration: float, horizon: float, dt: float, breakpoints: FloatArray) -
     return np.sort(np.concatenate([uniform[keep], inner, inner]))
 
 
-def _breakpoints(motion: Motion) -> FloatArray:
-    if isinstance(motion, PiecewiseSmooth):
-        return np.asarray(motion.breakpoints, dtype=np.float64)
-    return np.array([0.0, motion.duration])
-
-
 def _acceleration_on_grid(motion: Motion, joint: int, t: FloatArray) -> FloatArray:
     """Acceleration at ``t``; at a repeated time, the left then the right limit."""
     repeated_first = np.zeros(t.size, dtype=bool)
@@ -340,7 +323,7 @@ def _acceleration_on_grid(motion: Motion, joint: int, t: FloatArray) -> FloatArr
     query = t.copy()
     query[repeated_first] = np.nextafter(t[repeated_first], -np.inf)
     query[repeated_second] = np.nextafter(t[repeated_second], np.inf)
-    acc: FloatArray = motion._evaluate(query)[2][:, joint]
+    acc: FloatArray = motion.evaluate_unchecked(query)[2][:, joint]
     return acc
 
 
@@ -404,7 +387,7 @@ def simulate_base(
     horizon = motion.duration + window
     if horizon / dt > _MAX_SAMPLES:
         raise InputError(f"dt: {dt!r} s gives more than {_MAX_SAMPLES} samples")
-    t = _grid(motion.duration, horizon, dt, _breakpoints(motion))
+    t = _grid(motion.duration, horizon, dt, np.asarray(motion.breakpoints, dtype=np.float64))
     force = model.mass_ratio * _acceleration_on_grid(motion, joint, t)
     z = modal_response_foh(t, force, model.pole)
     wd = model.damped_frequency
@@ -416,7 +399,8 @@ def simulate_base(
 def _quadrature_nodes(motion: Motion, shortest_period: float) -> tuple[FloatArray, FloatArray]:
     """Gauss-Legendre nodes and weights on ``[0, T]``, panels split at breakpoints, s."""
     duration = motion.duration
-    edges = np.union1d(np.clip(_breakpoints(motion), 0.0, duration), [0.0, duration])
+    cuts = np.asarray(motion.breakpoints, dtype=np.float64)
+    edges = np.union1d(np.clip(cuts, 0.0, duration), [0.0, duration])
     panel = shortest_period / _PANELS_PER_PERIOD
     nodes_std, weights_std = np.polynomial.legendre.leggauss(_GAUSS_NODES)
     nodes = []
@@ -439,7 +423,7 @@ def _end_states(motion: Motion, joint: int, mass_ratio: float, poles: ComplexArr
     tau, w = _quadrature_nodes(motion, shortest)
     if tau.size == 0:
         return np.zeros(poles.shape, dtype=np.complex128)
-    force = mass_ratio * motion._evaluate(tau)[2][:, joint]
+    force = mass_ratio * motion.evaluate_unchecked(tau)[2][:, joint]
     kernel = np.exp(poles[:, None] * (motion.duration - tau)[None, :])
     out: ComplexArray = (kernel @ (w * force)).astype(np.complex128)
     return out

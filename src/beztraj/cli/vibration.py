@@ -16,10 +16,10 @@ import sys
 from dataclasses import dataclass
 from typing import Any
 
+from beztraj.api import plan
 from beztraj.baselines import BASELINE_NAMES, TimeScaled, make_baseline
 from beztraj.errors import InputError
 from beztraj.motion import Motion
-from beztraj.planner import plan
 from beztraj.shaping import ShapedTrajectory, plan_shaped
 from beztraj.vibration import BaseModel, residual_vibration
 
@@ -153,7 +153,7 @@ def _rows(motions: list[Motion], base: BaseModel, window: float) -> list[_Row]:
 
 
 def _jerk(motion: Motion) -> float | None:
-    if not getattr(motion, "jerk_is_bounded", True):
+    if not motion.jerk_is_bounded:
         return None
     return float(motion.peak_jerk[0])
 
