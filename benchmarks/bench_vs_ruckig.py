@@ -18,7 +18,8 @@ from _common import PI, T1, machine, median_time
 
 import beztraj
 from beztraj import profile
-from beztraj.solvers import JointLimits, exact, solve_apso, solve_exact
+from beztraj.solvers import exact, solve_apso, solve_exact
+from beztraj.timing import JointMoves
 
 
 def ruckig_duration(otg, inp, out, s, g, v, a, j) -> float:
@@ -186,7 +187,7 @@ def main() -> None:
     print(f"{'all':<28}{gap.size:6d}{np.median(gap):9.4f}{gap.min():9.4f}{gap.max():9.4f}")
 
     # --- APSO vs exact -------------------------------------------------------------
-    lim = JointLimits(D, v1[:, 0], a1[:, 0], jj1[:, 0])
+    lim = JointMoves(D, v1[:, 0], a1[:, 0], jj1[:, 0])
     t0 = time.perf_counter()
     ex = solve_exact(lim)
     t_ex = time.perf_counter() - t0

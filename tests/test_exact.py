@@ -6,7 +6,8 @@ from scipy.optimize import minimize
 
 import beztraj
 from beztraj import paper, profile
-from beztraj.solvers import JointLimits, exact, solve_apso, solve_exact
+from beztraj.solvers import exact, solve_apso, solve_exact
+from beztraj.timing import JointMoves
 
 LO = np.array([profile.M_T_BOUNDS[0], profile.M_P_BOUNDS[0]])
 HI = np.array([profile.M_T_BOUNDS[1], profile.M_P_BOUNDS[1]])
@@ -81,7 +82,7 @@ def test_single_limit_regimes_use_the_single_term_minimizer(r, name, fine_grid):
 
 
 def random_limits(rng, n):
-    return JointLimits(
+    return JointMoves(
         distance=10.0 ** rng.uniform(-2, 1, n),
         max_velocity=10.0 ** rng.uniform(-1, 1, n),
         max_acceleration=10.0 ** rng.uniform(-1, 1.5, n),
@@ -105,7 +106,7 @@ def test_deterministic_and_independent_of_the_batch():
     np.testing.assert_array_equal(a.durations, b.durations)
     for k in (0, 5, 11):
         alone = solve_exact(
-            JointLimits(*(np.array([getattr(limits, f)[k]]) for f in limits.__dataclass_fields__))
+            JointMoves(*(np.array([getattr(limits, f)[k]]) for f in limits.__dataclass_fields__))
         )
         assert alone.durations[0] == a.durations[k]
         assert alone.m_t[0] == a.m_t[k] and alone.m_p[0] == a.m_p[k]
@@ -113,7 +114,7 @@ def test_deterministic_and_independent_of_the_batch():
 
 def test_extreme_ratios_stay_finite_and_certified():
     d = np.array([1e-9, 1e9, 1.0, 1.0])
-    limits = JointLimits(d, np.array([1e6, 1e-6, 1.0, 1e-8]), np.ones(4), np.array([1, 1, 1e12, 1]))
+    limits = JointMoves(d, np.array([1e6, 1e-6, 1.0, 1e-8]), np.ones(4), np.array([1, 1, 1e12, 1]))
     sol = solve_exact(limits)
     assert np.all(np.isfinite(sol.durations)) and np.all(sol.durations > 0)
     np.testing.assert_array_equal(sol.normalized_peaks, profile.normalized_peaks(sol.m_t, sol.m_p))
@@ -223,7 +224,7 @@ def test_newton_steps_refuse_saddles_and_vertices():
 def test_a_valley_converges_in_a_few_shape_evaluations(piece_rows):
     """Newton along the valley: the acceleration+jerk case took 19 evaluations with LP steps."""
     one = np.ones(1)
-    sol = solve_exact(JointLimits(one, one, 2 * one, 5 * one))
+    sol = solve_exact(JointMoves(one, one, 2 * one, 5 * one))
     assert len(piece_rows) <= 6
     assert round(float(sol.durations[0]), 8) == 2.06947778
 

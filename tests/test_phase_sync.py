@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 
 import beztraj
-from beztraj import paper, profile
+from beztraj import paper, profile, timing
 from beztraj.errors import InputError
 
 LIMIT_RTOL = 1e-9  # certified peaks may exceed a limit by rounding only
@@ -72,7 +72,7 @@ def test_phase_optimum_against_brute_force():
     d = np.abs(kw["goal"] - kw["start"])
     worst = np.max(
         [
-            profile.duration_from_peaks(
+            timing.duration_from_peaks(
                 S, d[k], kw["max_velocity"][k], kw["max_acceleration"][k], kw["max_jerk"][k]
             )
             for k in range(3)

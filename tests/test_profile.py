@@ -2,7 +2,7 @@ import numpy as np
 import oracle
 import pytest
 
-from beztraj import profile
+from beztraj import profile, timing
 
 BOX_T = np.linspace(*profile.M_T_BOUNDS, 16)
 BOX_P = np.linspace(*profile.M_P_BOUNDS, 16)
@@ -89,7 +89,7 @@ def test_duration_from_peaks_is_eq14():
     S = profile.normalized_peaks(0.27, 0.16)
     D, v, a, j = 2.0943951023931953, 5.0, 8.0, 20.0
     expected = max(D * S[0] / v, np.sqrt(D * S[1] / a), np.cbrt(D * S[2] / j))
-    T = profile.duration_from_peaks(S, -D, v, a, j)
+    T = timing.duration_from_peaks(S, -D, v, a, j)
     assert T == pytest.approx(expected, rel=1e-13)
     assert T >= expected
     assert D * S[2] / T**3 <= j

@@ -14,8 +14,7 @@ from _profiles import profile
 from hypothesis import given
 from hypothesis import strategies as st
 
-from beztraj import _compat, plan, plan_batch
-from beztraj import profile as shape_profile
+from beztraj import _compat, plan, plan_batch, timing
 from beztraj.motion import frozen_array
 from beztraj.problem import (
     DISPLACEMENT_MIN,
@@ -25,8 +24,9 @@ from beztraj.problem import (
     TIME_SCALE_RANGE,
     make_problem,
 )
-from beztraj.solvers import JointLimits, exact, solve_exact
+from beztraj.solvers import exact, solve_exact
 from beztraj.sync import time_synchronize
+from beztraj.timing import JointMoves
 
 FIELDS = ("start", "goal", "max_velocity", "max_acceleration", "max_jerk")
 
@@ -119,10 +119,10 @@ def test_small_problem_takes_arrays_and_tuples_and_names():
         make_problem(*arrays, joint_names=["a", "a"])
 
 
-def array_path(limits: JointLimits, n: int):
+def array_path(limits: JointMoves, n: int):
     """Solve the joints padded past SMALL_DOF, so solve_exact takes the array path."""
     reps = SMALL_DOF // n + 1
-    tiled = JointLimits(*(np.tile(x, reps) for x in vars_of(limits)))
+    tiled = JointMoves(*(np.tile(x, reps) for x in vars_of(limits)))
     sol = solve_exact(tiled)
     return sol.m_t[:n], sol.m_p[:n], sol.durations[:n], sol.normalized_peaks[:, :n]
 
@@ -146,7 +146,7 @@ def vars_of(limits):
 )
 def test_float_certificate_equals_the_array_path(joints):
     n = len(joints)
-    limits = JointLimits(*(np.array(col) for col in zip(*joints, strict=True)))
+    limits = JointMoves(*(np.array(col) for col in zip(*joints, strict=True)))
     small = exact.certificate.certified_small(limits)
     m_t, m_p, durations, peaks = array_path(limits, n)
     if small is None:
@@ -172,12 +172,12 @@ def test_float_certificate_equals_the_array_path(joints):
 def test_solve_exact_takes_the_float_certificate_for_a_few_joints():
     one = np.ones(3)
     jerk_limited = (one, 10 * one, 10 * one, one)
-    sol = solve_exact(JointLimits(*jerk_limited))
+    sol = solve_exact(JointMoves(*jerk_limited))
     assert not sol.durations.flags.writeable  # the float path's read-only table
     np.testing.assert_array_equal(sol.m_t, exact.single_term_minimizers()[0][2, 0])
-    ref = shape_profile.duration_from_peaks(sol.normalized_peaks, *jerk_limited)
+    ref = timing.duration_from_peaks(sol.normalized_peaks, *jerk_limited)
     np.testing.assert_array_equal(sol.durations, ref)
-    mixed = solve_exact(JointLimits(one, one, 2 * one, 5 * one))  # the array path
+    mixed = solve_exact(JointMoves(one, one, 2 * one, 5 * one))  # the array path
     assert mixed.durations.flags.writeable
 
 
@@ -224,7 +224,7 @@ def test_a_trajectory_keeps_the_planner_arrays_without_copies():
 def test_near_ties_of_the_certificate_go_to_the_array_path():
     """At a tie the float path defers, so plan and plan_batch decide alike (bit for bit)."""
     one = np.ones(1)
-    tie = JointLimits(one, 0.9287020701322124 * one, 1.6661639254099843 * one, 1000.0 * one)
+    tie = JointMoves(one, 0.9287020701322124 * one, 1.6661639254099843 * one, 1000.0 * one)
     assert exact.certificate.certified_small(tie) is None
     single = plan([0.0], [1.0], [0.9287020701322124], [1.6661639254099843], [1000.0])
     batch = plan_batch(
@@ -239,7 +239,7 @@ def test_near_ties_of_the_certificate_go_to_the_array_path():
 def test_edge_cases_of_the_fast_paths():
     with pytest.raises(ValueError, match="start"):
         make_problem(np.array(1.0), [1.0], [1.0], [1.0], [1.0])  # 0-d: the general checks
-    empty = JointLimits(*(np.zeros(0) for _ in range(4)))
+    empty = JointMoves(*(np.zeros(0) for _ in range(4)))
     assert solve_exact(empty).durations.shape == (0,)
     duration, factors = time_synchronize([0.0, 0.0])
     assert duration == 0.0 and not factors.flags.writeable and not factors.any()
@@ -260,10 +260,10 @@ def test_a_joint_plans_to_the_bit_alone_in_a_batch_and_beside_a_mixed_joint():
     n = 2000
     d = 10.0 ** rng.uniform(-3, 3, n)
     v, a, j = (10.0 ** rng.uniform(-3, 3, n) for _ in range(3))
-    limits = JointLimits(d, v, a, j)
+    limits = JointMoves(d, v, a, j)
     batch = solve_exact(limits)  # > 32 joints: the array path
     alone = [
-        exact.certificate.certified_small(JointLimits(*(np.array([x[k]]) for x in (d, v, a, j))))
+        exact.certificate.certified_small(JointMoves(*(np.array([x[k]]) for x in (d, v, a, j))))
         for k in range(n)
     ]
     taken = [k for k in range(n) if alone[k] is not None]

@@ -32,10 +32,12 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from beztraj import profile
+from beztraj._types import FloatArray
 from beztraj.errors import InputError
 from beztraj.motion import Immutable, Motion, WrappedMotion, frozen_array
 from beztraj.problem import as_limit, as_vector, make_problem
+from beztraj.sync import time_synchronize
+from beztraj.timing import duration_from_peaks
 
 __all__ = [
     "BASELINE_NAMES",
@@ -51,7 +53,6 @@ __all__ = [
     "SEPTIC_PEAKS",
 ]
 
-FloatArray = NDArray[np.float64]
 
 _CONSTANT = 0
 _HALF_SINE = 1
@@ -310,7 +311,7 @@ def _polynomial_joint(
 ) -> _JointProfile:
     if d == 0.0:
         return _rest_profile()
-    duration = float(profile.duration_from_peaks(np.array(peaks), d, v, a, j))
+    duration = float(duration_from_peaks(np.array(peaks), d, v, a, j))
     scale = abs(d)
     joint_peaks = (
         scale * peaks[0] / duration,
@@ -354,15 +355,14 @@ class _SynchronizedBaseline(Immutable, Motion):
 
     def _init(self, start: FloatArray, goal: FloatArray, joints: list[_JointProfile]) -> None:
         durations = np.array([jp.duration for jp in joints])
-        duration = float(durations.max())
-        factors = durations / duration if duration > 0.0 else np.zeros_like(durations)
+        duration, factors = time_synchronize(durations)
         set_ = object.__setattr__
         set_(self, "start", frozen_array(start))
         set_(self, "goal", frozen_array(goal))
         set_(self, "joint_durations", frozen_array(durations))
         set_(self, "sync_factors", frozen_array(factors))
         set_(self, "_joints", tuple(joints))
-        set_(self, "_duration", duration)
+        set_(self, "_duration", float(duration))
 
     def __repr__(self) -> str:
         return f"{type(self).__name__}(n_dof={self.n_dof}, duration={self.duration:.6g} s)"

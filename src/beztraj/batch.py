@@ -14,15 +14,16 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from beztraj._types import FloatArray
 from beztraj.errors import InputError
 from beztraj.motion import frozen_array
 from beztraj.problem import MAX_DOF, check_numerical_range, make_problem
-from beztraj.solvers import JointLimits, ShapeSolution, solve_exact
+from beztraj.solvers import ShapeSolution, solve_exact
+from beztraj.sync import time_synchronize
+from beztraj.timing import JointMoves
 from beztraj.trajectory import Trajectory
 
 __all__ = ["BatchResult", "plan_batch"]
-
-FloatArray = NDArray[np.float64]
 
 
 @dataclass(frozen=True, eq=False)
@@ -161,13 +162,11 @@ def plan_batch(
     check_numerical_range(q0, q1, v, a, j)  # the range make_problem enforces for plan()
     distance = np.abs(q1 - q0)
     sol = solve_exact(
-        JointLimits(distance.ravel(), v.ravel().copy(), a.ravel().copy(), j.ravel().copy())
+        JointMoves(distance.ravel(), v.ravel().copy(), a.ravel().copy(), j.ravel().copy())
     )
     shape = q0.shape
     joint_durations = sol.durations.reshape(shape)
-    duration = joint_durations.max(axis=1)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        factors = np.where(duration[:, None] > 0.0, joint_durations / duration[:, None], 0.0)
+    duration, factors = time_synchronize(joint_durations, axis=-1)
     return BatchResult(
         start=frozen_array(q0),
         goal=frozen_array(q1),

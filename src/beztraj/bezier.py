@@ -18,11 +18,11 @@ import functools
 import math
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
+
+from beztraj._types import FloatArray
 
 __all__ = ["bernstein_basis", "bernstein_rows", "hodograph", "elevate", "evaluate", "derivatives"]
-
-FloatArray = NDArray[np.float64]
 
 
 def bernstein_basis(degree: int, x: ArrayLike) -> FloatArray:

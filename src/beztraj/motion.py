@@ -11,8 +11,9 @@ import abc
 import math
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
+from beztraj._types import FloatArray
 from beztraj.errors import InputError
 
 __all__ = [
@@ -24,7 +25,6 @@ __all__ = [
     "sample_times",
 ]
 
-FloatArray = NDArray[np.float64]
 
 #: Relative tolerance under which ``duration`` counts as a multiple of ``dt``
 #: (so no near-duplicate last row is appended by :func:`sample_times`).

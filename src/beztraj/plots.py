@@ -20,9 +20,9 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from numpy.typing import NDArray
 
 from beztraj import bezier, profile
+from beztraj._types import FloatArray
 from beztraj.errors import InputError
 from beztraj.motion import Motion
 
@@ -43,7 +43,6 @@ __all__ = [
     "save_figure",
 ]
 
-FloatArray = NDArray[np.float64]
 
 #: File types the figures are saved as, by extension.
 FIGURE_SUFFIXES = (".png", ".svg", ".pdf")
@@ -292,12 +291,13 @@ def plot_duration_map(
     resolution : int
         Grid points per axis.
     """
-    from beztraj.solvers.base import JointLimits, joint_durations
+    from beztraj.solvers.base import joint_durations
+    from beztraj.timing import JointMoves
 
     m_t = np.linspace(*profile.M_T_BOUNDS, resolution)
     m_p = np.linspace(*profile.M_P_BOUNDS, resolution)
     mt_grid, mp_grid = np.meshgrid(m_t, m_p)
-    limits = JointLimits(
+    limits = JointMoves(
         distance=np.array([distance]),
         max_velocity=np.array([max_velocity]),
         max_acceleration=np.array([max_acceleration]),

@@ -43,10 +43,12 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
 from beztraj._compat import cbrt
+from beztraj._types import FloatArray
 from beztraj.errors import InputError
+from beztraj.timing import time_scales
 
 __all__ = [
     "as_limit",
@@ -61,7 +63,6 @@ __all__ = [
     "check_numerical_range",
 ]
 
-FloatArray = NDArray[np.float64]
 
 #: Most joints one problem may have; far above any machine, low enough that a
 #: hostile file cannot ask for gigabytes.
@@ -384,9 +385,7 @@ def _in_range(start: FloatArray, goal: FloatArray, limits: list[FloatArray]) -> 
     if max(np.abs(start).max(), np.abs(goal).max()) > POSITION_MAX:
         return False
     dist = np.abs(goal - start)
-    tau = np.maximum.reduce(
-        [dist / limits[0], np.sqrt(dist / limits[1]), np.cbrt(dist / limits[2])]
-    )
+    tau = time_scales(dist, *limits).max(axis=0)
     moving_ok = (dist >= DISPLACEMENT_MIN) & (tau >= t_lo) & (tau <= t_hi)
     return bool(np.all((dist == 0.0) | moving_ok))
 
@@ -453,7 +452,7 @@ def _check_range(start: FloatArray, goal: FloatArray, limits: list[FloatArray]) 
             "joint that does not move)"
         )
     # All three ratios are normal floats here: |D| <= 2e100 and limits >= 1e-100.
-    scales = np.stack([dist / limits[0], np.sqrt(dist / limits[1]), np.cbrt(dist / limits[2])])
+    scales = time_scales(dist, *limits)
     tau = scales.max(axis=0)
     t_lo, t_hi = TIME_SCALE_RANGE
     too_long = np.flatnonzero(tau > t_hi)

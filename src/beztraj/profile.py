@@ -29,6 +29,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from beztraj import bezier
+from beztraj._types import FloatArray
 
 __all__ = [
     "M_T_BOUNDS",
@@ -39,11 +40,8 @@ __all__ = [
     "normalized_peaks",
     "peaks_and_maxima",
     "LocalMaxima",
-    "duration_from_peaks",
-    "DURATION_ROUND_UP",
 ]
 
-FloatArray = NDArray[np.float64]
 
 #: Bounds of the time-law parameter ``m_t``: ``u(t_r)`` is monotone exactly here.
 M_T_BOUNDS: tuple[float, float] = (0.0, 0.75)
@@ -456,53 +454,3 @@ def _refine_maxima(
     where = np.where(f > best, x, where)
     np.maximum(best, f, out=best)
     return best, where
-
-
-#: Durations are rounded up by this factor (about 45 ulp) so that peaks recomputed
-#: from them, ``|D| S_r / T**r``, never exceed a limit through rounding alone.
-DURATION_ROUND_UP = 1.0 + 1e-14
-
-
-def duration_from_peaks(
-    peaks: ArrayLike,
-    distance: ArrayLike,
-    max_velocity: ArrayLike,
-    max_acceleration: ArrayLike,
-    max_jerk: ArrayLike,
-) -> FloatArray:
-    r"""Minimal feasible duration of a shape under velocity, acceleration, jerk limits (eq 14).
-
-    .. math::
-        T = \max\left(\frac{|D| S_1}{v_{max}},\ \sqrt{\frac{|D| S_2}{a_{max}}},\
-        \sqrt[3]{\frac{|D| S_3}{j_{max}}}\right)
-
-    Parameters
-    ----------
-    peaks : array_like, shape (3, ...)
-        ``S_1, S_2, S_3`` from :func:`normalized_peaks`.
-    distance : array_like, shape (...)
-        Displacement ``D`` (position units); its sign does not matter.
-    max_velocity, max_acceleration, max_jerk : array_like, shape (...)
-        Limits, units/s, units/s², units/s³, all ``> 0``.
-
-    Returns
-    -------
-    ndarray, shape (...)
-        Duration, s; ``0`` where ``D == 0``. Rounded up by a relative ``1e-14`` so
-        that the peaks recomputed from it stay within the limits exactly.
-
-    Examples
-    --------
-    >>> round(float(duration_from_peaks([1.5, 6.0, 48.0], 2.0, 3.0, 12.0, 96.0)), 12)
-    1.0
-    """
-    s1, s2, s3 = np.asarray(peaks, dtype=np.float64)
-    dist = np.abs(np.asarray(distance, dtype=np.float64))
-    out: FloatArray = np.maximum.reduce(
-        [
-            dist * s1 / max_velocity,
-            np.sqrt(dist * s2 / max_acceleration),
-            np.cbrt(dist * s3 / max_jerk),
-        ]
-    )
-    return out * DURATION_ROUND_UP

@@ -30,13 +30,15 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
 from beztraj import profile
+from beztraj._types import FloatArray
 from beztraj.errors import InputError
 from beztraj.motion import Motion, WrappedMotion, frozen_array
 from beztraj.planner import plan_problem
 from beztraj.problem import make_problem
+from beztraj.timing import duration_from_peaks
 from beztraj.trajectory import BezierMotion
 
 __all__ = [
@@ -49,7 +51,6 @@ __all__ = [
     "shaped_peaks",
 ]
 
-FloatArray = NDArray[np.float64]
 
 SHAPER_NAMES = ("zv", "zvd")
 #: Samples per smooth piece when locating the maxima of a shaped derivative. A
@@ -397,7 +398,7 @@ def _optimize_joint(
         m_t = float(np.clip(x[0], *profile.M_T_BOUNDS))
         m_p = float(np.clip(x[1], *profile.M_P_BOUNDS))
         s = profile.normalized_peaks(m_t, m_p)
-        plain = float(profile.duration_from_peaks(s, dist, *limits))
+        plain = float(duration_from_peaks(s, dist, *limits))
 
         def g(duration: float) -> float:
             return _limits_violation(dist * shaped_peaks(m_t, m_p, duration, shaper), limits)

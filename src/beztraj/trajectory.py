@@ -5,9 +5,10 @@ from __future__ import annotations
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
 from beztraj import profile
+from beztraj._types import FloatArray
 from beztraj.motion import Immutable, Motion, frozen_array
 
 if TYPE_CHECKING:
@@ -15,8 +16,6 @@ if TYPE_CHECKING:
     from beztraj.solvers.base import ShapeSolution
 
 __all__ = ["BezierMotion", "Trajectory"]
-
-FloatArray = NDArray[np.float64]
 
 
 class BezierMotion(Immutable, Motion):

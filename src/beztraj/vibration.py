@@ -37,6 +37,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from beztraj._types import FloatArray
 from beztraj.errors import InputError
 from beztraj.motion import Motion
 
@@ -51,7 +52,6 @@ __all__ = [
     "simulate_base",
 ]
 
-FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]
 
 #: Default simulation samples per damped period: the sampled peak-to-peak then

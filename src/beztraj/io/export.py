@@ -29,8 +29,8 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
 
+from beztraj._types import FloatArray
 from beztraj.errors import InputError
 from beztraj.io.atomic import write_file
 from beztraj.motion import Motion
@@ -47,7 +47,6 @@ __all__ = [
     "write_samples_csv",
 ]
 
-FloatArray = NDArray[np.float64]
 
 #: File types ``--samples`` writes, by extension.
 SAMPLE_SUFFIXES = (".csv", ".json", ".npz")

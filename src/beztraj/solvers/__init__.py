@@ -7,12 +7,12 @@ certified at the returned shapes. ``SOLVERS`` lists them by name.
 from __future__ import annotations
 
 from beztraj.solvers.apso import APSOSettings, solve_apso
-from beztraj.solvers.base import JointLimits, ShapeSolution, joint_durations
+from beztraj.solvers.base import Regime, ShapeSolution, joint_durations
 from beztraj.solvers.exact import solve_exact
 
 __all__ = [
     "APSOSettings",
-    "JointLimits",
+    "Regime",
     "ShapeSolution",
     "SOLVERS",
     "joint_durations",

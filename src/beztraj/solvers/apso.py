@@ -28,12 +28,11 @@ from beztraj import profile
 from beztraj.errors import InputError
 from beztraj.solvers.base import (
     STATIONARY_SHAPE,
-    JointLimits,
     ShapeSolution,
     joint_durations,
     regimes_from_terms,
 )
-from beztraj.timing import limit_terms
+from beztraj.timing import JointMoves, limit_terms
 
 __all__ = ["APSOSettings", "solve_apso"]
 
@@ -83,13 +82,13 @@ _UPPER = np.array([profile.M_T_BOUNDS[1], profile.M_P_BOUNDS[1]])
 
 
 def solve_apso(
-    limits: JointLimits, rng: np.random.Generator, settings: APSOSettings | None = None
+    limits: JointMoves, rng: np.random.Generator, settings: APSOSettings | None = None
 ) -> ShapeSolution:
     """Optimize every joint's shape with the accelerated PSO of eq 17.
 
     Parameters
     ----------
-    limits : JointLimits
+    limits : JointMoves
         ``|D|`` and limits, shape (n,).
     rng : numpy.random.Generator
         Source of all randomness (the global state is never used).
@@ -105,7 +104,7 @@ def solve_apso(
     --------
     >>> import numpy as np
     >>> one = np.ones(1)
-    >>> sol = solve_apso(JointLimits(one, one, one, one), np.random.default_rng(0))
+    >>> sol = solve_apso(JointMoves(one, one, one, one), np.random.default_rng(0))
     >>> sol.cost_history.shape, bool(sol.durations[0] <= sol.cost_history[0, 0])
     ((31, 1), True)
     """

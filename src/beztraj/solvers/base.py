@@ -9,18 +9,18 @@ import numpy as np
 from numpy.typing import NDArray
 
 from beztraj import profile
+from beztraj._types import FloatArray
+from beztraj.timing import JointMoves, duration_from_peaks
 
 __all__ = [
     "REACHED_RTOL",
     "Regime",
     "ShapeSolution",
-    "JointLimits",
     "joint_durations",
     "regimes_from_terms",
     "STATIONARY_SHAPE",
 ]
 
-FloatArray = NDArray[np.float64]
 RegimeArray = NDArray[np.int8]
 
 #: A limit counts as reached when its term of eq 14 is within this (relative) of
@@ -62,16 +62,6 @@ STATIONARY_SHAPE = (
 
 
 @dataclass(frozen=True, eq=False, slots=True)
-class JointLimits:
-    """Per-joint data a solver needs, all shape (n,): ``|D|`` and the three limits."""
-
-    distance: FloatArray
-    max_velocity: FloatArray
-    max_acceleration: FloatArray
-    max_jerk: FloatArray
-
-
-@dataclass(frozen=True, eq=False, slots=True)
 class ShapeSolution:
     """Optimal shape of each joint, before synchronization.
 
@@ -104,14 +94,14 @@ class ShapeSolution:
     best_path: FloatArray | None = None
 
 
-def joint_durations(m_t: FloatArray, m_p: FloatArray, limits: JointLimits) -> FloatArray:
+def joint_durations(m_t: FloatArray, m_p: FloatArray, limits: JointMoves) -> FloatArray:
     """Minimal duration of shapes ``(m_t, m_p)`` for each joint (eq 14).
 
     Parameters
     ----------
     m_t, m_p : ndarray, shape (n, ...)
         Shapes; the leading axis indexes joints.
-    limits : JointLimits
+    limits : JointMoves
         Arrays of shape (n,).
 
     Returns
@@ -121,7 +111,7 @@ def joint_durations(m_t: FloatArray, m_p: FloatArray, limits: JointLimits) -> Fl
     """
     peaks = profile.normalized_peaks(m_t, m_p)
     extra = (1,) * (m_t.ndim - 1)
-    return profile.duration_from_peaks(
+    return duration_from_peaks(
         peaks,
         limits.distance.reshape(-1, *extra),
         limits.max_velocity.reshape(-1, *extra),

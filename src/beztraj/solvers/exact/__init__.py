@@ -55,9 +55,9 @@ The package is split by stage: :mod:`.certificate` (step 1), :mod:`.search` with
 from __future__ import annotations
 
 import numpy as np
-from numpy.typing import NDArray
 
-from beztraj.solvers.base import STATIONARY_SHAPE, JointLimits, ShapeSolution, regimes_from_terms
+from beztraj._types import FloatArray
+from beztraj.solvers.base import STATIONARY_SHAPE, ShapeSolution, regimes_from_terms
 from beztraj.solvers.exact.certificate import SMALL_DOF, certified_small, certify, stationary_peaks
 from beztraj.solvers.exact.data import TABLE_Z_MIN, single_term_minimizers, table_nodes
 from beztraj.solvers.exact.pieces import shape_costs
@@ -67,7 +67,7 @@ from beztraj.solvers.exact.table import (
     table_coordinates,
     table_node_coefficients,
 )
-from beztraj.timing import duration_from_terms, limit_terms, time_scales
+from beztraj.timing import JointMoves, duration_from_terms, limit_terms, time_scales
 
 __all__ = [
     "joint_coefficients",
@@ -80,7 +80,6 @@ __all__ = [
     "table_nodes",
 ]
 
-FloatArray = NDArray[np.float64]
 
 #: Problems solved per chunk: bounds the memory of the vertex enumeration.
 CHUNK = 512
@@ -136,19 +135,19 @@ def minimize_shapes(coeffs: FloatArray, table: bool = True) -> tuple[FloatArray,
     return shapes, peaks
 
 
-def joint_coefficients(limits: JointLimits) -> FloatArray:
+def joint_coefficients(limits: JointMoves) -> FloatArray:
     """Time scales of eq 14 (:func:`beztraj.timing.time_scales`) of each joint, (3, n), s."""
     return time_scales(
         limits.distance, limits.max_velocity, limits.max_acceleration, limits.max_jerk
     )
 
 
-def solve_exact(limits: JointLimits) -> ShapeSolution:
+def solve_exact(limits: JointMoves) -> ShapeSolution:
     """Globally optimal shape of every joint (deterministic), with certified peaks.
 
     Parameters
     ----------
-    limits : JointLimits
+    limits : JointMoves
         ``|D|`` and limits, shape (n,).
 
     Returns
@@ -159,7 +158,7 @@ def solve_exact(limits: JointLimits) -> ShapeSolution:
     Examples
     --------
     >>> one = np.ones(1)
-    >>> sol = solve_exact(JointLimits(one, one, 2 * one, 5 * one))
+    >>> sol = solve_exact(JointMoves(one, one, 2 * one, 5 * one))
     >>> round(float(sol.durations[0]), 5)
     2.06948
     """

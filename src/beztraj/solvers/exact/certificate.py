@@ -15,12 +15,10 @@ import numpy as np
 from numpy.typing import NDArray
 
 from beztraj import profile
-from beztraj.solvers.base import REACHED_RTOL, STATIONARY_SHAPE, JointLimits, Regime, ShapeSolution
+from beztraj._types import FloatArray, IntArray
+from beztraj.solvers.base import REACHED_RTOL, STATIONARY_SHAPE, Regime, ShapeSolution
 from beztraj.solvers.exact.data import single_term_minimizers, single_term_powers
-from beztraj.timing import DURATION_ROUND_UP
-
-FloatArray = NDArray[np.float64]
-IntArray = NDArray[np.intp]
+from beztraj.timing import DURATION_ROUND_UP, JointMoves
 
 __all__ = [
     "SMALL_DOF",
@@ -104,7 +102,7 @@ def certificate_rows() -> tuple[
     return rows, tuple(map(tuple, rows.tolist())), tuple(map(tuple, terms.tolist()))
 
 
-def certified_small(limits: JointLimits) -> ShapeSolution | None:
+def certified_small(limits: JointMoves) -> ShapeSolution | None:
     """Step 1 of :func:`solve_exact` for a few joints, in float arithmetic.
 
     The certificate of :func:`minimize_shapes` (the first single-term minimizer
@@ -119,7 +117,7 @@ def certified_small(limits: JointLimits) -> ShapeSolution | None:
 
     Parameters
     ----------
-    limits : JointLimits
+    limits : JointMoves
         Arrays of shape (n,).
 
     Returns

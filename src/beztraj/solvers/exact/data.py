@@ -9,12 +9,10 @@ import functools
 from importlib import resources
 
 import numpy as np
-from numpy.typing import NDArray
 
 from beztraj import profile
+from beztraj._types import FloatArray
 from beztraj.solvers.exact.pieces import EXPONENTS
-
-FloatArray = NDArray[np.float64]
 
 __all__ = [
     "TABLE_FILE",

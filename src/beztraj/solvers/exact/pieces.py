@@ -9,12 +9,9 @@ Hessians (a six-point stencil, the moving maximum included) are computed here.
 from __future__ import annotations
 
 import numpy as np
-from numpy.typing import NDArray
 
 from beztraj import profile
-
-FloatArray = NDArray[np.float64]
-IntArray = NDArray[np.intp]
+from beztraj._types import FloatArray, IntArray
 
 __all__ = [
     "LOWER",

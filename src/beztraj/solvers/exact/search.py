@@ -10,14 +10,12 @@ from __future__ import annotations
 import functools
 
 import numpy as np
-from numpy.typing import NDArray
 
 from beztraj import profile
+from beztraj._types import FloatArray
 from beztraj.solvers.exact.data import single_term_minimizers
 from beztraj.solvers.exact.pieces import LOWER, UPPER, evaluate_pieces, pad_pieces, shape_costs
 from beztraj.solvers.exact.steps import RADIUS_START, minimax_lp, newton_steps
-
-FloatArray = NDArray[np.float64]
 
 __all__ = [
     "GRID_SHAPE",

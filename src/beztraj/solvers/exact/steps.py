@@ -7,8 +7,7 @@ import functools
 import numpy as np
 from numpy.typing import NDArray
 
-FloatArray = NDArray[np.float64]
-IntArray = NDArray[np.intp]
+from beztraj._types import FloatArray, IntArray
 
 __all__ = [
     "RADIUS_START",

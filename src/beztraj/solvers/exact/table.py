@@ -3,14 +3,12 @@
 from __future__ import annotations
 
 import numpy as np
-from numpy.typing import NDArray
 
+from beztraj._types import FloatArray
 from beztraj.solvers.exact.data import single_term_powers, table_nodes, table_shapes
 from beztraj.solvers.exact.pieces import shape_costs
 from beztraj.solvers.exact.search import slp
 from beztraj.solvers.exact.steps import RADIUS_START
-
-FloatArray = NDArray[np.float64]
 
 __all__ = [
     "SAME_BASIN",
