@@ -33,7 +33,7 @@ def test_core_does_not_import_matplotlib():
     import subprocess
 
     code = (
-        "import sys, beztraj, beztraj.cli, beztraj.io.export, beztraj.io.ros, beztraj.report;"
+        "import sys, beztraj, beztraj.cli, beztraj.io.export, beztraj.io.ros, beztraj.paper.report;"
         "beztraj.plan([0], [1], [1], [1], [1]);"
         "print('matplotlib' in sys.modules)"
     )

@@ -10,7 +10,7 @@ from beztraj import paper
 
 pytest.importorskip("matplotlib")
 
-from beztraj.report import ERRATA, FIGURES, write_paper_outputs  # noqa: E402
+from beztraj.paper.report import ERRATA, FIGURES, write_paper_outputs  # noqa: E402
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 

@@ -20,6 +20,7 @@ from beztraj.api import plan
 from beztraj.baselines import BASELINE_NAMES, TimeScaled, make_baseline
 from beztraj.errors import InputError
 from beztraj.motion import Motion
+from beztraj.paper.cases import TABLE4, VIBRATION_PRINTED_UM
 from beztraj.shaping import ShapedTrajectory, plan_shaped
 from beztraj.vibration import BaseModel, residual_vibration
 
@@ -27,11 +28,14 @@ __all__ = ["register", "run", "PROFILE_NAMES"]
 
 #: Every profile, in table order.
 PROFILE_NAMES = ("bezier", "bezier-zv", "bezier-zvd") + BASELINE_NAMES
-#: The paper's common duration for the comparison (§4.2, Figure 7), s.
-PAPER_DURATION = 1.0
-#: The paper's reported residual peak-to-peak, m (§4.2, Figure 8).
-PAPER_FIGURES = {"bezier": 2.6e-6, "sine-jerk": 4.8e-6}
 _MICRO = 1e6
+#: The paper's common duration for the comparison (§4.2, Figure 7), s.
+PAPER_DURATION = TABLE4["duration"]
+#: The paper's reported residual peak-to-peak by profile name here, m (§4.2, Figure 8).
+PAPER_FIGURES = {
+    "bezier": VIBRATION_PRINTED_UM["bezier"] / _MICRO,
+    "sine-jerk": VIBRATION_PRINTED_UM["asymmetric-sine-jerk"] / _MICRO,
+}
 
 _STATEMENT = """\
 Paper (§4.2, Figure 8), both profiles at 1 s: Bezier about 2.6 µm, Wu et al.'s locally
@@ -65,25 +69,34 @@ def register(sub: Any) -> None:
     p.add_argument(
         "--natural-frequency",
         type=float,
-        default=150.8,
+        default=TABLE4["natural_frequency"],
         help="base natural frequency omega_n, rad/s (default 150.8 = 24 Hz)",
     )
     p.add_argument(
         "--damping",
         type=float,
-        default=0.03,
+        default=TABLE4["damping_ratio"],
         help="base damping ratio xi, 0 <= xi < 1 (default 0.03)",
     )
     p.add_argument(
         "--mass-ratio",
         type=float,
-        default=0.1,
+        default=TABLE4["mass_ratio"],
         help="moving mass over base mass m2/m1 (default 0.1)",
     )
-    p.add_argument("--distance", type=float, default=0.8, help="move length, m (default 0.8)")
-    p.add_argument("--max-velocity", type=float, default=1.24, help="m/s (default 1.24)")
-    p.add_argument("--max-acceleration", type=float, default=6.0, help="m/s² (default 6)")
-    p.add_argument("--max-jerk", type=float, default=80.0, help="m/s³ (default 80)")
+    p.add_argument(
+        "--distance", type=float, default=TABLE4["distance"], help="move length, m (default 0.8)"
+    )
+    p.add_argument(
+        "--max-velocity", type=float, default=TABLE4["max_velocity"], help="m/s (default 1.24)"
+    )
+    p.add_argument(
+        "--max-acceleration",
+        type=float,
+        default=TABLE4["max_acceleration"],
+        help="m/s² (default 6)",
+    )
+    p.add_argument("--max-jerk", type=float, default=TABLE4["max_jerk"], help="m/s³ (default 80)")
     p.add_argument(
         "--window",
         type=float,

@@ -11,9 +11,12 @@ from __future__ import annotations
 import math
 
 from beztraj.problem import Problem, make_problem
+from beztraj.vibration import TABLE4_BASE
 
 __all__ = [
     "CITATION",
+    "ERRATA",
+    "TABLE4_BASE",
     "table1_problem",
     "TABLE2_PRINTED",
     "TABLE3_PRESENT",
@@ -79,9 +82,9 @@ TABLE4 = {
     "max_velocity": 1.24,  # m/s
     "max_acceleration": 6.0,  # m/s^2
     "max_jerk": 80.0,  # m/s^3
-    "mass_ratio": 0.1,  # m2 / m1
-    "natural_frequency": 150.8,  # rad/s (24 Hz)
-    "damping_ratio": 0.03,
+    "mass_ratio": TABLE4_BASE.mass_ratio,  # m2 / m1
+    "natural_frequency": TABLE4_BASE.natural_frequency,  # rad/s (24 Hz)
+    "damping_ratio": TABLE4_BASE.damping_ratio,
     "duration": 1.0,  # s, both profiles of Fig 7
 }
 
@@ -106,3 +109,27 @@ def table4_move() -> tuple[list[float], list[float], list[float], list[float], l
 
 #: Section 4.2: residual vibration peak-to-peak as printed, micrometres.
 VIBRATION_PRINTED_UM = {"bezier": 2.6, "asymmetric-sine-jerk": 4.8}
+
+#: The paper's errata, as the report lists them (see also README.md).
+ERRATA = (
+    "Eq 7, matrix M: the row for u⁶ is printed 210 −1260 3150 −4200 −3150 −1260 210; "
+    "its fifth entry is +3150 (C(10,4)·C(6,2)). beztraj works in the Bernstein basis "
+    "and never uses the matrix.",
+    "Eq 22 drops ω_n from the damping term; the correct equation, used here, is "
+    "ẍ + 2ξω_n ẋ + ω_n² x = (m₂/m₁)·a.",
+    "Bounds: the paper allows 0 ≤ W_j ≤ 1, but du/dt_r at t_r = 1/2 is 1.5 − 2·m_t, so "
+    "the time law runs backwards for m_t > 0.75 (Fig 1, dashed). beztraj searches "
+    "m_t ∈ [0, 0.75], m_p ∈ [0, 1.5].",
+    "Eq 12's last sentence and Table 2's caption say “acceleration” twice; the second "
+    "means jerk. “Calculating Equation (9) using Equation (8) yields Equation (11)” "
+    "means eq 10 with eq 8.",
+    "Peaks must not be under-estimated: a maximum taken on sample points misses the "
+    "true one between samples. beztraj certifies every peak (bracketing plus Newton "
+    "refinement, checked against an independent oracle).",
+    "APSO step scale: the paper does not relate α to the parameter ranges (m_t spans "
+    "0.75, m_p spans 1.5). beztraj keeps the printed α_k = 0.7^k in raw parameter units.",
+    "Fig 7/8 comparison profile: Wu et al.'s locally asymmetric 15-segment sine-jerk "
+    "profile (α = 1, β = 0.972) is not specified in the paper; the sine-jerk profile "
+    "here is the symmetric sine-jerk S-curve, so its residual vibration is not the "
+    "paper's 4.8 µm.",
+)

@@ -1,4 +1,4 @@
-"""The paper's figures and a self-contained HTML report (``beztraj paper --out DIR``).
+"""The paper's figures and a self-contained HTML report (written by ``beztraj paper``).
 
 :func:`paper_results` computes everything the figures and tables show: the 6-DOF
 case of Table 1 (default solver, and APSO for the swarm's history), the S-curve and
@@ -22,11 +22,13 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from beztraj import __version__, paper
+from beztraj import __version__
 from beztraj.api import plan, plan_problem
 from beztraj.baselines import SCurve, SineJerkSCurve, TimeScaled
 from beztraj.errors import InputError
 from beztraj.motion import Motion
+from beztraj.paper import cases as paper
+from beztraj.paper.cases import ERRATA
 from beztraj.trajectory import Trajectory
 from beztraj.vibration import (
     BaseModel,
@@ -54,30 +56,6 @@ __all__ = [
 FIG_JOINT = 3
 #: Observation window of the residual vibration after the motion, s.
 WINDOW = 1.0
-
-#: The paper's errata, as the report lists them (see also README.md).
-ERRATA = (
-    "Eq 7, matrix M: the row for u⁶ is printed 210 −1260 3150 −4200 −3150 −1260 210; "
-    "its fifth entry is +3150 (C(10,4)·C(6,2)). beztraj works in the Bernstein basis "
-    "and never uses the matrix.",
-    "Eq 22 drops ω_n from the damping term; the correct equation, used here, is "
-    "ẍ + 2ξω_n ẋ + ω_n² x = (m₂/m₁)·a.",
-    "Bounds: the paper allows 0 ≤ W_j ≤ 1, but du/dt_r at t_r = 1/2 is 1.5 − 2·m_t, so "
-    "the time law runs backwards for m_t > 0.75 (Fig 1, dashed). beztraj searches "
-    "m_t ∈ [0, 0.75], m_p ∈ [0, 1.5].",
-    "Eq 12's last sentence and Table 2's caption say “acceleration” twice; the second "
-    "means jerk. “Calculating Equation (9) using Equation (8) yields Equation (11)” "
-    "means eq 10 with eq 8.",
-    "Peaks must not be under-estimated: a maximum taken on sample points misses the "
-    "true one between samples. beztraj certifies every peak (bracketing plus Newton "
-    "refinement, checked against an independent oracle).",
-    "APSO step scale: the paper does not relate α to the parameter ranges (m_t spans "
-    "0.75, m_p spans 1.5). beztraj keeps the printed α_k = 0.7^k in raw parameter units.",
-    "Fig 7/8 comparison profile: Wu et al.'s locally asymmetric 15-segment sine-jerk "
-    "profile (α = 1, β = 0.972) is not specified in the paper; the sine-jerk profile "
-    "here is the symmetric sine-jerk S-curve, so its residual vibration is not the "
-    "paper's 4.8 µm.",
-)
 
 #: File name and caption of each figure, in report order.
 FIGURES = (
@@ -161,7 +139,7 @@ def paper_results(seed: int = 0) -> PaperResults:
     move = paper.table4_move()
     own: dict[str, Motion] = {"Bezier": plan(*move, seed=seed), "sine-jerk": SineJerkSCurve(*move)}
     common: dict[str, Motion] = {k: TimeScaled(m, t4["duration"]) for k, m in own.items()}
-    base = BaseModel(t4["mass_ratio"], t4["natural_frequency"], t4["damping_ratio"])
+    base = paper.TABLE4_BASE
     responses = {k: simulate_base(m, base, window=WINDOW) for k, m in common.items()}
     residuals = {k: residual_vibration(m, base, window=WINDOW) for k, m in common.items()}
     sensitivity = {k: sensitivity_curve(m, base, window=WINDOW) for k, m in common.items()}
