@@ -150,7 +150,7 @@ def _plan_all(problems: list[tuple[list[float], ...]], solver: str) -> list[Any]
                 result = batch(*arrays)
                 for pos, i in enumerate(rows):
                     out[i] = result.trajectory(pos)
-            except Exception:  # noqa: BLE001 - redo one by one to find the culprit
+            except Exception:  # redo one by one to find the culprit
                 for i in rows:
                     out[i] = _plan_one(problems[i], solver)
         return out
@@ -160,7 +160,7 @@ def _plan_all(problems: list[tuple[list[float], ...]], solver: str) -> list[Any]
 def _plan_one(problem: tuple[list[float], ...], solver: str) -> Any:
     try:
         return beztraj.plan(*problem, solver=solver)
-    except Exception as err:  # noqa: BLE001 - counted and reported
+    except Exception as err:  # counted and reported
         return err
 
 

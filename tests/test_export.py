@@ -106,7 +106,7 @@ def test_npz_loads_without_pickle(tmp_path, traj):
 
 
 def test_unknown_sample_suffix(tmp_path, traj):
-    with pytest.raises(InputError, match=r"--samples: unknown file type '\.txt'"):
+    with pytest.raises(InputError, match=r"path: unknown file type '\.txt'"):
         write_samples(tmp_path / "x.txt", traj, DT, traj.joint_names)
     assert list(tmp_path.iterdir()) == []
 

@@ -24,6 +24,7 @@ import numpy as np
 from beztraj import bezier, profile
 from beztraj._types import FloatArray
 from beztraj.errors import InputError
+from beztraj.io.figure_file import DPI, FIGURE_SUFFIXES, save_figure
 from beztraj.motion import Motion
 
 if TYPE_CHECKING:
@@ -43,13 +44,6 @@ __all__ = [
     "save_figure",
 ]
 
-
-#: File types the figures are saved as, by extension.
-FIGURE_SUFFIXES = (".png", ".svg", ".pdf")
-
-#: Raster resolution, dots per inch: a 10 x 7.5 in figure is 1200 x 900 px, and
-#: 10 pt text is legible at 100 % zoom.
-DPI = 120
 
 _MISSING = "plotting needs the 'plot' extra: pip install 'beztraj[plot]'"
 
@@ -99,34 +93,6 @@ def _new_figure(width: float, height: float) -> Figure:
     fig = Figure(figsize=(width, height), dpi=DPI, layout="constrained")
     FigureCanvasAgg(fig)
     return fig
-
-
-def save_figure(fig: Figure, path: str | Path) -> Path:
-    """Save ``fig`` atomically as ``.png``, ``.svg`` or ``.pdf`` (by extension).
-
-    Raises
-    ------
-    InputError
-        For another extension or a missing folder.
-    """
-    from beztraj.io.export import check_output_path, write_bytes
-
-    suffix = check_output_path(path, FIGURE_SUFFIXES, "output")
-    import io
-
-    buf = io.BytesIO()
-    fig.savefig(buf, format=suffix[1:], dpi=DPI, metadata=_metadata(suffix))
-    write_bytes(path, buf.getvalue(), "output")
-    return Path(path)
-
-
-def _metadata(suffix: str) -> dict[str, Any]:
-    # Reproducible files: no creation date in SVG and PDF, no software stamp in PNG.
-    if suffix == ".svg":
-        return {"Date": None}
-    if suffix == ".pdf":
-        return {"CreationDate": None}
-    return {"Software": None}
 
 
 def _finish(fig: Figure, path: str | Path | None) -> Figure:

@@ -120,7 +120,7 @@ def make_shaper(name: str, natural_frequency: float, damping_ratio: float = 0.0)
     >>> sum(make_shaper("zvd", 150.8, 0.03).amplitudes)
     1.0
     """
-    from beztraj.vibration import BaseModel  # noqa: PLC0415 - validation only
+    from beztraj.vibration import BaseModel  # validation only
 
     if name not in SHAPER_NAMES:
         raise InputError(f"shaper: must be one of {', '.join(SHAPER_NAMES)}, got {name!r}")
@@ -300,7 +300,7 @@ class ShapedTrajectory(WrappedMotion):
                 if out is None
                 else [o + amp * p for o, p in zip(out, parts, strict=True)]
             )
-        assert out is not None  # noqa: S101 - a shaper has at least one impulse
+        assert out is not None  # a shaper has at least one impulse
         q, qd, qdd, qddd = out
         # Exact rest values at and beyond the ends (the sum of amplitudes is 1 only
         # to rounding).

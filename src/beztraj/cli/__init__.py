@@ -64,7 +64,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         sys.stderr.write("beztraj: interrupted\n")
         return 130
-    except Exception as err:  # noqa: BLE001 - the last line of defence of the CLI
+    except Exception as err:  # the last line of defence of the CLI
         if args.debug:
             traceback.print_exc()
         sys.stderr.write(

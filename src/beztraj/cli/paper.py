@@ -46,7 +46,7 @@ def _write_outputs(out: str, seed: int) -> None:
     from beztraj.paper.report import write_paper_outputs
 
     try:
-        written = write_paper_outputs(out, seed=seed)
+        written = write_paper_outputs(out, seed=seed, field="--out")
     except ImportError as err:
         raise InputError(f"--out: {err}") from None
     sys.stdout.write(

@@ -202,7 +202,7 @@ def _check_outputs(args: argparse.Namespace) -> dict[str, str]:
     if args.ros is not None:
         suffixes["--ros"] = check_output_path(args.ros, ROS_SUFFIXES, "--ros")
         if suffixes["--ros"] != ".json":
-            encode_joint_trajectory({}, suffixes["--ros"])  # fails now if PyYAML is missing
+            encode_joint_trajectory({}, suffixes["--ros"], "--ros")  # fails now without PyYAML
     if args.samples is not None and args.ros is not None:
         if Path(args.samples).resolve() == Path(args.ros).resolve():
             raise InputError("--ros: same file as --samples")
@@ -246,10 +246,11 @@ def run(args: argparse.Namespace) -> int:
         samples = sample_motion(traj, args.dt, traj.joint_names)
         outputs: dict[str, tuple[str, bytes]] = {}
         if "--samples" in suffixes:
-            outputs["--samples"] = (args.samples, encode_samples(samples, suffixes["--samples"]))
+            data = encode_samples(samples, suffixes["--samples"], "--samples")
+            outputs["--samples"] = (args.samples, data)
         if "--ros" in suffixes:
             doc = joint_trajectory_from_samples(samples)
-            outputs["--ros"] = (args.ros, encode_joint_trajectory(doc, suffixes["--ros"]))
+            outputs["--ros"] = (args.ros, encode_joint_trajectory(doc, suffixes["--ros"], "--ros"))
         _write_all(outputs)
     if args.json:
         sys.stdout.write(json.dumps(trajectory_summary(traj), allow_nan=False) + "\n")

@@ -42,9 +42,7 @@ __all__ = [
     "encode_samples",
     "read_samples",
     "sample_motion",
-    "write_bytes",
     "write_samples",
-    "write_samples_csv",
 ]
 
 
@@ -182,42 +180,39 @@ def _npz_bytes(samples: Samples) -> bytes:
     return buf.getvalue()
 
 
-def encode_samples(samples: Samples, suffix: str) -> bytes:
-    """The file content for ``suffix`` (one of :data:`SAMPLE_SUFFIXES`), as bytes."""
+def encode_samples(samples: Samples, suffix: str, field: str = "suffix") -> bytes:
+    """The file content for ``suffix`` (one of :data:`SAMPLE_SUFFIXES`), as bytes.
+
+    ``field`` names the input in the error for another suffix.
+    """
     if suffix == ".csv":
         return _csv_bytes(samples)
     if suffix == ".json":
         return (json.dumps(_json_document(samples), allow_nan=False) + "\n").encode("utf-8")
     if suffix == ".npz":
         return _npz_bytes(samples)
-    raise InputError(f"--samples: unknown file type {suffix!r}; use {', '.join(SAMPLE_SUFFIXES)}")
+    raise InputError(f"{field}: unknown file type {suffix!r}; use {', '.join(SAMPLE_SUFFIXES)}")
 
 
-def write_bytes(path: str | Path, data: bytes, field: str) -> None:
-    """Write ``data`` to ``path`` atomically (temporary file, then rename)."""
-    write_file(path, data, field)
-
-
-def write_samples(path: str | Path, motion: Motion, dt: float, joint_names: tuple[str, ...]) -> int:
+def write_samples(
+    path: str | Path,
+    motion: Motion,
+    dt: float,
+    joint_names: tuple[str, ...],
+    field: str = "path",
+) -> int:
     """Sample ``motion`` every ``dt`` s and write ``path`` (.csv, .json or .npz).
+
+    ``field`` names ``path`` in error messages.
 
     Returns
     -------
     int
         The number of samples written.
     """
-    suffix = check_output_path(path, SAMPLE_SUFFIXES, "--samples")
+    suffix = check_output_path(path, SAMPLE_SUFFIXES, field)
     samples = sample_motion(motion, dt, joint_names)
-    write_bytes(path, encode_samples(samples, suffix), "--samples")
-    return int(samples.t.size)
-
-
-def write_samples_csv(
-    path: str | Path, motion: Motion, dt: float, joint_names: tuple[str, ...]
-) -> int:
-    """Sample ``motion`` every ``dt`` s and write the CSV layout; returns the row count."""
-    samples = sample_motion(motion, dt, joint_names)
-    write_bytes(path, _csv_bytes(samples), "--samples")
+    write_file(path, encode_samples(samples, suffix, field), field)
     return int(samples.t.size)
 
 

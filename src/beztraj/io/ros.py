@@ -28,7 +28,8 @@ from typing import Any
 import numpy as np
 
 from beztraj.errors import InputError
-from beztraj.io.export import Samples, check_output_path, sample_motion, write_bytes
+from beztraj.io.atomic import write_file
+from beztraj.io.export import Samples, check_output_path, sample_motion
 from beztraj.motion import Motion
 
 __all__ = [
@@ -112,12 +113,14 @@ def joint_trajectory(motion: Motion, dt: float, joint_names: tuple[str, ...]) ->
         ``int``, ``float``, ``str``, ``list`` and ``dict`` only.
     """
     if dt < 1e-9:
-        raise InputError(f"--dt: {dt!r} s is below the 1 ns resolution of ROS time")
+        raise InputError(f"dt: {dt!r} s is below the 1 ns resolution of ROS time")
     return joint_trajectory_from_samples(sample_motion(motion, dt, joint_names))
 
 
-def encode_joint_trajectory(doc: dict[str, Any], suffix: str) -> bytes:
+def encode_joint_trajectory(doc: dict[str, Any], suffix: str, field: str = "suffix") -> bytes:
     """Serialize ``doc`` for ``suffix`` (``.yaml``, ``.yml`` or ``.json``).
+
+    ``field`` names the output in errors (another suffix, PyYAML missing).
 
     YAML is written by PyYAML's ``safe_dump`` (the ``yaml`` extra), with the
     numbers of each point on one line; floats keep ``repr`` precision.
@@ -125,10 +128,10 @@ def encode_joint_trajectory(doc: dict[str, Any], suffix: str) -> bytes:
     if suffix == ".json":
         return (json.dumps(doc, allow_nan=False, indent=1) + "\n").encode("utf-8")
     if suffix in (".yaml", ".yml"):
-        yaml = require_yaml("--ros")
+        yaml = require_yaml(field)
         text: str = yaml.safe_dump(doc, sort_keys=False, default_flow_style=None, width=1 << 16)
         return text.encode("utf-8")
-    raise InputError(f"--ros: unknown file type {suffix!r}; use {', '.join(ROS_SUFFIXES)}")
+    raise InputError(f"{field}: unknown file type {suffix!r}; use {', '.join(ROS_SUFFIXES)}")
 
 
 def require_yaml(field: str) -> Any:
@@ -141,16 +144,22 @@ def require_yaml(field: str) -> Any:
 
 
 def write_joint_trajectory(
-    path: str | Path, motion: Motion, dt: float, joint_names: tuple[str, ...]
+    path: str | Path,
+    motion: Motion,
+    dt: float,
+    joint_names: tuple[str, ...],
+    field: str = "path",
 ) -> int:
     """Write the JointTrajectory document of ``motion`` to ``path`` atomically.
+
+    ``field`` names ``path`` in error messages.
 
     Returns
     -------
     int
         The number of points written.
     """
-    suffix = check_output_path(path, ROS_SUFFIXES, "--ros")
+    suffix = check_output_path(path, ROS_SUFFIXES, field)
     doc = joint_trajectory(motion, dt, joint_names)
-    write_bytes(path, encode_joint_trajectory(doc, suffix), "--ros")
+    write_file(path, encode_joint_trajectory(doc, suffix, field), field)
     return len(doc["points"])

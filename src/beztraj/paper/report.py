@@ -466,7 +466,9 @@ Both profiles are stretched to the paper's common {t4["duration"]:g} s.</p>
 """
 
 
-def write_paper_outputs(out_dir: str | Path, *, seed: int = 0) -> list[Path]:
+def write_paper_outputs(
+    out_dir: str | Path, *, seed: int = 0, field: str = "out_dir"
+) -> list[Path]:
     """Write every paper figure as PNG and ``report.html`` into ``out_dir``.
 
     Parameters
@@ -475,6 +477,8 @@ def write_paper_outputs(out_dir: str | Path, *, seed: int = 0) -> list[Path]:
         Output folder; created if missing (its parent must exist).
     seed : int
         APSO seed.
+    field : str
+        The name of ``out_dir`` in error messages.
 
     Returns
     -------
@@ -489,13 +493,13 @@ def write_paper_outputs(out_dir: str | Path, *, seed: int = 0) -> list[Path]:
         If matplotlib (the ``plot`` extra) is missing.
     """
     from beztraj import plots
-    from beztraj.io.export import write_bytes
+    from beztraj.io.atomic import write_file
 
     out = Path(out_dir)
     if out.exists() and not out.is_dir():
-        raise InputError(f"--out: not a folder: {str(out)!r}")
+        raise InputError(f"{field}: not a folder: {str(out)!r}")
     if not out.parent.is_dir():
-        raise InputError(f"--out: parent folder does not exist: {str(out.parent)!r}")
+        raise InputError(f"{field}: parent folder does not exist: {str(out.parent)!r}")
     plots._mpl()  # fail before any computation if matplotlib is missing
     out.mkdir(exist_ok=True)
     results = paper_results(seed)
@@ -508,6 +512,6 @@ def write_paper_outputs(out_dir: str | Path, *, seed: int = 0) -> list[Path]:
         images[name] = path.read_bytes()
         written.append(path)
     report = out / "report.html"
-    write_bytes(report, render_html(results, images).encode("utf-8"), "--out")
+    write_file(report, render_html(results, images).encode("utf-8"), field)
     written.append(report)
     return written
