@@ -17,7 +17,7 @@ import ruckig
 from _common import PI, T1, machine, median_time
 
 import beztraj
-from beztraj import profile
+from beztraj import bezier_profile
 from beztraj.solvers import exact, solve_apso, solve_exact
 from beztraj.timing import JointMoves
 
@@ -140,7 +140,7 @@ def main() -> None:
         t0 = time.perf_counter()
         for c in range(calls):
             part = shapes[c * size : (c + 1) * size]
-            profile.normalized_peaks(part[:, 0], part[:, 1])
+            bezier_profile.normalized_peaks(part[:, 0], part[:, 1])
         costs[size] = (time.perf_counter() - t0) / (calls * size)
     best = min(costs, key=costs.__getitem__)
     per_shape = costs[best]

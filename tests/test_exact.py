@@ -5,12 +5,12 @@ import pytest
 from scipy.optimize import minimize
 
 import beztraj
-from beztraj import paper, profile
+from beztraj import bezier_profile, paper
 from beztraj.solvers import exact, solve_apso, solve_exact
 from beztraj.timing import JointMoves
 
-LO = np.array([profile.M_T_BOUNDS[0], profile.M_P_BOUNDS[0]])
-HI = np.array([profile.M_T_BOUNDS[1], profile.M_P_BOUNDS[1]])
+LO = np.array([bezier_profile.M_T_BOUNDS[0], bezier_profile.M_P_BOUNDS[0]])
+HI = np.array([bezier_profile.M_T_BOUNDS[1], bezier_profile.M_P_BOUNDS[1]])
 #: The issue's accuracy: the global minimum to 1e-6 relative.
 GLOBAL_RTOL = 1e-6
 #: Exact may beat a reference, never lose to it by more than rounding of eq 14.
@@ -20,10 +20,10 @@ ROUNDING = 1e-9
 @pytest.fixture(scope="module")
 def fine_grid():
     """Brute force: certified peaks on a grid 5x finer than the solver's (0.005)."""
-    mt = np.linspace(*profile.M_T_BOUNDS, 151)
-    mp = np.linspace(*profile.M_P_BOUNDS, 301)
+    mt = np.linspace(*bezier_profile.M_T_BOUNDS, 151)
+    mp = np.linspace(*bezier_profile.M_P_BOUNDS, 301)
     grid = np.stack(np.meshgrid(mt, mp, indexing="ij"), axis=-1).reshape(-1, 2)
-    return grid, profile.normalized_peaks(grid[:, 0], grid[:, 1])
+    return grid, bezier_profile.normalized_peaks(grid[:, 0], grid[:, 1])
 
 
 def brute_force(coeffs, fine_grid):
@@ -33,7 +33,7 @@ def brute_force(coeffs, fine_grid):
 
     def f(x):
         x = np.clip(x, LO, HI)
-        return exact.shape_costs(profile.normalized_peaks(*x), coeffs).max()
+        return exact.shape_costs(bezier_profile.normalized_peaks(*x), coeffs).max()
 
     best = cost.min()
     for i in np.argsort(cost)[:3]:
@@ -67,7 +67,7 @@ def test_global_optimum_against_brute_force(name, fine_grid):
     assert ours <= ref * (1 + ROUNDING)
     assert ours >= ref * (1 - GLOBAL_RTOL)
     # the peaks reported are the certified ones at the returned shape
-    np.testing.assert_array_equal(peaks[:, 0], profile.normalized_peaks(*shapes[0]))
+    np.testing.assert_array_equal(peaks[:, 0], bezier_profile.normalized_peaks(*shapes[0]))
 
 
 @pytest.mark.parametrize("r, name", [(0, "velocity"), (1, "acceleration"), (2, "jerk")])
@@ -117,7 +117,9 @@ def test_extreme_ratios_stay_finite_and_certified():
     limits = JointMoves(d, np.array([1e6, 1e-6, 1.0, 1e-8]), np.ones(4), np.array([1, 1, 1e12, 1]))
     sol = solve_exact(limits)
     assert np.all(np.isfinite(sol.durations)) and np.all(sol.durations > 0)
-    np.testing.assert_array_equal(sol.normalized_peaks, profile.normalized_peaks(sol.m_t, sol.m_p))
+    np.testing.assert_array_equal(
+        sol.normalized_peaks, bezier_profile.normalized_peaks(sol.m_t, sol.m_p)
+    )
     peaks = sol.normalized_peaks
     T = sol.durations
     assert np.all(d * peaks[0] / T <= limits.max_velocity * (1 + 1e-12))
@@ -137,12 +139,12 @@ def test_paper_case_with_exact_is_the_default():
 def test_piece_hessians_match_differences_of_the_certified_peaks(shape):
     """Second order of a piece: the stencil (with the moving maximum) vs the peak itself."""
     x = np.array([shape])
-    lm = profile.peaks_and_maxima(x[:, 0], x[:, 1])
+    lm = bezier_profile.peaks_and_maxima(x[:, 0], x[:, 1])
     refined = np.arange(lm.order.size) >= 3  # the first 3 entries are grid values
     h = 1e-3
     offsets = [(i, j) for i in (-1, 0, 1) for j in (-1, 0, 1)]
     around = np.array([[shape[0] + i * h, shape[1] + j * h] for i, j in offsets])
-    peak = profile.normalized_peaks(around[:, 0], around[:, 1]).reshape(3, 3, 3)
+    peak = bezier_profile.normalized_peaks(around[:, 0], around[:, 1]).reshape(3, 3, 3)
     for r in (1, 2, 3):
         mine = refined & (lm.order == r)
         if not mine.any():
@@ -150,7 +152,7 @@ def test_piece_hessians_match_differences_of_the_certified_peaks(shape):
         top = np.flatnonzero(mine)[np.argmax(lm.value[mine])]
         if lm.value[top] < lm.peaks[r - 1, 0] * (1 - 1e-12):
             continue  # S_r is a grid value here, not a refined maximum
-        sign = np.sign(profile.shape_derivatives(*shape, lm.t_r[top], max_order=3)[r])
+        sign = np.sign(bezier_profile.shape_derivatives(*shape, lm.t_r[top], max_order=3)[r])
         ours = exact.pieces.piece_hessians(
             x[:, 0], x[:, 1], lm.t_r[top : top + 1], lm.order[top : top + 1] * 0 + r, sign[None]
         )[0]
@@ -247,7 +249,7 @@ REACHED = 1e-6
 @pytest.mark.parametrize("solver", ["exact", "apso"])
 def test_regime_names_the_limits_a_joint_reaches(solver):
     """Each joint alone: its regime names exactly the limits its certified peaks reach."""
-    from beztraj.solvers.base import Regime
+    from beztraj.solvers.solution import Regime
 
     rng = np.random.default_rng(1107)
     n = 40

@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from beztraj import profile
+from beztraj import bezier_profile
 from beztraj.solvers import exact
 
 #: Table path and direct solve converge to the same minimum; both stop far below
@@ -107,7 +107,7 @@ def test_table_path_agrees_with_the_direct_solve(sample):
     np.testing.assert_allclose(fast, slow, rtol=AGREE_RTOL, atol=0)
     # certified: the reported peaks are the kernel's at the returned shapes
     np.testing.assert_array_equal(
-        fast_peaks, profile.normalized_peaks(fast_shapes[:, 0], fast_shapes[:, 1])
+        fast_peaks, bezier_profile.normalized_peaks(fast_shapes[:, 0], fast_shapes[:, 1])
     )
 
 
@@ -141,4 +141,6 @@ def test_shipped_single_term_minimizers_are_reproducible():
     np.testing.assert_allclose(
         build_script().solve_single_term_minimizers(), shipped, rtol=0, atol=1e-9
     )
-    np.testing.assert_array_equal(peaks, profile.normalized_peaks(shipped[:, 0], shipped[:, 1]))
+    np.testing.assert_array_equal(
+        peaks, bezier_profile.normalized_peaks(shipped[:, 0], shipped[:, 1])
+    )

@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 
 import beztraj
-from beztraj import paper, profile, timing
+from beztraj import bezier_profile, paper, timing
 from beztraj.errors import InputError
 
 LIMIT_RTOL = 1e-9  # certified peaks may exceed a limit by rounding only
@@ -66,9 +66,11 @@ def test_phase_optimum_against_brute_force():
     kw["goal"] = kw["start"] + np.array([1.0, -0.4, 2.5])
     phase = beztraj.plan(**kw, sync="phase")
     mt, mp = np.meshgrid(
-        np.linspace(*profile.M_T_BOUNDS, 151), np.linspace(*profile.M_P_BOUNDS, 301), indexing="ij"
+        np.linspace(*bezier_profile.M_T_BOUNDS, 151),
+        np.linspace(*bezier_profile.M_P_BOUNDS, 301),
+        indexing="ij",
     )
-    S = profile.normalized_peaks(mt, mp)
+    S = bezier_profile.normalized_peaks(mt, mp)
     d = np.abs(kw["goal"] - kw["start"])
     worst = np.max(
         [

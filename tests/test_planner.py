@@ -5,7 +5,7 @@ import oracle
 import pytest
 
 import beztraj
-from beztraj import paper, profile
+from beztraj import bezier_profile, paper
 
 TABLE1 = paper.table1_problem()
 LIMIT_RTOL = 1e-9  # certified peaks may exceed a limit by rounding only
@@ -163,8 +163,12 @@ def test_trajectory_is_immutable():
 
 
 def test_solver_returns_shape_inside_bounds(table1):
-    assert np.all((table1.m_t >= profile.M_T_BOUNDS[0]) & (table1.m_t <= profile.M_T_BOUNDS[1]))
-    assert np.all((table1.m_p >= profile.M_P_BOUNDS[0]) & (table1.m_p <= profile.M_P_BOUNDS[1]))
+    assert np.all(
+        (table1.m_t >= bezier_profile.M_T_BOUNDS[0]) & (table1.m_t <= bezier_profile.M_T_BOUNDS[1])
+    )
+    assert np.all(
+        (table1.m_p >= bezier_profile.M_P_BOUNDS[0]) & (table1.m_p <= bezier_profile.M_P_BOUNDS[1])
+    )
 
 
 def test_scaling_by_distance_and_limits():

@@ -11,11 +11,11 @@ import beztraj
 from beztraj.baselines import SCurve, SineJerkSCurve
 from beztraj.errors import InputError
 from beztraj.shaping import ShapedTrajectory, make_shaper, plan_shaped
-from beztraj.vibration import BaseModel, residual_vibration
+from beztraj.vibration import FlexibleBase, residual_vibration
 
 MOVE = ([0.0], [0.8], [1.24], [6.0], [80.0])
 LIMITS = np.array([1.24, 6.0, 80.0])
-BASE = BaseModel(0.1, 150.8, 0.03)
+BASE = FlexibleBase(0.1, 150.8, 0.03)
 
 
 @pytest.fixture(scope="module")

@@ -12,7 +12,7 @@ import beztraj
 from beztraj.baselines import SCurve, SineJerkSCurve, TrapezoidalVelocity, make_baseline
 from beztraj.errors import InputError
 from beztraj.vibration import (
-    BaseModel,
+    FlexibleBase,
     free_peak_to_peak,
     residual_vibration,
     sensitivity_curve,
@@ -20,7 +20,7 @@ from beztraj.vibration import (
 )
 
 MOVE = ([0.0], [0.8], [1.24], [6.0], [80.0])
-BASE = BaseModel()
+BASE = FlexibleBase()
 
 
 @pytest.fixture(scope="module")
@@ -28,7 +28,7 @@ def bezier() -> beztraj.Trajectory:
     return beztraj.plan(*MOVE)
 
 
-def _ivp_x(motion: beztraj.Motion, model: BaseModel, t_eval: np.ndarray) -> np.ndarray:
+def _ivp_x(motion: beztraj.Motion, model: FlexibleBase, t_eval: np.ndarray) -> np.ndarray:
     """Reference: adaptive Runge-Kutta on eq 22 with the corrected damping term."""
     wn, xi, mu = model.natural_frequency, model.damping_ratio, model.mass_ratio
 
@@ -78,7 +78,7 @@ def test_simulation_matches_solve_ivp(kind: str, bezier: beztraj.Trajectory) -> 
 def test_simulation_uses_damping_with_natural_frequency() -> None:
     # An S-curve ending leaves free ringing that decays as exp(-xi wn t): the paper's
     # printed eq 22 (2 xi x') would decay 150 times slower.
-    model = BaseModel(0.1, 150.8, 0.05)
+    model = FlexibleBase(0.1, 150.8, 0.05)
     motion = SCurve(*MOVE)
     resp = simulate_base(motion, model, window=1.0)
     after = resp.t >= motion.duration
@@ -155,7 +155,7 @@ def test_second_joint_drives_the_base() -> None:
 )
 def test_base_model_validation(kwargs: dict[str, object], field: str) -> None:
     with pytest.raises(InputError, match=f"^{field}:"):
-        BaseModel(**kwargs)  # type: ignore[arg-type]
+        FlexibleBase(**kwargs)  # type: ignore[arg-type]
 
 
 def test_bad_arguments() -> None:

@@ -47,7 +47,7 @@ class BatchResult:
     normalized_peaks : ndarray, shape (3, N, n_dof)
         Certified ``S_1, S_2, S_3`` of each joint's shape.
     regimes : ndarray of int8, shape (N, n_dof)
-        :class:`~beztraj.solvers.base.Regime` of each joint.
+        :class:`~beztraj.solvers.solution.Regime` of each joint.
 
     Examples
     --------

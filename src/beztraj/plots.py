@@ -21,7 +21,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from beztraj import bezier, profile
+from beztraj import bezier, bezier_profile
 from beztraj._types import FloatArray
 from beztraj.errors import InputError
 from beztraj.io.figure_file import DPI, FIGURE_SUFFIXES, save_figure
@@ -207,8 +207,8 @@ def plot_time_law(
         ax = fig.subplots()
         colors = _colors(len(m_t_values))
         for color, m_t in zip(colors, m_t_values, strict=True):
-            u = bezier.evaluate(profile.time_control_points(m_t), t_r)
-            monotone = m_t <= profile.M_T_BOUNDS[1]
+            u = bezier.evaluate(bezier_profile.time_control_points(m_t), t_r)
+            monotone = m_t <= bezier_profile.M_T_BOUNDS[1]
             label = f"m_t = {m_t:g}"
             if m_t == 0.25:
                 label += " (u = t_r: control points equally spaced)"
@@ -257,11 +257,11 @@ def plot_duration_map(
     resolution : int
         Grid points per axis.
     """
-    from beztraj.solvers.base import joint_durations
+    from beztraj.solvers.solution import joint_durations
     from beztraj.timing import JointMoves
 
-    m_t = np.linspace(*profile.M_T_BOUNDS, resolution)
-    m_p = np.linspace(*profile.M_P_BOUNDS, resolution)
+    m_t = np.linspace(*bezier_profile.M_T_BOUNDS, resolution)
+    m_p = np.linspace(*bezier_profile.M_P_BOUNDS, resolution)
     mt_grid, mp_grid = np.meshgrid(m_t, m_p)
     limits = JointMoves(
         distance=np.array([distance]),
@@ -323,11 +323,15 @@ def _zoom_on_optimum(ax: Any, limits: Any, optimum: tuple[float, float], at: flo
     true one); the inset shows how narrow the valley is and where the star sits in
     it. ``T_min`` is the smaller of the star's duration ``at`` and the inset grid's.
     """
-    from beztraj.solvers.base import joint_durations
+    from beztraj.solvers.solution import joint_durations
 
     half = np.array([0.01, 0.02])  # half-widths in m_t, m_p
-    lo = np.maximum(np.asarray(optimum) - half, [profile.M_T_BOUNDS[0], profile.M_P_BOUNDS[0]])
-    hi = np.minimum(np.asarray(optimum) + half, [profile.M_T_BOUNDS[1], profile.M_P_BOUNDS[1]])
+    lo = np.maximum(
+        np.asarray(optimum) - half, [bezier_profile.M_T_BOUNDS[0], bezier_profile.M_P_BOUNDS[0]]
+    )
+    hi = np.minimum(
+        np.asarray(optimum) + half, [bezier_profile.M_T_BOUNDS[1], bezier_profile.M_P_BOUNDS[1]]
+    )
     m_t = np.linspace(lo[0], hi[0], 101)
     m_p = np.linspace(lo[1], hi[1], 101)
     mt_grid, mp_grid = np.meshgrid(m_t, m_p)

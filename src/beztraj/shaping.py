@@ -32,7 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
-from beztraj import profile
+from beztraj import bezier_profile
 from beztraj._types import FloatArray
 from beztraj.errors import InputError
 from beztraj.motion import Motion, WrappedMotion, frozen_array
@@ -120,11 +120,11 @@ def make_shaper(name: str, natural_frequency: float, damping_ratio: float = 0.0)
     >>> sum(make_shaper("zvd", 150.8, 0.03).amplitudes)
     1.0
     """
-    from beztraj.vibration import BaseModel  # validation only
+    from beztraj.vibration import FlexibleBase  # validation only
 
     if name not in SHAPER_NAMES:
         raise InputError(f"shaper: must be one of {', '.join(SHAPER_NAMES)}, got {name!r}")
-    mode = BaseModel(1.0, natural_frequency, damping_ratio)  # validates both numbers
+    mode = FlexibleBase(1.0, natural_frequency, damping_ratio)  # validates both numbers
     xi = mode.damping_ratio
     k = math.exp(-xi * math.pi / math.sqrt(1.0 - xi * xi))
     half = mode.damped_period / 2.0
@@ -342,7 +342,7 @@ def shaped_peaks(
     --------
     >>> zv = make_shaper("zv", 150.8, 0.03)
     >>> p = shaped_peaks(0.3, 0.4, 1.0, zv)
-    >>> bool(np.all(p <= profile.normalized_peaks(0.3, 0.4)))
+    >>> bool(np.all(p <= bezier_profile.normalized_peaks(0.3, 0.4)))
     True
     """
     t = np.linspace(0.0, duration + shaper.delay, n_samples)
@@ -350,7 +350,7 @@ def shaped_peaks(
     for amp, shift in zip(shaper.amplitudes, shaper.times, strict=True):
         t_r = (t - shift) / duration
         inside = (t_r > 0.0) & (t_r < 1.0)
-        d = profile.shape_derivatives(m_t, m_p, np.clip(t_r, 0.0, 1.0), max_order=3)[1:]
+        d = bezier_profile.shape_derivatives(m_t, m_p, np.clip(t_r, 0.0, 1.0), max_order=3)[1:]
         total += amp * np.where(inside, d, 0.0)
     scale = duration ** -np.arange(1.0, 4.0)
     out: FloatArray = np.abs(total).max(axis=1) * scale
@@ -395,9 +395,9 @@ def _optimize_joint(
     dist = abs(distance)
 
     def unshaped_duration(x: FloatArray) -> float:
-        m_t = float(np.clip(x[0], *profile.M_T_BOUNDS))
-        m_p = float(np.clip(x[1], *profile.M_P_BOUNDS))
-        s = profile.normalized_peaks(m_t, m_p)
+        m_t = float(np.clip(x[0], *bezier_profile.M_T_BOUNDS))
+        m_p = float(np.clip(x[1], *bezier_profile.M_P_BOUNDS))
+        s = bezier_profile.normalized_peaks(m_t, m_p)
         plain = float(duration_from_peaks(s, dist, *limits))
 
         def g(duration: float) -> float:
@@ -424,8 +424,8 @@ def _optimize_joint(
         )
         if res.fun < best_t:
             best_x, best_t = res.x, float(res.fun)
-    m_t = float(np.clip(best_x[0], *profile.M_T_BOUNDS))
-    m_p = float(np.clip(best_x[1], *profile.M_P_BOUNDS))
+    m_t = float(np.clip(best_x[0], *bezier_profile.M_T_BOUNDS))
+    m_p = float(np.clip(best_x[1], *bezier_profile.M_P_BOUNDS))
     return m_t, m_p, min(best_t, upper)
 
 

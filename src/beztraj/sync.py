@@ -26,7 +26,7 @@ from numpy.typing import ArrayLike
 
 from beztraj._types import FloatArray
 from beztraj.errors import InputError
-from beztraj.solvers.base import ShapeSolution, regimes_from_terms
+from beztraj.solvers.solution import ShapeSolution, regimes_from_terms
 from beztraj.timing import JointMoves, duration_from_terms, limit_terms, time_scales
 
 __all__ = ["SYNC_MODES", "phase_limits", "share_shape", "time_synchronize"]

@@ -133,7 +133,7 @@ def duration_from_peaks(
     Parameters
     ----------
     peaks : array_like, shape (3, ...)
-        ``S_1, S_2, S_3`` from :func:`beztraj.profile.normalized_peaks`.
+        ``S_1, S_2, S_3`` from :func:`beztraj.bezier_profile.normalized_peaks`.
     distance : array_like, shape (...)
         Displacement ``D`` (position units); its sign does not matter.
     max_velocity, max_acceleration, max_jerk : array_like, shape (...)

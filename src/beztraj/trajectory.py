@@ -7,13 +7,13 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from beztraj import profile
+from beztraj import bezier_profile
 from beztraj._types import FloatArray
 from beztraj.motion import Immutable, Motion, frozen_array
 
 if TYPE_CHECKING:
     from beztraj.problem import Problem
-    from beztraj.solvers.base import ShapeSolution
+    from beztraj.solvers.solution import ShapeSolution
 
 __all__ = ["BezierMotion", "Trajectory"]
 
@@ -31,7 +31,7 @@ class BezierMotion(Immutable, Motion):
     start, goal : array_like, shape (n_dof,)
         Positions.
     m_t, m_p : array_like, shape (n_dof,)
-        Shape parameters inside :data:`beztraj.profile.M_T_BOUNDS`, ``M_P_BOUNDS``.
+        Shape parameters inside :data:`beztraj.bezier_profile.M_T_BOUNDS`, ``M_P_BOUNDS``.
     duration : float
         ``T``, s, ``>= 0`` (0 only when no joint moves).
     normalized_peaks : array_like, shape (3, n_dof), optional
@@ -69,7 +69,7 @@ class BezierMotion(Immutable, Motion):
         setattr_(self, "m_p", frozen_array(m_p))
         setattr_(self, "_duration", float(duration))
         if normalized_peaks is None:
-            normalized_peaks = profile.normalized_peaks(self.m_t, self.m_p)
+            normalized_peaks = bezier_profile.normalized_peaks(self.m_t, self.m_p)
         setattr_(self, "normalized_peaks", frozen_array(normalized_peaks))
 
     @property
@@ -116,7 +116,7 @@ class BezierMotion(Immutable, Motion):
             zeros = np.zeros(shape)
             return np.broadcast_to(start, shape).copy(), zeros, zeros.copy(), zeros.copy()
         t_r = np.clip(t / self.duration, 0.0, 1.0)[..., None]
-        d = profile.shape_derivatives(self.m_t, self.m_p, t_r, max_order=3)
+        d = bezier_profile.shape_derivatives(self.m_t, self.m_p, t_r, max_order=3)
         s = d[0]
         # Two branches so that q is exactly start at s = 0 and exactly goal at s = 1.
         q = np.where(s <= 0.5, start + dist * s, goal - dist * (1.0 - s))

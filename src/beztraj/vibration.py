@@ -42,7 +42,7 @@ from beztraj.errors import InputError
 from beztraj.motion import Motion
 
 __all__ = [
-    "BaseModel",
+    "FlexibleBase",
     "BaseResponse",
     "ResidualVibration",
     "SensitivityCurve",
@@ -96,7 +96,7 @@ def _finite_number(
 
 
 @dataclass(frozen=True)
-class BaseModel:
+class FlexibleBase:
     r"""The flexible base of eq 21-22: mass ratio, natural frequency, damping ratio.
 
     Parameters
@@ -110,7 +110,7 @@ class BaseModel:
 
     Examples
     --------
-    >>> base = BaseModel()
+    >>> base = FlexibleBase()
     >>> round(base.natural_frequency / (2 * math.pi), 3)     # 24 Hz (Table 4 case)
     24.001
     >>> round(base.damped_period, 6)
@@ -157,13 +157,13 @@ class BaseModel:
         r"""The modal pole :math:`\lambda = -\xi\omega_n + i\omega_d`, 1/s."""
         return complex(-self.damping_ratio * self.natural_frequency, self.damped_frequency)
 
-    def with_natural_frequency(self, natural_frequency: float) -> BaseModel:
+    def with_natural_frequency(self, natural_frequency: float) -> FlexibleBase:
         """The same base with another natural frequency, rad/s."""
-        return BaseModel(self.mass_ratio, natural_frequency, self.damping_ratio)
+        return FlexibleBase(self.mass_ratio, natural_frequency, self.damping_ratio)
 
 
 #: The paper's base (§4.2): m2/m1 = 0.1, 24 Hz, 3 % damping.
-TABLE4_BASE = BaseModel(mass_ratio=0.1, natural_frequency=150.8, damping_ratio=0.03)
+TABLE4_BASE = FlexibleBase(mass_ratio=0.1, natural_frequency=150.8, damping_ratio=0.03)
 
 
 @dataclass(frozen=True)
@@ -340,13 +340,13 @@ def _check_common(motion: Motion, joint: int, window: float) -> tuple[int, float
     return int(joint), window
 
 
-def _default_dt(model: BaseModel) -> float:
+def _default_dt(model: FlexibleBase) -> float:
     return min(_MAX_DEFAULT_DT, model.damped_period / _SAMPLES_PER_PERIOD)
 
 
 def simulate_base(
     motion: Motion,
-    model: BaseModel = TABLE4_BASE,
+    model: FlexibleBase = TABLE4_BASE,
     *,
     joint: int = 0,
     window: float = 1.0,
@@ -358,7 +358,7 @@ def simulate_base(
     ----------
     motion : Motion
         Any beztraj motion; joint ``joint`` drives the base.
-    model : BaseModel
+    model : FlexibleBase
         The base.
     joint : int
         Index of the driving joint.
@@ -376,7 +376,7 @@ def simulate_base(
     --------
     >>> from beztraj.baselines import SCurve
     >>> move = SCurve([0.0], [0.8], [1.24], [6.0], [80.0])
-    >>> resp = simulate_base(move, BaseModel(), window=0.5)
+    >>> resp = simulate_base(move, FlexibleBase(), window=0.5)
     >>> bool(resp.t[-1] == move.duration + 0.5), bool(abs(resp.x[0]) == 0.0)
     (True, True)
     """
@@ -474,7 +474,7 @@ def free_peak_to_peak(z0: ComplexArray, pole: ComplexArray, window: float) -> Fl
 
 def residual_vibration(
     motion: Motion,
-    model: BaseModel = TABLE4_BASE,
+    model: FlexibleBase = TABLE4_BASE,
     *,
     joint: int = 0,
     window: float = 1.0,
@@ -486,7 +486,7 @@ def residual_vibration(
     ----------
     motion : Motion
         Any beztraj motion; joint ``joint`` drives the base.
-    model : BaseModel
+    model : FlexibleBase
         The base (eq 22 with the corrected damping term).
     joint : int
         Index of the driving joint.
@@ -525,7 +525,7 @@ def residual_vibration(
 
 def sensitivity_curve(
     motion: Motion,
-    model: BaseModel = TABLE4_BASE,
+    model: FlexibleBase = TABLE4_BASE,
     frequencies_hz: ArrayLike | None = None,
     *,
     joint: int = 0,
@@ -543,7 +543,7 @@ def sensitivity_curve(
     ----------
     motion : Motion
         Any beztraj motion.
-    model : BaseModel
+    model : FlexibleBase
         Supplies mass ratio and damping ratio.
     frequencies_hz : array_like, shape (n,), optional
         Natural frequencies, Hz, each ``> 0``.

@@ -33,7 +33,7 @@ from beztraj.motion import sample_times
 from beztraj.planner import DEFAULT_SOLVER, plan_problem
 from beztraj.problem import as_seed
 from beztraj.solvers import SOLVERS
-from beztraj.solvers.base import Regime
+from beztraj.solvers.solution import Regime
 from beztraj.trajectory import Trajectory
 
 __all__ = [

@@ -22,7 +22,7 @@ from beztraj.errors import InputError
 from beztraj.motion import Motion
 from beztraj.paper.cases import TABLE4, VIBRATION_PRINTED_UM
 from beztraj.shaping import ShapedTrajectory, plan_shaped
-from beztraj.vibration import BaseModel, residual_vibration
+from beztraj.vibration import FlexibleBase, residual_vibration
 
 __all__ = ["register", "run", "PROFILE_NAMES"]
 
@@ -113,7 +113,7 @@ def _positive(name: str, value: float) -> float:
     return value
 
 
-def _build(args: argparse.Namespace) -> tuple[BaseModel, list[Motion], list[Motion]]:
+def _build(args: argparse.Namespace) -> tuple[FlexibleBase, list[Motion], list[Motion]]:
     """Validate the options; return the base, the own-time and the 1-s motions."""
     distance = _positive("--distance", args.distance)
     v = _positive("--max-velocity", args.max_velocity)
@@ -123,7 +123,7 @@ def _build(args: argparse.Namespace) -> tuple[BaseModel, list[Motion], list[Moti
     if args.window > 1e3:
         raise InputError(f"--window: must be <= 1000 s, got {args.window!r}")
     try:
-        base = BaseModel(args.mass_ratio, args.natural_frequency, args.damping)
+        base = FlexibleBase(args.mass_ratio, args.natural_frequency, args.damping)
     except InputError as err:
         flag = {
             "mass_ratio": "--mass-ratio",
@@ -157,7 +157,7 @@ def _build(args: argparse.Namespace) -> tuple[BaseModel, list[Motion], list[Moti
     return base, own, common
 
 
-def _rows(motions: list[Motion], base: BaseModel, window: float) -> list[_Row]:
+def _rows(motions: list[Motion], base: FlexibleBase, window: float) -> list[_Row]:
     rows = []
     for name, motion in zip(PROFILE_NAMES, motions, strict=True):
         r = residual_vibration(motion, base, window=window)

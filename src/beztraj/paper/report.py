@@ -31,8 +31,8 @@ from beztraj.paper import cases as paper
 from beztraj.paper.cases import ERRATA
 from beztraj.trajectory import Trajectory
 from beztraj.vibration import (
-    BaseModel,
     BaseResponse,
+    FlexibleBase,
     ResidualVibration,
     SensitivityCurve,
     residual_vibration,
@@ -92,7 +92,7 @@ class PaperResults:
         The Table 4 move: ``"Bezier"`` and ``"sine-jerk"`` stretched to 1 s.
     table4_own : dict of str to Motion
         The same profiles at their own minimal durations.
-    base : BaseModel
+    base : FlexibleBase
         The base of §4.2.
     responses : dict of str to BaseResponse
         Simulated base response to each ``table4`` profile.
@@ -110,7 +110,7 @@ class PaperResults:
     sine_jerk: Motion
     table4: dict[str, Motion]
     table4_own: dict[str, Motion]
-    base: BaseModel
+    base: FlexibleBase
     responses: dict[str, BaseResponse]
     residuals: dict[str, ResidualVibration]
     sensitivity: dict[str, SensitivityCurve]

@@ -1,14 +1,14 @@
 """Shape solvers: each maps per-joint limits to the optimal ``(m_t, m_p)`` of each joint.
 
-Every solver returns a :class:`~beztraj.solvers.base.ShapeSolution` whose peaks are
+Every solver returns a :class:`~beztraj.solvers.solution.ShapeSolution` whose peaks are
 certified at the returned shapes. ``SOLVERS`` lists them by name.
 """
 
 from __future__ import annotations
 
 from beztraj.solvers.apso import APSOSettings, solve_apso
-from beztraj.solvers.base import Regime, ShapeSolution, joint_durations
 from beztraj.solvers.exact import solve_exact
+from beztraj.solvers.solution import Regime, ShapeSolution, joint_durations
 
 __all__ = [
     "APSOSettings",

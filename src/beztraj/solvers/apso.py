@@ -24,9 +24,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from beztraj import profile
+from beztraj import bezier_profile
 from beztraj.errors import InputError
-from beztraj.solvers.base import (
+from beztraj.solvers.solution import (
     STATIONARY_SHAPE,
     ShapeSolution,
     joint_durations,
@@ -77,8 +77,8 @@ class APSOSettings:
                 raise InputError(f"{name}: must be in [{lo}, {hi}], got {value!r}")
 
 
-_LOWER = np.array([profile.M_T_BOUNDS[0], profile.M_P_BOUNDS[0]])
-_UPPER = np.array([profile.M_T_BOUNDS[1], profile.M_P_BOUNDS[1]])
+_LOWER = np.array([bezier_profile.M_T_BOUNDS[0], bezier_profile.M_P_BOUNDS[0]])
+_UPPER = np.array([bezier_profile.M_T_BOUNDS[1], bezier_profile.M_P_BOUNDS[1]])
 
 
 def solve_apso(
@@ -137,7 +137,7 @@ def solve_apso(
     moving = limits.distance > 0.0
     m_t = np.where(moving, g[:, 0], STATIONARY_SHAPE[0])
     m_p = np.where(moving, g[:, 1], STATIONARY_SHAPE[1])
-    peaks = profile.normalized_peaks(m_t, m_p)
+    peaks = bezier_profile.normalized_peaks(m_t, m_p)
     terms = limit_terms(
         peaks, limits.distance, limits.max_velocity, limits.max_acceleration, limits.max_jerk
     )

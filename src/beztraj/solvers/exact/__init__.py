@@ -44,7 +44,7 @@ pieces are equal (a valley), or a point where three are (a vertex). The solver:
    tests check the two paths agree to 1e-9 in duration, also in cells crossed by a
    basin switch.
 
-The returned peaks are :func:`beztraj.profile.normalized_peaks` at the returned
+The returned peaks are :func:`beztraj.bezier_profile.normalized_peaks` at the returned
 shape, so the limits hold with certified suprema. Everything is deterministic.
 
 The package is split by stage: :mod:`.certificate` (step 1), :mod:`.search` with
@@ -57,7 +57,6 @@ from __future__ import annotations
 import numpy as np
 
 from beztraj._types import FloatArray
-from beztraj.solvers.base import STATIONARY_SHAPE, ShapeSolution, regimes_from_terms
 from beztraj.solvers.exact.certificate import SMALL_DOF, certified_small, certify, stationary_peaks
 from beztraj.solvers.exact.data import TABLE_Z_MIN, single_term_minimizers, table_nodes
 from beztraj.solvers.exact.pieces import shape_costs
@@ -67,6 +66,7 @@ from beztraj.solvers.exact.table import (
     table_coordinates,
     table_node_coefficients,
 )
+from beztraj.solvers.solution import STATIONARY_SHAPE, ShapeSolution, regimes_from_terms
 from beztraj.timing import JointMoves, duration_from_terms, limit_terms, time_scales
 
 __all__ = [

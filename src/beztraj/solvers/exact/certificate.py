@@ -14,10 +14,10 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
-from beztraj import profile
+from beztraj import bezier_profile
 from beztraj._types import FloatArray, IntArray
-from beztraj.solvers.base import REACHED_RTOL, STATIONARY_SHAPE, Regime, ShapeSolution
 from beztraj.solvers.exact.data import single_term_minimizers, single_term_powers
+from beztraj.solvers.solution import REACHED_RTOL, STATIONARY_SHAPE, Regime, ShapeSolution
 from beztraj.timing import DURATION_ROUND_UP, JointMoves
 
 __all__ = [
@@ -74,7 +74,7 @@ def certify(coeffs: FloatArray) -> tuple[NDArray[np.bool_], IntArray]:
 @functools.cache
 def stationary_peaks() -> FloatArray:
     """Certified peaks of :data:`STATIONARY_SHAPE`, shape (3,)."""
-    out: FloatArray = profile.normalized_peaks(*STATIONARY_SHAPE)
+    out: FloatArray = bezier_profile.normalized_peaks(*STATIONARY_SHAPE)
     out.setflags(write=False)
     return out
 

@@ -10,7 +10,7 @@ from importlib import resources
 
 import numpy as np
 
-from beztraj import profile
+from beztraj import bezier_profile
 from beztraj._types import FloatArray
 from beztraj.solvers.exact.pieces import EXPONENTS
 
@@ -93,7 +93,7 @@ def single_term_minimizers() -> tuple[FloatArray, FloatArray]:
     shapes = np.array(table_file()["single_shapes"], dtype=np.float64)
     if shapes.shape != (3, 2):
         raise RuntimeError(f"{TABLE_FILE}: stale; run benchmarks/build_exact_table.py")
-    peaks = profile.normalized_peaks(shapes[:, 0], shapes[:, 1])
+    peaks = bezier_profile.normalized_peaks(shapes[:, 0], shapes[:, 1])
     shapes.setflags(write=False)
     peaks.setflags(write=False)
     return shapes, peaks

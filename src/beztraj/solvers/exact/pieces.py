@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from beztraj import profile
+from beztraj import bezier_profile
 from beztraj._types import FloatArray, IntArray
 
 __all__ = [
@@ -23,9 +23,9 @@ __all__ = [
     "pad_pieces",
 ]
 
-LOWER = np.array([profile.M_T_BOUNDS[0], profile.M_P_BOUNDS[0]])
+LOWER = np.array([bezier_profile.M_T_BOUNDS[0], bezier_profile.M_P_BOUNDS[0]])
 
-UPPER = np.array([profile.M_T_BOUNDS[1], profile.M_P_BOUNDS[1]])
+UPPER = np.array([bezier_profile.M_T_BOUNDS[1], bezier_profile.M_P_BOUNDS[1]])
 
 EXPONENTS = np.array([1.0, 0.5, 1.0 / 3.0])
 
@@ -92,14 +92,14 @@ def evaluate_pieces(
         Its Hessian (:func:`piece_hessians`, through the term's power).
     """
     k = x.shape[0]
-    lm = profile.peaks_and_maxima(x[:, 0], x[:, 1])
+    lm = bezier_profile.peaks_and_maxima(x[:, 0], x[:, 1])
     cost = shape_costs(lm.peaks, coeffs).max(axis=0)
     s, o, t = lm.shape_index, lm.order, lm.t_r
     # Envelope theorem: d|s^(r)(t*)|/dx = sign * ds^(r)/dx at the fixed t*.
     h = FD_STEP
     mt = np.concatenate([x[s, 0] + h, x[s, 0] - h, x[s, 0], x[s, 0]])
     mp = np.concatenate([x[s, 1], x[s, 1], x[s, 1] + h, x[s, 1] - h])
-    d = profile.shape_derivatives(mt, mp, np.tile(t, 4), max_order=3)
+    d = bezier_profile.shape_derivatives(mt, mp, np.tile(t, 4), max_order=3)
     at = d[np.tile(o, 4), np.arange(mt.size)].reshape(4, -1)
     sign = np.sign(at[0] + at[1])
     dval = np.stack([at[0] - at[1], at[2] - at[3]], axis=-1) * (sign / (2.0 * h))[:, None]
@@ -156,7 +156,7 @@ def piece_hessians(
     m = order.size
     mt = np.concatenate([m_t, m_t + a, m_t - a, m_t, m_t + a, m_t - a])
     mp = np.concatenate([m_p, m_p, m_p, m_p + b, m_p + b, m_p + b])
-    d = profile.shape_derivatives(mt, mp, np.tile(t, 6), max_order=MAX_PIECE_ORDER + 2)
+    d = bezier_profile.shape_derivatives(mt, mp, np.tile(t, 6), max_order=MAX_PIECE_ORDER + 2)
     cols = np.arange(6 * m)
     sign6 = np.tile(sign, 6)
     f = (sign6 * d[np.tile(order, 6), cols]).reshape(6, m)

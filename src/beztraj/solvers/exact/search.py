@@ -11,7 +11,7 @@ import functools
 
 import numpy as np
 
-from beztraj import profile
+from beztraj import bezier_profile
 from beztraj._types import FloatArray
 from beztraj.solvers.exact.data import single_term_minimizers
 from beztraj.solvers.exact.pieces import LOWER, UPPER, evaluate_pieces, pad_pieces, shape_costs
@@ -48,10 +48,10 @@ BASIN_STARTS = 3
 @functools.cache
 def shape_grid() -> tuple[FloatArray, FloatArray]:
     """The coarse grid of shapes, shape (G, 2), and its certified peaks, shape (3, G)."""
-    mt = np.linspace(*profile.M_T_BOUNDS, GRID_SHAPE[0])
-    mp = np.linspace(*profile.M_P_BOUNDS, GRID_SHAPE[1])
+    mt = np.linspace(*bezier_profile.M_T_BOUNDS, GRID_SHAPE[0])
+    mp = np.linspace(*bezier_profile.M_P_BOUNDS, GRID_SHAPE[1])
     grid = np.stack(np.meshgrid(mt, mp, indexing="ij"), axis=-1).reshape(-1, 2)
-    peaks = profile.normalized_peaks(grid[:, 0], grid[:, 1])
+    peaks = bezier_profile.normalized_peaks(grid[:, 0], grid[:, 1])
     grid.setflags(write=False)
     peaks.setflags(write=False)
     return grid, peaks

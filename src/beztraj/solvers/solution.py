@@ -8,7 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from beztraj import profile
+from beztraj import bezier_profile
 from beztraj._types import FloatArray
 from beztraj.timing import JointMoves, duration_from_peaks
 
@@ -56,8 +56,8 @@ class Regime(enum.IntEnum):
 #: Shape reported for a joint that does not move: any shape gives the same (zero)
 #: motion, so the centre of the parameter box is reported.
 STATIONARY_SHAPE = (
-    0.5 * (profile.M_T_BOUNDS[0] + profile.M_T_BOUNDS[1]),
-    0.5 * (profile.M_P_BOUNDS[0] + profile.M_P_BOUNDS[1]),
+    0.5 * (bezier_profile.M_T_BOUNDS[0] + bezier_profile.M_T_BOUNDS[1]),
+    0.5 * (bezier_profile.M_P_BOUNDS[0] + bezier_profile.M_P_BOUNDS[1]),
 )
 
 
@@ -109,7 +109,7 @@ def joint_durations(m_t: FloatArray, m_p: FloatArray, limits: JointMoves) -> Flo
     ndarray, shape (n, ...)
         Durations, s.
     """
-    peaks = profile.normalized_peaks(m_t, m_p)
+    peaks = bezier_profile.normalized_peaks(m_t, m_p)
     extra = (1,) * (m_t.ndim - 1)
     return duration_from_peaks(
         peaks,
