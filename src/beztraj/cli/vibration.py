@@ -13,29 +13,25 @@ import argparse
 import json
 import math
 import sys
-from dataclasses import dataclass
 from typing import Any
 
-from beztraj.api import plan
-from beztraj.baselines import BASELINE_NAMES, TimeScaled, make_baseline
 from beztraj.errors import InputError
 from beztraj.motion import Motion
-from beztraj.paper.cases import TABLE4, VIBRATION_PRINTED_UM
-from beztraj.shaping import ShapedTrajectory, plan_shaped
-from beztraj.vibration import FlexibleBase, residual_vibration
+from beztraj.paper.cases import TABLE4
+from beztraj.paper.comparison import (
+    PAPER_DURATION,
+    PAPER_FIGURES,
+    PROFILE_NAMES,
+    ResidualRow,
+    comparison_motions,
+    residual_rows,
+)
+from beztraj.vibration import FlexibleBase
 
 __all__ = ["register", "run", "PROFILE_NAMES"]
 
-#: Every profile, in table order.
-PROFILE_NAMES = ("bezier", "bezier-zv", "bezier-zvd") + BASELINE_NAMES
+#: Micrometres per metre (the tables print µm).
 _MICRO = 1e6
-#: The paper's common duration for the comparison (§4.2, Figure 7), s.
-PAPER_DURATION = TABLE4["duration"]
-#: The paper's reported residual peak-to-peak by profile name here, m (§4.2, Figure 8).
-PAPER_FIGURES = {
-    "bezier": VIBRATION_PRINTED_UM["bezier"] / _MICRO,
-    "sine-jerk": VIBRATION_PRINTED_UM["asymmetric-sine-jerk"] / _MICRO,
-}
 
 _STATEMENT = """\
 Paper (§4.2, Figure 8), both profiles at 1 s: Bezier about 2.6 µm, Wu et al.'s locally
@@ -48,14 +44,6 @@ profile. Residual = peak-to-peak of x over [T, T + window]; "sim" is the exact
 first-order-hold simulation, "closed" the Duhamel integral with the exact free
 response; they agree to about 1e-5 relative, down to an absolute floor near
 1e-15 m (the simulation's rounding), which is where the shaped profiles sit."""
-
-
-@dataclass(frozen=True)
-class _Row:
-    name: str
-    motion: Motion
-    residual: float
-    residual_closed_form: float
 
 
 def register(sub: Any) -> None:
@@ -134,35 +122,8 @@ def _build(args: argparse.Namespace) -> tuple[FlexibleBase, list[Motion], list[M
         for field, option in flag.items():
             message = message.replace(f"{field}:", f"{option}:", 1)
         raise InputError(message) from None
-    move = ([0.0], [distance], [v], [a], [j])
-    own: list[Motion] = [plan(*move)]
-    for shaper in ("zv", "zvd"):
-        own.append(
-            plan_shaped(
-                *move,
-                shaper=shaper,
-                natural_frequency=base.natural_frequency,
-                damping_ratio=base.damping_ratio,
-            )
-        )
-    own += [make_baseline(name, *move) for name in BASELINE_NAMES]
-    common: list[Motion] = []
-    for motion in own:
-        if isinstance(motion, ShapedTrajectory):
-            # Keep the shaper tuned: stretch the unshaped part, then shape.
-            inner = max(PAPER_DURATION - motion.shaper.delay, 1e-6)
-            common.append(ShapedTrajectory(TimeScaled(motion.inner, inner), motion.shaper))
-        else:
-            common.append(TimeScaled(motion, PAPER_DURATION))
+    own, common = comparison_motions(distance, v, a, j, base)
     return base, own, common
-
-
-def _rows(motions: list[Motion], base: FlexibleBase, window: float) -> list[_Row]:
-    rows = []
-    for name, motion in zip(PROFILE_NAMES, motions, strict=True):
-        r = residual_vibration(motion, base, window=window)
-        rows.append(_Row(name, motion, r.peak_to_peak, r.peak_to_peak_closed_form))
-    return rows
 
 
 def _jerk(motion: Motion) -> float | None:
@@ -171,7 +132,7 @@ def _jerk(motion: Motion) -> float | None:
     return float(motion.peak_jerk[0])
 
 
-def _table(rows: list[_Row], limits: tuple[float, float, float], title: str) -> list[str]:
+def _table(rows: list[ResidualRow], limits: tuple[float, float, float], title: str) -> list[str]:
     out = [
         title,
         f"{'profile':<12}{'T (s)':>10}{'v (m/s)':>10}{'a (m/s²)':>10}{'j (m/s³)':>11}"
@@ -204,7 +165,7 @@ def _table(rows: list[_Row], limits: tuple[float, float, float], title: str) -> 
 def run(args: argparse.Namespace) -> int:
     """Run ``beztraj vibration``."""
     base, own, common = _build(args)
-    own_rows = _rows(own, base, args.window)
+    own_rows = residual_rows(own, base, args.window)
     if args.json:
         doc = {
             "profiles": [
@@ -221,7 +182,7 @@ def run(args: argparse.Namespace) -> int:
         }
         sys.stdout.write(json.dumps(doc, indent=2, allow_nan=False) + "\n")
         return 0
-    common_rows = _rows(common, base, args.window)
+    common_rows = residual_rows(common, base, args.window)
     limits = (args.max_velocity, args.max_acceleration, args.max_jerk)
     header = [
         "beztraj vibration: residual vibration of a flexible base (Han et al. 2026, §4.2)",

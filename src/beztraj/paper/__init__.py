@@ -3,6 +3,8 @@
 * :mod:`beztraj.paper.cases` -- the inputs (Tables 1 and 4), the printed results
   and the errata, each stored once (re-exported here);
 * :mod:`beztraj.paper.tables` -- Tables 2 and 3 and the solver comparison as text;
+* :mod:`beztraj.paper.comparison` -- §4.2: every profile on the Table 4 stage and
+  the residual vibration of its base;
 * :mod:`beztraj.paper.report` -- the figures and the self-contained HTML report.
 
 The planner never reads anything here; ``beztraj paper`` and ``beztraj vibration``
