@@ -5,11 +5,12 @@ import pytest
 from scipy.optimize import minimize
 
 import beztraj
-from beztraj import paper, profile
-from beztraj.solvers import JointLimits, exact, solve_apso, solve_exact
+from beztraj import bezier_profile, paper
+from beztraj.solvers import exact, solve_apso, solve_exact
+from beztraj.timing import JointMoves
 
-LO = np.array([profile.M_T_BOUNDS[0], profile.M_P_BOUNDS[0]])
-HI = np.array([profile.M_T_BOUNDS[1], profile.M_P_BOUNDS[1]])
+LO = np.array([bezier_profile.M_T_BOUNDS[0], bezier_profile.M_P_BOUNDS[0]])
+HI = np.array([bezier_profile.M_T_BOUNDS[1], bezier_profile.M_P_BOUNDS[1]])
 #: The issue's accuracy: the global minimum to 1e-6 relative.
 GLOBAL_RTOL = 1e-6
 #: Exact may beat a reference, never lose to it by more than rounding of eq 14.
@@ -19,10 +20,10 @@ ROUNDING = 1e-9
 @pytest.fixture(scope="module")
 def fine_grid():
     """Brute force: certified peaks on a grid 5x finer than the solver's (0.005)."""
-    mt = np.linspace(*profile.M_T_BOUNDS, 151)
-    mp = np.linspace(*profile.M_P_BOUNDS, 301)
+    mt = np.linspace(*bezier_profile.M_T_BOUNDS, 151)
+    mp = np.linspace(*bezier_profile.M_P_BOUNDS, 301)
     grid = np.stack(np.meshgrid(mt, mp, indexing="ij"), axis=-1).reshape(-1, 2)
-    return grid, profile.normalized_peaks(grid[:, 0], grid[:, 1])
+    return grid, bezier_profile.normalized_peaks(grid[:, 0], grid[:, 1])
 
 
 def brute_force(coeffs, fine_grid):
@@ -32,7 +33,7 @@ def brute_force(coeffs, fine_grid):
 
     def f(x):
         x = np.clip(x, LO, HI)
-        return exact.shape_costs(profile.normalized_peaks(*x), coeffs).max()
+        return exact.shape_costs(bezier_profile.normalized_peaks(*x), coeffs).max()
 
     best = cost.min()
     for i in np.argsort(cost)[:3]:
@@ -66,7 +67,7 @@ def test_global_optimum_against_brute_force(name, fine_grid):
     assert ours <= ref * (1 + ROUNDING)
     assert ours >= ref * (1 - GLOBAL_RTOL)
     # the peaks reported are the certified ones at the returned shape
-    np.testing.assert_array_equal(peaks[:, 0], profile.normalized_peaks(*shapes[0]))
+    np.testing.assert_array_equal(peaks[:, 0], bezier_profile.normalized_peaks(*shapes[0]))
 
 
 @pytest.mark.parametrize("r, name", [(0, "velocity"), (1, "acceleration"), (2, "jerk")])
@@ -81,7 +82,7 @@ def test_single_limit_regimes_use_the_single_term_minimizer(r, name, fine_grid):
 
 
 def random_limits(rng, n):
-    return JointLimits(
+    return JointMoves(
         distance=10.0 ** rng.uniform(-2, 1, n),
         max_velocity=10.0 ** rng.uniform(-1, 1, n),
         max_acceleration=10.0 ** rng.uniform(-1, 1.5, n),
@@ -105,7 +106,7 @@ def test_deterministic_and_independent_of_the_batch():
     np.testing.assert_array_equal(a.durations, b.durations)
     for k in (0, 5, 11):
         alone = solve_exact(
-            JointLimits(*(np.array([getattr(limits, f)[k]]) for f in limits.__dataclass_fields__))
+            JointMoves(*(np.array([getattr(limits, f)[k]]) for f in limits.__dataclass_fields__))
         )
         assert alone.durations[0] == a.durations[k]
         assert alone.m_t[0] == a.m_t[k] and alone.m_p[0] == a.m_p[k]
@@ -113,10 +114,12 @@ def test_deterministic_and_independent_of_the_batch():
 
 def test_extreme_ratios_stay_finite_and_certified():
     d = np.array([1e-9, 1e9, 1.0, 1.0])
-    limits = JointLimits(d, np.array([1e6, 1e-6, 1.0, 1e-8]), np.ones(4), np.array([1, 1, 1e12, 1]))
+    limits = JointMoves(d, np.array([1e6, 1e-6, 1.0, 1e-8]), np.ones(4), np.array([1, 1, 1e12, 1]))
     sol = solve_exact(limits)
     assert np.all(np.isfinite(sol.durations)) and np.all(sol.durations > 0)
-    np.testing.assert_array_equal(sol.normalized_peaks, profile.normalized_peaks(sol.m_t, sol.m_p))
+    np.testing.assert_array_equal(
+        sol.normalized_peaks, bezier_profile.normalized_peaks(sol.m_t, sol.m_p)
+    )
     peaks = sol.normalized_peaks
     T = sol.durations
     assert np.all(d * peaks[0] / T <= limits.max_velocity * (1 + 1e-12))
@@ -136,12 +139,12 @@ def test_paper_case_with_exact_is_the_default():
 def test_piece_hessians_match_differences_of_the_certified_peaks(shape):
     """Second order of a piece: the stencil (with the moving maximum) vs the peak itself."""
     x = np.array([shape])
-    lm = profile.peaks_and_maxima(x[:, 0], x[:, 1])
+    lm = bezier_profile.peaks_and_maxima(x[:, 0], x[:, 1])
     refined = np.arange(lm.order.size) >= 3  # the first 3 entries are grid values
     h = 1e-3
     offsets = [(i, j) for i in (-1, 0, 1) for j in (-1, 0, 1)]
     around = np.array([[shape[0] + i * h, shape[1] + j * h] for i, j in offsets])
-    peak = profile.normalized_peaks(around[:, 0], around[:, 1]).reshape(3, 3, 3)
+    peak = bezier_profile.normalized_peaks(around[:, 0], around[:, 1]).reshape(3, 3, 3)
     for r in (1, 2, 3):
         mine = refined & (lm.order == r)
         if not mine.any():
@@ -149,8 +152,8 @@ def test_piece_hessians_match_differences_of_the_certified_peaks(shape):
         top = np.flatnonzero(mine)[np.argmax(lm.value[mine])]
         if lm.value[top] < lm.peaks[r - 1, 0] * (1 - 1e-12):
             continue  # S_r is a grid value here, not a refined maximum
-        sign = np.sign(profile.shape_derivatives(*shape, lm.t_r[top], max_order=3)[r])
-        ours = exact._piece_hessians(
+        sign = np.sign(bezier_profile.shape_derivatives(*shape, lm.t_r[top], max_order=3)[r])
+        ours = exact.pieces.piece_hessians(
             x[:, 0], x[:, 1], lm.t_r[top : top + 1], lm.order[top : top + 1] * 0 + r, sign[None]
         )[0]
         f = peak[r - 1]
@@ -186,7 +189,7 @@ def test_newton_steps_converge_quadratically_to_the_minimax(n_pieces):
     d = np.zeros(2)
     for _ in range(8):
         value, grad, hess = quadratic_pieces(d, pieces)
-        step, ok = exact._newton_steps(value, grad, hess, np.ones((1, n_pieces), dtype=bool))
+        step, ok = exact.steps.newton_steps(value, grad, hess, np.ones((1, n_pieces), dtype=bool))
         assert ok[0]
         d = d + step[0]
     assert np.abs(step).max() < 1e-12  # converged
@@ -213,17 +216,17 @@ def test_newton_steps_converge_quadratically_to_the_minimax(n_pieces):
 def test_newton_steps_refuse_saddles_and_vertices():
     saddle = (1.0, np.array([0.3, -0.2]), np.array([[1.0, 0.0], [0.0, -1.0]]))
     value, grad, hess = quadratic_pieces(np.zeros(2), [saddle])
-    assert not exact._newton_steps(value, grad, hess, np.ones((1, 1), dtype=bool))[1][0]
+    assert not exact.steps.newton_steps(value, grad, hess, np.ones((1, 1), dtype=bool))[1][0]
     three = [saddle] * 3
     value, grad, hess = quadratic_pieces(np.zeros(2), three)
     value += np.array([[0.0, 1e-3, 2e-3]])  # three distinct binding pieces: the LP's vertex
-    assert not exact._newton_steps(value, grad, hess, np.ones((1, 3), dtype=bool))[1][0]
+    assert not exact.steps.newton_steps(value, grad, hess, np.ones((1, 3), dtype=bool))[1][0]
 
 
 def test_a_valley_converges_in_a_few_shape_evaluations(piece_rows):
     """Newton along the valley: the acceleration+jerk case took 19 evaluations with LP steps."""
     one = np.ones(1)
-    sol = solve_exact(JointLimits(one, one, 2 * one, 5 * one))
+    sol = solve_exact(JointMoves(one, one, 2 * one, 5 * one))
     assert len(piece_rows) <= 6
     assert round(float(sol.durations[0]), 8) == 2.06947778
 
@@ -233,7 +236,43 @@ def test_the_newton_stop_needs_the_binding_pieces_at_the_top():
     search must go on to the optimum, not stop on the velocity piece's tiny step."""
     coeffs = np.array([[1.0], [0.45685], [0.18504]])
     start = exact.single_term_minimizers()[0][:1]
-    _, peaks = exact._slp(start.copy(), coeffs)
+    _, peaks = exact.search.slp(start.copy(), coeffs)
     _, best = exact.minimize_shapes(coeffs, table=False)
     ours = exact.shape_costs(peaks, coeffs).max()
     assert ours <= exact.shape_costs(best, coeffs).max() * (1 + ROUNDING)
+
+
+#: A limit is reached when the joint's own peak (at its own duration) is this close to it.
+REACHED = 1e-6
+
+
+@pytest.mark.parametrize("solver", ["exact", "apso"])
+def test_regime_names_the_limits_a_joint_reaches(solver):
+    """Each joint alone: its regime names exactly the limits its certified peaks reach."""
+    from beztraj.solvers.solution import Regime
+
+    rng = np.random.default_rng(1107)
+    n = 40
+    d = rng.uniform(0.01, 3.0, n) * rng.choice([-1.0, 1.0], n)
+    v, a, j = (10.0 ** rng.uniform(-1.0, 1.0, n) for _ in range(3))
+    d[:2] = 0.0  # stationary joints reach nothing
+    seen = set()
+    for k in range(n):
+        traj = beztraj.plan([0.0], [d[k]], [v[k]], [a[k]], [j[k]], solver=solver)
+        regime = Regime(int(traj.solution.regimes[0]))
+        ratios = np.array(
+            [
+                traj.peak_velocity[0] / v[k],
+                traj.peak_acceleration[0] / a[k],
+                traj.peak_jerk[0] / j[k],
+            ]
+        )
+        reached = np.flatnonzero(ratios >= 1.0 - REACHED)
+        if d[k] == 0.0:
+            assert regime is Regime.NONE
+        elif reached.size == 1:
+            assert regime == Regime(int(reached[0])), (k, ratios)
+        else:
+            assert regime is Regime.MIXED, (k, ratios)
+        seen.add(regime)
+    assert {Regime.NONE, Regime.MIXED} <= seen and len(seen) >= 4

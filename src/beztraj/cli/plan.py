@@ -33,6 +33,7 @@ from beztraj.motion import sample_times
 from beztraj.planner import DEFAULT_SOLVER, plan_problem
 from beztraj.problem import as_seed
 from beztraj.solvers import SOLVERS
+from beztraj.solvers.solution import Regime
 from beztraj.trajectory import Trajectory
 
 __all__ = [
@@ -117,6 +118,7 @@ def register(sub: Any) -> None:
 def trajectory_summary(traj: Trajectory) -> dict[str, Any]:
     """The ``--json`` document: duration, solver and one entry per joint (SI units)."""
     joints = []
+    regimes = traj.solution.regimes
     for k, name in enumerate(traj.joint_names):
         joints.append(
             {
@@ -125,6 +127,7 @@ def trajectory_summary(traj: Trajectory) -> dict[str, Any]:
                 "m_t": float(traj.m_t[k]),
                 "m_p": float(traj.m_p[k]),
                 "sync_factor": float(traj.sync_factors[k]),
+                "regime": None if regimes is None else Regime(int(regimes[k])).label,
                 "peak_velocity": float(traj.peak_velocity[k]),
                 "peak_acceleration": float(traj.peak_acceleration[k]),
                 "peak_jerk": float(traj.peak_jerk[k]),
@@ -199,7 +202,7 @@ def _check_outputs(args: argparse.Namespace) -> dict[str, str]:
     if args.ros is not None:
         suffixes["--ros"] = check_output_path(args.ros, ROS_SUFFIXES, "--ros")
         if suffixes["--ros"] != ".json":
-            encode_joint_trajectory({}, suffixes["--ros"])  # fails now if PyYAML is missing
+            encode_joint_trajectory({}, suffixes["--ros"], "--ros")  # fails now without PyYAML
     if args.samples is not None and args.ros is not None:
         if Path(args.samples).resolve() == Path(args.ros).resolve():
             raise InputError("--ros: same file as --samples")
@@ -243,10 +246,11 @@ def run(args: argparse.Namespace) -> int:
         samples = sample_motion(traj, args.dt, traj.joint_names)
         outputs: dict[str, tuple[str, bytes]] = {}
         if "--samples" in suffixes:
-            outputs["--samples"] = (args.samples, encode_samples(samples, suffixes["--samples"]))
+            data = encode_samples(samples, suffixes["--samples"], "--samples")
+            outputs["--samples"] = (args.samples, data)
         if "--ros" in suffixes:
             doc = joint_trajectory_from_samples(samples)
-            outputs["--ros"] = (args.ros, encode_joint_trajectory(doc, suffixes["--ros"]))
+            outputs["--ros"] = (args.ros, encode_joint_trajectory(doc, suffixes["--ros"], "--ros"))
         _write_all(outputs)
     if args.json:
         sys.stdout.write(json.dumps(trajectory_summary(traj), allow_nan=False) + "\n")

@@ -1,4 +1,4 @@
-"""The paper's figures and a self-contained HTML report (``beztraj paper --out DIR``).
+"""The paper's figures and a self-contained HTML report (written by ``beztraj paper``).
 
 :func:`paper_results` computes everything the figures and tables show: the 6-DOF
 case of Table 1 (default solver, and APSO for the swarm's history), the S-curve and
@@ -22,15 +22,17 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from beztraj import __version__, paper
+from beztraj import __version__
+from beztraj.api import plan, plan_problem
 from beztraj.baselines import SCurve, SineJerkSCurve, TimeScaled
 from beztraj.errors import InputError
 from beztraj.motion import Motion
-from beztraj.planner import plan, plan_problem
+from beztraj.paper import cases as paper
+from beztraj.paper.cases import ERRATA
 from beztraj.trajectory import Trajectory
 from beztraj.vibration import (
-    BaseModel,
     BaseResponse,
+    FlexibleBase,
     ResidualVibration,
     SensitivityCurve,
     residual_vibration,
@@ -54,30 +56,6 @@ __all__ = [
 FIG_JOINT = 3
 #: Observation window of the residual vibration after the motion, s.
 WINDOW = 1.0
-
-#: The paper's errata, as the report lists them (see also README.md).
-ERRATA = (
-    "Eq 7, matrix M: the row for u⁶ is printed 210 −1260 3150 −4200 −3150 −1260 210; "
-    "its fifth entry is +3150 (C(10,4)·C(6,2)). beztraj works in the Bernstein basis "
-    "and never uses the matrix.",
-    "Eq 22 drops ω_n from the damping term; the correct equation, used here, is "
-    "ẍ + 2ξω_n ẋ + ω_n² x = (m₂/m₁)·a.",
-    "Bounds: the paper allows 0 ≤ W_j ≤ 1, but du/dt_r at t_r = 1/2 is 1.5 − 2·m_t, so "
-    "the time law runs backwards for m_t > 0.75 (Fig 1, dashed). beztraj searches "
-    "m_t ∈ [0, 0.75], m_p ∈ [0, 1.5].",
-    "Eq 12's last sentence and Table 2's caption say “acceleration” twice; the second "
-    "means jerk. “Calculating Equation (9) using Equation (8) yields Equation (11)” "
-    "means eq 10 with eq 8.",
-    "Peaks must not be under-estimated: a maximum taken on sample points misses the "
-    "true one between samples. beztraj certifies every peak (bracketing plus Newton "
-    "refinement, checked against an independent oracle).",
-    "APSO step scale: the paper does not relate α to the parameter ranges (m_t spans "
-    "0.75, m_p spans 1.5). beztraj keeps the printed α_k = 0.7^k in raw parameter units.",
-    "Fig 7/8 comparison profile: Wu et al.'s locally asymmetric 15-segment sine-jerk "
-    "profile (α = 1, β = 0.972) is not specified in the paper; the sine-jerk profile "
-    "here is the symmetric sine-jerk S-curve, so its residual vibration is not the "
-    "paper's 4.8 µm.",
-)
 
 #: File name and caption of each figure, in report order.
 FIGURES = (
@@ -114,7 +92,7 @@ class PaperResults:
         The Table 4 move: ``"Bezier"`` and ``"sine-jerk"`` stretched to 1 s.
     table4_own : dict of str to Motion
         The same profiles at their own minimal durations.
-    base : BaseModel
+    base : FlexibleBase
         The base of §4.2.
     responses : dict of str to BaseResponse
         Simulated base response to each ``table4`` profile.
@@ -132,7 +110,7 @@ class PaperResults:
     sine_jerk: Motion
     table4: dict[str, Motion]
     table4_own: dict[str, Motion]
-    base: BaseModel
+    base: FlexibleBase
     responses: dict[str, BaseResponse]
     residuals: dict[str, ResidualVibration]
     sensitivity: dict[str, SensitivityCurve]
@@ -161,7 +139,7 @@ def paper_results(seed: int = 0) -> PaperResults:
     move = paper.table4_move()
     own: dict[str, Motion] = {"Bezier": plan(*move, seed=seed), "sine-jerk": SineJerkSCurve(*move)}
     common: dict[str, Motion] = {k: TimeScaled(m, t4["duration"]) for k, m in own.items()}
-    base = BaseModel(t4["mass_ratio"], t4["natural_frequency"], t4["damping_ratio"])
+    base = paper.TABLE4_BASE
     responses = {k: simulate_base(m, base, window=WINDOW) for k, m in common.items()}
     residuals = {k: residual_vibration(m, base, window=WINDOW) for k, m in common.items()}
     sensitivity = {k: sensitivity_curve(m, base, window=WINDOW) for k, m in common.items()}
@@ -488,7 +466,9 @@ Both profiles are stretched to the paper's common {t4["duration"]:g} s.</p>
 """
 
 
-def write_paper_outputs(out_dir: str | Path, *, seed: int = 0) -> list[Path]:
+def write_paper_outputs(
+    out_dir: str | Path, *, seed: int = 0, field: str = "out_dir"
+) -> list[Path]:
     """Write every paper figure as PNG and ``report.html`` into ``out_dir``.
 
     Parameters
@@ -497,6 +477,8 @@ def write_paper_outputs(out_dir: str | Path, *, seed: int = 0) -> list[Path]:
         Output folder; created if missing (its parent must exist).
     seed : int
         APSO seed.
+    field : str
+        The name of ``out_dir`` in error messages.
 
     Returns
     -------
@@ -511,13 +493,13 @@ def write_paper_outputs(out_dir: str | Path, *, seed: int = 0) -> list[Path]:
         If matplotlib (the ``plot`` extra) is missing.
     """
     from beztraj import plots
-    from beztraj.io.export import write_bytes
+    from beztraj.io.atomic import write_file
 
     out = Path(out_dir)
     if out.exists() and not out.is_dir():
-        raise InputError(f"--out: not a folder: {str(out)!r}")
+        raise InputError(f"{field}: not a folder: {str(out)!r}")
     if not out.parent.is_dir():
-        raise InputError(f"--out: parent folder does not exist: {str(out.parent)!r}")
+        raise InputError(f"{field}: parent folder does not exist: {str(out.parent)!r}")
     plots._mpl()  # fail before any computation if matplotlib is missing
     out.mkdir(exist_ok=True)
     results = paper_results(seed)
@@ -530,6 +512,6 @@ def write_paper_outputs(out_dir: str | Path, *, seed: int = 0) -> list[Path]:
         images[name] = path.read_bytes()
         written.append(path)
     report = out / "report.html"
-    write_bytes(report, render_html(results, images).encode("utf-8"), "--out")
+    write_file(report, render_html(results, images).encode("utf-8"), field)
     written.append(report)
     return written
