@@ -33,18 +33,17 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Protocol, runtime_checkable
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from beztraj._types import FloatArray
 from beztraj.errors import InputError
 from beztraj.motion import Motion
 
 __all__ = [
-    "BaseModel",
+    "FlexibleBase",
     "BaseResponse",
-    "PiecewiseSmooth",
     "ResidualVibration",
     "SensitivityCurve",
     "TABLE4_BASE",
@@ -53,7 +52,6 @@ __all__ = [
     "simulate_base",
 ]
 
-FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]
 
 #: Default simulation samples per damped period: the sampled peak-to-peak then
@@ -71,15 +69,6 @@ _PHI_SERIES_RADIUS = 0.5
 _PHI_SERIES_TERMS = 20
 #: Most samples one simulation may use.
 _MAX_SAMPLES = 20_000_000
-
-
-@runtime_checkable
-class PiecewiseSmooth(Protocol):
-    """A motion that reports the times where its acceleration is not smooth."""
-
-    @property
-    def breakpoints(self) -> FloatArray:
-        """Sorted times in ``[0, duration]``, s, where a derivative jumps; shape (k,)."""
 
 
 def _finite_number(
@@ -107,7 +96,7 @@ def _finite_number(
 
 
 @dataclass(frozen=True)
-class BaseModel:
+class FlexibleBase:
     r"""The flexible base of eq 21-22: mass ratio, natural frequency, damping ratio.
 
     Parameters
@@ -121,7 +110,7 @@ class BaseModel:
 
     Examples
     --------
-    >>> base = BaseModel()
+    >>> base = FlexibleBase()
     >>> round(base.natural_frequency / (2 * math.pi), 3)     # 24 Hz (Table 4 case)
     24.001
     >>> round(base.damped_period, 6)
@@ -168,13 +157,13 @@ class BaseModel:
         r"""The modal pole :math:`\lambda = -\xi\omega_n + i\omega_d`, 1/s."""
         return complex(-self.damping_ratio * self.natural_frequency, self.damped_frequency)
 
-    def with_natural_frequency(self, natural_frequency: float) -> BaseModel:
+    def with_natural_frequency(self, natural_frequency: float) -> FlexibleBase:
         """The same base with another natural frequency, rad/s."""
-        return BaseModel(self.mass_ratio, natural_frequency, self.damping_ratio)
+        return FlexibleBase(self.mass_ratio, natural_frequency, self.damping_ratio)
 
 
 #: The paper's base (§4.2): m2/m1 = 0.1, 24 Hz, 3 % damping.
-TABLE4_BASE = BaseModel(mass_ratio=0.1, natural_frequency=150.8, damping_ratio=0.03)
+TABLE4_BASE = FlexibleBase(mass_ratio=0.1, natural_frequency=150.8, damping_ratio=0.03)
 
 
 @dataclass(frozen=True)
@@ -325,12 +314,6 @@ def _grid(duration: float, horizon: float, dt: float, breakpoints: FloatArray) -
     return np.sort(np.concatenate([uniform[keep], inner, inner]))
 
 
-def _breakpoints(motion: Motion) -> FloatArray:
-    if isinstance(motion, PiecewiseSmooth):
-        return np.asarray(motion.breakpoints, dtype=np.float64)
-    return np.array([0.0, motion.duration])
-
-
 def _acceleration_on_grid(motion: Motion, joint: int, t: FloatArray) -> FloatArray:
     """Acceleration at ``t``; at a repeated time, the left then the right limit."""
     repeated_first = np.zeros(t.size, dtype=bool)
@@ -340,7 +323,7 @@ def _acceleration_on_grid(motion: Motion, joint: int, t: FloatArray) -> FloatArr
     query = t.copy()
     query[repeated_first] = np.nextafter(t[repeated_first], -np.inf)
     query[repeated_second] = np.nextafter(t[repeated_second], np.inf)
-    acc: FloatArray = motion._evaluate(query)[2][:, joint]
+    acc: FloatArray = motion.evaluate_unchecked(query)[2][:, joint]
     return acc
 
 
@@ -357,13 +340,13 @@ def _check_common(motion: Motion, joint: int, window: float) -> tuple[int, float
     return int(joint), window
 
 
-def _default_dt(model: BaseModel) -> float:
+def _default_dt(model: FlexibleBase) -> float:
     return min(_MAX_DEFAULT_DT, model.damped_period / _SAMPLES_PER_PERIOD)
 
 
 def simulate_base(
     motion: Motion,
-    model: BaseModel = TABLE4_BASE,
+    model: FlexibleBase = TABLE4_BASE,
     *,
     joint: int = 0,
     window: float = 1.0,
@@ -375,7 +358,7 @@ def simulate_base(
     ----------
     motion : Motion
         Any beztraj motion; joint ``joint`` drives the base.
-    model : BaseModel
+    model : FlexibleBase
         The base.
     joint : int
         Index of the driving joint.
@@ -393,7 +376,7 @@ def simulate_base(
     --------
     >>> from beztraj.baselines import SCurve
     >>> move = SCurve([0.0], [0.8], [1.24], [6.0], [80.0])
-    >>> resp = simulate_base(move, BaseModel(), window=0.5)
+    >>> resp = simulate_base(move, FlexibleBase(), window=0.5)
     >>> bool(resp.t[-1] == move.duration + 0.5), bool(abs(resp.x[0]) == 0.0)
     (True, True)
     """
@@ -404,7 +387,7 @@ def simulate_base(
     horizon = motion.duration + window
     if horizon / dt > _MAX_SAMPLES:
         raise InputError(f"dt: {dt!r} s gives more than {_MAX_SAMPLES} samples")
-    t = _grid(motion.duration, horizon, dt, _breakpoints(motion))
+    t = _grid(motion.duration, horizon, dt, np.asarray(motion.breakpoints, dtype=np.float64))
     force = model.mass_ratio * _acceleration_on_grid(motion, joint, t)
     z = modal_response_foh(t, force, model.pole)
     wd = model.damped_frequency
@@ -416,7 +399,8 @@ def simulate_base(
 def _quadrature_nodes(motion: Motion, shortest_period: float) -> tuple[FloatArray, FloatArray]:
     """Gauss-Legendre nodes and weights on ``[0, T]``, panels split at breakpoints, s."""
     duration = motion.duration
-    edges = np.union1d(np.clip(_breakpoints(motion), 0.0, duration), [0.0, duration])
+    cuts = np.asarray(motion.breakpoints, dtype=np.float64)
+    edges = np.union1d(np.clip(cuts, 0.0, duration), [0.0, duration])
     panel = shortest_period / _PANELS_PER_PERIOD
     nodes_std, weights_std = np.polynomial.legendre.leggauss(_GAUSS_NODES)
     nodes = []
@@ -439,7 +423,7 @@ def _end_states(motion: Motion, joint: int, mass_ratio: float, poles: ComplexArr
     tau, w = _quadrature_nodes(motion, shortest)
     if tau.size == 0:
         return np.zeros(poles.shape, dtype=np.complex128)
-    force = mass_ratio * motion._evaluate(tau)[2][:, joint]
+    force = mass_ratio * motion.evaluate_unchecked(tau)[2][:, joint]
     kernel = np.exp(poles[:, None] * (motion.duration - tau)[None, :])
     out: ComplexArray = (kernel @ (w * force)).astype(np.complex128)
     return out
@@ -490,7 +474,7 @@ def free_peak_to_peak(z0: ComplexArray, pole: ComplexArray, window: float) -> Fl
 
 def residual_vibration(
     motion: Motion,
-    model: BaseModel = TABLE4_BASE,
+    model: FlexibleBase = TABLE4_BASE,
     *,
     joint: int = 0,
     window: float = 1.0,
@@ -502,7 +486,7 @@ def residual_vibration(
     ----------
     motion : Motion
         Any beztraj motion; joint ``joint`` drives the base.
-    model : BaseModel
+    model : FlexibleBase
         The base (eq 22 with the corrected damping term).
     joint : int
         Index of the driving joint.
@@ -541,7 +525,7 @@ def residual_vibration(
 
 def sensitivity_curve(
     motion: Motion,
-    model: BaseModel = TABLE4_BASE,
+    model: FlexibleBase = TABLE4_BASE,
     frequencies_hz: ArrayLike | None = None,
     *,
     joint: int = 0,
@@ -559,7 +543,7 @@ def sensitivity_curve(
     ----------
     motion : Motion
         Any beztraj motion.
-    model : BaseModel
+    model : FlexibleBase
         Supplies mass ratio and damping ratio.
     frequencies_hz : array_like, shape (n,), optional
         Natural frequencies, Hz, each ``> 0``.
