@@ -23,8 +23,8 @@ from _common import T1, machine, median_time
 from bench_vs_ruckig import random_problems, ruckig_duration
 
 import beztraj
-from beztraj.solvers import JointLimits
-from beztraj.solvers.compiled import solve_compiled
+from beztraj.solvers.exact import solve_exact
+from beztraj.timing import JointMoves
 
 
 def import_time(runs: int = 7) -> float:
@@ -38,9 +38,9 @@ def import_time(runs: int = 7) -> float:
     return float(np.median(times))
 
 
-def joints_of(start, goal, v, a, j) -> JointLimits:
+def joints_of(start, goal, v, a, j) -> JointMoves:
     """The flat joints of problems (N, n_dof), as plan_batch hands them to the solver."""
-    return JointLimits(
+    return JointMoves(
         np.abs(np.asarray(goal) - np.asarray(start)).ravel(),
         np.asarray(v, dtype=float).ravel().copy(),
         np.asarray(a, dtype=float).ravel().copy(),
@@ -79,11 +79,11 @@ def main() -> None:
         limits = joints_of(*p)
         t_rk.append(median_time(lambda p=p: ruckig_duration(otg, inp, out, *p), 20))
         t_plan.append(median_time(lambda p=p: beztraj.plan(*p), 5))
-        t_solve.append(median_time(lambda lim=limits: solve_compiled(lim), 5))
+        t_solve.append(median_time(lambda lim=limits: solve_exact(lim), 5))
     rk = float(np.median(t_rk))
     print(f"\n# single plan, {args.single} random 6-DOF problems (over problems)")
     print(f"ruckig calculate        {rk * 1e6:9.2f} us (median)")
-    for name, values in (("beztraj.plan", t_plan), ("solve_compiled alone", t_solve)):
+    for name, values in (("beztraj.plan", t_plan), ("solve_exact alone", t_solve)):
         med, p99 = float(np.median(values)), float(np.quantile(values, 0.99))
         print(
             f"{name:<22}  median {med * 1e6:8.2f} us  ratio {med / rk:6.2f}x (<= 2x)   "
@@ -104,7 +104,7 @@ def main() -> None:
     solve_times, fallbacks = {}, {}
     for threads in (1, 2):
         t0 = time.perf_counter()
-        sol = solve_compiled(limits, threads=threads)
+        sol = solve_exact(limits, threads=threads)
         solve_times[threads] = time.perf_counter() - t0
         fallbacks[threads] = sol.fallbacks
     same = bool(np.array_equal(sol.durations.reshape(args.batch, 6).max(axis=1), res.duration))
@@ -117,7 +117,7 @@ def main() -> None:
     )
     for threads, t in solve_times.items():
         print(
-            f"solve_compiled, {threads} thr.  {t:8.3f} s  ({t / n * 1e6:6.2f} us/problem)  "
+            f"solve_exact, {threads} thr.     {t:8.3f} s  ({t / n * 1e6:6.2f} us/problem)  "
             f"ratio {t / t_loop:6.2f}x; fallbacks {fallbacks[threads]} of {6 * n} joints"
         )
     print(f"plan_batch's durations equal the compiled solver's: {same}")

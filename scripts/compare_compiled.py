@@ -5,8 +5,8 @@
 Draws joints over every regime (log-uniform distance and limits, as
 tests/test_compiled.py, plus the joints of random 6-DOF problems as
 benchmarks/bench_vs_ruckig.py draws them), solves them with
-:func:`beztraj.solvers.compiled.solve_compiled` and with the numpy reference
-:func:`beztraj.solvers.exact.solve_exact`, and prints the largest relative duration
+:func:`beztraj.solvers.exact.solve_exact` (compiled) and with the numpy reference
+:func:`beztraj.solvers.exact.solve_exact_reference`, and prints the largest relative duration
 difference, the joints beyond 1e-9, the fallback count, and the largest loss
 against the direct multi-start solve (``minimize_shapes(table=False)``) on the
 first ``--direct`` joints without a single-limit certificate. Exit code 1 when a
@@ -21,15 +21,16 @@ import time
 
 import numpy as np
 
-from beztraj import profile
-from beztraj.solvers import JointLimits, exact, solve_exact
-from beztraj.solvers.compiled import solve_compiled
+from beztraj import timing
+from beztraj.solvers import exact
+from beztraj.solvers.exact import data, solve_exact, solve_exact_reference
+from beztraj.timing import JointMoves
 
 #: The issue's agreement in duration (relative).
 RTOL = 1e-9
 
 
-def draw(rng: np.random.Generator, n: int) -> JointLimits:
+def draw(rng: np.random.Generator, n: int) -> JointMoves:
     """Half log-uniform joints, half joints of random 6-DOF problems."""
     half = n // 2
     d = np.concatenate(
@@ -38,7 +39,7 @@ def draw(rng: np.random.Generator, n: int) -> JointLimits:
     v = np.concatenate([10.0 ** rng.uniform(-1, 1.5, half), rng.uniform(0.5, 10.0, n - half)])
     a = np.concatenate([10.0 ** rng.uniform(-1, 2, half), rng.uniform(0.5, 20.0, n - half)])
     j = np.concatenate([10.0 ** rng.uniform(-1, 3, half), rng.uniform(0.5, 100.0, n - half)])
-    return JointLimits(d, v, a, j)
+    return JointMoves(d, v, a, j)
 
 
 def main() -> int:
@@ -50,9 +51,9 @@ def main() -> int:
     args = ap.parse_args()
     limits = draw(np.random.default_rng(args.seed), args.joints)
     t0 = time.perf_counter()
-    ours = solve_compiled(limits)
+    ours = solve_exact(limits)
     t1 = time.perf_counter()
-    ref = solve_exact(limits)
+    ref = solve_exact_reference(limits)
     t2 = time.perf_counter()
     rel = (ours.durations - ref.durations) / np.where(ref.durations > 0, ref.durations, 1.0)
     print(f"joints {args.joints}: compiled {t1 - t0:.2f} s, numpy {t2 - t1:.2f} s")
@@ -62,12 +63,12 @@ def main() -> int:
     print(f"joints better than numpy by > {RTOL:g}: {int(np.sum(rel < -RTOL))}")
     coeffs = exact.joint_coefficients(limits)
     norm = coeffs / coeffs.max(axis=0)
-    terms = exact._single_term_powers()[:, :, None] * norm[None]
+    terms = data.single_term_powers()[:, :, None] * norm[None]
     own = terms[[0, 1, 2], [0, 1, 2]]
     certified = ((terms <= own[:, None, :]).all(axis=1) & (norm > 0.0)).any(axis=0)
     mixed = np.flatnonzero(~certified)[: args.direct]
     _, peaks = exact.minimize_shapes(coeffs[:, mixed], table=False)
-    direct = profile.duration_from_peaks(
+    direct = timing.duration_from_peaks(
         peaks,
         limits.distance[mixed],
         limits.max_velocity[mixed],

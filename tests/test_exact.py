@@ -5,7 +5,7 @@ import pytest
 from scipy.optimize import minimize
 
 import beztraj
-from beztraj import bezier_profile, paper
+from beztraj import bezier_profile, kernel, paper
 from beztraj.solvers import exact, solve_apso, solve_exact
 from beztraj.timing import JointMoves
 
@@ -117,8 +117,10 @@ def test_extreme_ratios_stay_finite_and_certified():
     limits = JointMoves(d, np.array([1e6, 1e-6, 1.0, 1e-8]), np.ones(4), np.array([1, 1, 1e12, 1]))
     sol = solve_exact(limits)
     assert np.all(np.isfinite(sol.durations)) and np.all(sol.durations > 0)
-    np.testing.assert_array_equal(
-        sol.normalized_peaks, bezier_profile.normalized_peaks(sol.m_t, sol.m_p)
+    # The certified peaks of the runtime kernel, and the numpy reference's to 1e-12.
+    np.testing.assert_array_equal(sol.normalized_peaks, kernel.normalized_peaks(sol.m_t, sol.m_p))
+    np.testing.assert_allclose(
+        sol.normalized_peaks, bezier_profile.normalized_peaks(sol.m_t, sol.m_p), rtol=1e-12
     )
     peaks = sol.normalized_peaks
     T = sol.durations

@@ -9,7 +9,8 @@ import numpy as np
 import oracle
 import pytest
 
-from beztraj import _ckernel, kernel, profile
+from beztraj import _ckernel, kernel, timing
+from beztraj import bezier_profile as profile
 
 #: The issue's agreement of the compiled peaks with the numpy reference. Both locate
 #: each maximum to 1e-9 in time (a value error ~1e-18) and evaluate it with a few
@@ -107,12 +108,13 @@ def test_cbrt_is_exact_under_scaling_by_powers_of_eight():
     assert kernel.cbrt([0.0, 27.0]).tolist() == [0.0, 3.0]
 
 
-def test_duration_matches_the_numpy_reference_and_scales_by_powers_of_two():
+def test_duration_matches_eq_14_in_numpy_and_scales_by_powers_of_two():
     rng = np.random.default_rng(9)
     peaks = profile.normalized_peaks(rng.uniform(0, 0.75, 500), rng.uniform(0, 1.5, 500))
     d, v, a, j = (10.0 ** rng.uniform(-2, 2, 500) for _ in range(4))
     ours = kernel.duration_from_peaks(peaks, d, v, a, j)
-    ref = profile.duration_from_peaks(peaks, d, v, a, j)
+    terms = [d * peaks[0] / v, np.sqrt(d * peaks[1] / a), np.cbrt(d * peaks[2] / j)]
+    ref = np.maximum.reduce(terms) * (1.0 + 1e-14)
     # Only the cube roots may differ, by < 1 ulp each.
     np.testing.assert_allclose(ours, ref, rtol=4e-16)
     k, s = 2.0**5, 2.0**-3
@@ -121,5 +123,20 @@ def test_duration_matches_the_numpy_reference_and_scales_by_powers_of_two():
     assert kernel.duration_from_peaks(peaks[:, :1], 0.0, 1.0, 1.0, 1.0).tolist() == [0.0]
 
 
-def test_round_up_is_the_reference_constant():
-    assert kernel.DURATION_ROUND_UP == profile.DURATION_ROUND_UP
+def test_eq_14_has_one_implementation():
+    # timing (every runtime path's eq 14) computes its terms in the kernel, and its
+    # duration equals the compiled solver's C routine to the bit.
+    rng = np.random.default_rng(10)
+    peaks = kernel.normalized_peaks(rng.uniform(0, 0.75, 300), rng.uniform(0, 1.5, 300))
+    d, v, a, j = (10.0 ** rng.uniform(-3, 3, 300) for _ in range(4))
+    terms = timing.limit_terms(peaks, d, v, a, j)
+    assert np.array_equal(terms[2], kernel.cbrt(d * peaks[2] / j))
+    assert np.array_equal(terms[:2], np.stack([d * peaks[0] / v, np.sqrt(d * peaks[1] / a)]))
+    assert np.array_equal(
+        timing.duration_from_peaks(peaks, d, v, a, j), kernel.duration_from_peaks(peaks, d, v, a, j)
+    )
+    assert np.array_equal(timing.time_scales(d, v, a, j)[2], kernel.cbrt(d / j))
+
+
+def test_round_up_is_one_constant():
+    assert kernel.DURATION_ROUND_UP == timing.DURATION_ROUND_UP == 1.0 + 1e-14

@@ -120,10 +120,10 @@ def test_small_problem_takes_arrays_and_tuples_and_names():
 
 
 def array_path(limits: JointMoves, n: int):
-    """Solve the joints padded past SMALL_DOF, so solve_exact takes the array path."""
+    """Solve the joints padded past SMALL_DOF, so the numpy solver takes the array path."""
     reps = SMALL_DOF // n + 1
     tiled = JointMoves(*(np.tile(x, reps) for x in vars_of(limits)))
-    sol = solve_exact(tiled)
+    sol = exact.solve_exact_reference(tiled)
     return sol.m_t[:n], sol.m_p[:n], sol.durations[:n], sol.normalized_peaks[:, :n]
 
 
@@ -170,14 +170,15 @@ def test_float_certificate_equals_the_array_path(joints):
 
 
 def test_solve_exact_takes_the_float_certificate_for_a_few_joints():
+    # (The numpy reference solver's fast path; at run time the compiled one runs.)
     one = np.ones(3)
     jerk_limited = (one, 10 * one, 10 * one, one)
-    sol = solve_exact(JointMoves(*jerk_limited))
+    sol = exact.solve_exact_reference(JointMoves(*jerk_limited))
     assert not sol.durations.flags.writeable  # the float path's read-only table
     np.testing.assert_array_equal(sol.m_t, exact.single_term_minimizers()[0][2, 0])
     ref = timing.duration_from_peaks(sol.normalized_peaks, *jerk_limited)
     np.testing.assert_array_equal(sol.durations, ref)
-    mixed = solve_exact(JointMoves(one, one, 2 * one, 5 * one))  # the array path
+    mixed = exact.solve_exact_reference(JointMoves(one, one, 2 * one, 5 * one))  # array path
     assert mixed.durations.flags.writeable
 
 
@@ -241,6 +242,7 @@ def test_edge_cases_of_the_fast_paths():
         make_problem(np.array(1.0), [1.0], [1.0], [1.0], [1.0])  # 0-d: the general checks
     empty = JointMoves(*(np.zeros(0) for _ in range(4)))
     assert solve_exact(empty).durations.shape == (0,)
+    assert exact.solve_exact_reference(empty).durations.shape == (0,)
     duration, factors = time_synchronize([0.0, 0.0])
     assert duration == 0.0 and not factors.flags.writeable and not factors.any()
 
@@ -261,7 +263,7 @@ def test_a_joint_plans_to_the_bit_alone_in_a_batch_and_beside_a_mixed_joint():
     d = 10.0 ** rng.uniform(-3, 3, n)
     v, a, j = (10.0 ** rng.uniform(-3, 3, n) for _ in range(3))
     limits = JointMoves(d, v, a, j)
-    batch = solve_exact(limits)  # > 32 joints: the array path
+    batch = exact.solve_exact_reference(limits)  # > 32 joints: the array path
     alone = [
         exact.certificate.certified_small(JointMoves(*(np.array([x[k]]) for x in (d, v, a, j))))
         for k in range(n)

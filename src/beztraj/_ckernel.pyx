@@ -114,6 +114,24 @@ def durations(const double[:, ::1] peaks, const double[::1] distance,
             out[i] = bz_duration(p, distance[i], v[i], a[i], j[i])
 
 
+def limit_terms(const double[:, ::1] peaks, const double[::1] distance,
+                const double[::1] v, const double[::1] a, const double[::1] j,
+                double[:, ::1] out):
+    """Eq 14's three terms for peaks (3, n) and (n,) distances and limits, into (3, n)."""
+    cdef Py_ssize_t i, n = distance.shape[0]
+    cdef double p[3]
+    cdef double t[3]
+    with nogil:
+        for i in range(n):
+            p[0] = peaks[0, i]
+            p[1] = peaks[1, i]
+            p[2] = peaks[2, i]
+            bz_limit_terms(p, distance[i], v[i], a[i], j[i], t)
+            out[0, i] = t[0]
+            out[1, i] = t[1]
+            out[2, i] = t[2]
+
+
 def cbrt(const double[::1] x, double[::1] out):
     """The kernel's cube root of x (n,) into out (n,)."""
     cdef Py_ssize_t i, n = x.shape[0]

@@ -116,6 +116,8 @@ def plan_batch(
     max_velocity: ArrayLike,
     max_acceleration: ArrayLike,
     max_jerk: ArrayLike,
+    *,
+    threads: int = 1,
 ) -> BatchResult:
     """Plan ``N`` problems with the exact solver and time synchronization, vectorized.
 
@@ -128,6 +130,9 @@ def plan_batch(
         Joint positions.
     max_velocity, max_acceleration, max_jerk : array_like, shape (N, n_dof) or (n_dof,)
         Limits > 0 (units/s, units/s², units/s³); a single row applies to all.
+    threads : int, optional
+        Threads the compiled solver's loop runs on (the GIL is released); the
+        result does not depend on it.
 
     Returns
     -------
@@ -138,6 +143,8 @@ def plan_batch(
     ValueError
         (:class:`~beztraj.errors.InputError`) naming the bad field.
     """
+    if isinstance(threads, bool) or not isinstance(threads, (int, np.integer)) or threads < 1:
+        raise InputError(f"threads: must be an integer >= 1, got {threads!r}")
     q0 = _array("start", start)
     if q0.ndim != 2 or q0.shape[0] == 0 or not 0 < q0.shape[1] <= MAX_DOF:
         raise InputError(f"start: must have shape (N, n_dof) with N, n_dof >= 1, got {q0.shape}")
@@ -162,7 +169,8 @@ def plan_batch(
     check_numerical_range(q0, q1, v, a, j)  # the range make_problem enforces for plan()
     distance = np.abs(q1 - q0)
     sol = solve_exact(
-        JointMoves(distance.ravel(), v.ravel().copy(), a.ravel().copy(), j.ravel().copy())
+        JointMoves(distance.ravel(), v.ravel().copy(), a.ravel().copy(), j.ravel().copy()),
+        threads=int(threads),
     )
     shape = q0.shape
     joint_durations = sol.durations.reshape(shape)

@@ -14,7 +14,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 try:
-    from beztraj import _ckernel
+    # (Imported by its full name: a compiled module, not a package attribute.)
+    import beztraj._ckernel as _ckernel
 except ImportError as exc:  # pragma: no cover - only without a build
     raise ImportError(
         "beztraj._ckernel (the compiled kernel) is not built: install beztraj with "
@@ -22,7 +23,13 @@ except ImportError as exc:  # pragma: no cover - only without a build
         "and the Python headers"
     ) from exc
 
-__all__ = ["normalized_peaks", "duration_from_peaks", "cbrt", "DURATION_ROUND_UP"]
+__all__ = [
+    "DURATION_ROUND_UP",
+    "cbrt",
+    "duration_from_peaks",
+    "limit_terms",
+    "normalized_peaks",
+]
 
 FloatArray = NDArray[np.float64]
 
@@ -64,6 +71,57 @@ def normalized_peaks(m_t: ArrayLike, m_p: ArrayLike) -> FloatArray:
     return out.reshape((3,) + m_t.shape)
 
 
+def _broadcast(
+    peaks: ArrayLike, *columns: ArrayLike
+) -> tuple[FloatArray, list[FloatArray], tuple[int, ...]]:
+    """Peaks (3, n) and columns (n,), contiguous, broadcast together; and the shape."""
+    s = np.asarray(peaks, dtype=np.float64)
+    arrays = np.broadcast_arrays(*(np.asarray(x, dtype=np.float64) for x in columns), s[0])
+    shape = arrays[0].shape
+    # Each S_r broadcasts against the distances like the limits do.
+    lead = (1,) * (len(shape) - (s.ndim - 1))
+    s = s.reshape((3,) + lead + s.shape[1:])
+    flat_peaks = np.ascontiguousarray(np.broadcast_to(s, (3,) + shape).reshape(3, -1))
+    return flat_peaks, [_flat(x) for x in arrays[:-1]], shape
+
+
+def limit_terms(
+    peaks: ArrayLike,
+    distance: ArrayLike,
+    max_velocity: ArrayLike,
+    max_acceleration: ArrayLike,
+    max_jerk: ArrayLike,
+) -> FloatArray:
+    r"""The three terms of eq 14, :math:`(|D| S_1/v, \sqrt{|D| S_2/a}, \sqrt[3]{|D| S_3/j})`.
+
+    Parameters
+    ----------
+    peaks : array_like, shape (3, ...)
+        ``S_1, S_2, S_3`` (dimensionless).
+    distance : array_like, shape (...)
+        Displacement ``D`` (position units); its sign does not matter.
+    max_velocity, max_acceleration, max_jerk : array_like, shape (...)
+        Limits, units/s, units/s², units/s³, all ``> 0``.
+
+    Returns
+    -------
+    ndarray, shape (3, ...)
+        Seconds; the largest times :data:`DURATION_ROUND_UP` is
+        :func:`duration_from_peaks`, to the bit.
+
+    Examples
+    --------
+    >>> limit_terms([1.5, 6.0, 48.0], 2.0, 3.0, 12.0, 96.0).tolist()
+    [1.0, 1.0, 1.0]
+    """
+    flat_peaks, (d, v, a, j), shape = _broadcast(
+        peaks, distance, max_velocity, max_acceleration, max_jerk
+    )
+    out = np.empty((3, d.size))
+    _ckernel.limit_terms(flat_peaks, d, v, a, j, out)
+    return out.reshape((3,) + shape)
+
+
 def duration_from_peaks(
     peaks: ArrayLike,
     distance: ArrayLike,
@@ -78,7 +136,7 @@ def duration_from_peaks(
         \sqrt[3]{\frac{|D| S_3}{j_{max}}}\right) \cdot (1 + 10^{-14})
 
     The cube root is the kernel's own (:func:`cbrt`), exact under scaling by powers
-    of 8.
+    of 8; the compiled solver computes its durations with the same C routine.
 
     Parameters
     ----------
@@ -100,21 +158,11 @@ def duration_from_peaks(
     >>> round(float(duration_from_peaks([1.5, 6.0, 48.0], 2.0, 3.0, 12.0, 96.0)), 12)
     1.0
     """
-    s = np.asarray(peaks, dtype=np.float64)
-    d, v, a, j = np.broadcast_arrays(
-        *(
-            np.asarray(x, dtype=np.float64)
-            for x in (distance, max_velocity, max_acceleration, max_jerk)
-        ),
-        s[0],
-    )[:4]
-    shape = d.shape
-    # Each S_r broadcasts against the distances like the limits do.
-    lead = (1,) * (len(shape) - (s.ndim - 1))
-    s = s.reshape((3,) + lead + s.shape[1:])
-    flat_peaks = np.ascontiguousarray(np.broadcast_to(s, (3,) + shape).reshape(3, -1))
+    flat_peaks, (d, v, a, j), shape = _broadcast(
+        peaks, distance, max_velocity, max_acceleration, max_jerk
+    )
     out = np.empty(d.size)
-    _ckernel.durations(flat_peaks, _flat(d), _flat(v), _flat(a), _flat(j), out)
+    _ckernel.durations(flat_peaks, d, v, a, j, out)
     return out.reshape(shape)
 
 

@@ -32,7 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
-from beztraj import bezier_profile
+from beztraj import bezier_profile, kernel
 from beztraj._types import FloatArray
 from beztraj.errors import InputError
 from beztraj.motion import Motion, WrappedMotion, frozen_array
@@ -342,7 +342,7 @@ def shaped_peaks(
     --------
     >>> zv = make_shaper("zv", 150.8, 0.03)
     >>> p = shaped_peaks(0.3, 0.4, 1.0, zv)
-    >>> bool(np.all(p <= bezier_profile.normalized_peaks(0.3, 0.4)))
+    >>> bool(np.all(p <= kernel.normalized_peaks(0.3, 0.4)))
     True
     """
     t = np.linspace(0.0, duration + shaper.delay, n_samples)
@@ -397,7 +397,7 @@ def _optimize_joint(
     def unshaped_duration(x: FloatArray) -> float:
         m_t = float(np.clip(x[0], *bezier_profile.M_T_BOUNDS))
         m_p = float(np.clip(x[1], *bezier_profile.M_P_BOUNDS))
-        s = bezier_profile.normalized_peaks(m_t, m_p)
+        s = kernel.normalized_peaks(m_t, m_p)
         plain = float(duration_from_peaks(s, dist, *limits))
 
         def g(duration: float) -> float:

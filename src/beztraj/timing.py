@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
+from beztraj import kernel
 from beztraj._types import FloatArray
 
 __all__ = [
@@ -31,8 +32,9 @@ __all__ = [
 ]
 
 #: Durations are rounded up by this factor (about 45 ulp) so that peaks recomputed
-#: from them, ``|D| S_r / T**r``, never exceed a limit through rounding alone.
-DURATION_ROUND_UP = 1.0 + 1e-14
+#: from them, ``|D| S_r / T**r``, never exceed a limit through rounding alone. The
+#: compiled kernel's constant (``1 + 1e-14``): it and this module round alike.
+DURATION_ROUND_UP: float = kernel.DURATION_ROUND_UP
 
 
 @dataclass(frozen=True, eq=False, slots=True)
@@ -78,7 +80,8 @@ def time_scales(
     """
     d = np.asarray(distance, dtype=np.float64)
     v, a, j = (np.asarray(x, dtype=np.float64) for x in (max_velocity, max_acceleration, max_jerk))
-    out: FloatArray = np.stack([d / v, np.sqrt(d / a), np.cbrt(d / j)])
+    # The cube root is the kernel's (beztraj.kernel.cbrt), as in every eq 14 term.
+    out: FloatArray = np.stack([d / v, np.sqrt(d / a), kernel.cbrt(d / j)])
     return out
 
 
@@ -105,16 +108,10 @@ def limit_terms(
     ndarray, shape (3, ...)
         Seconds; the largest is the shape's minimal duration before the round-up.
     """
-    s1, s2, s3 = np.asarray(peaks, dtype=np.float64)
-    dist = np.abs(np.asarray(distance, dtype=np.float64))
-    out: FloatArray = np.stack(
-        [
-            dist * s1 / max_velocity,
-            np.sqrt(dist * s2 / max_acceleration),
-            np.cbrt(dist * s3 / max_jerk),
-        ]
-    )
-    return out
+    # Computed by the compiled kernel, the one implementation every runtime path uses
+    # (its cube root is exact under scaling by powers of 8; numpy's and the C
+    # library's disagree in the last bit on about half of the inputs).
+    return kernel.limit_terms(peaks, distance, max_velocity, max_acceleration, max_jerk)
 
 
 def duration_from_peaks(

@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from beztraj import bezier_profile
+from beztraj import bezier_profile, kernel
 from beztraj._types import FloatArray
 from beztraj.motion import Immutable, Motion, frozen_array
 
@@ -69,7 +69,7 @@ class BezierMotion(Immutable, Motion):
         setattr_(self, "m_p", frozen_array(m_p))
         setattr_(self, "_duration", float(duration))
         if normalized_peaks is None:
-            normalized_peaks = bezier_profile.normalized_peaks(self.m_t, self.m_p)
+            normalized_peaks = kernel.normalized_peaks(self.m_t, self.m_p)
         setattr_(self, "normalized_peaks", frozen_array(normalized_peaks))
 
     @property

@@ -24,7 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from beztraj import bezier_profile
+from beztraj import bezier_profile, kernel
 from beztraj.errors import InputError
 from beztraj.solvers.solution import (
     STATIONARY_SHAPE,
@@ -137,7 +137,7 @@ def solve_apso(
     moving = limits.distance > 0.0
     m_t = np.where(moving, g[:, 0], STATIONARY_SHAPE[0])
     m_p = np.where(moving, g[:, 1], STATIONARY_SHAPE[1])
-    peaks = bezier_profile.normalized_peaks(m_t, m_p)
+    peaks = kernel.normalized_peaks(m_t, m_p)
     terms = limit_terms(
         peaks, limits.distance, limits.max_velocity, limits.max_acceleration, limits.max_jerk
     )

@@ -8,7 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from beztraj import bezier_profile
+from beztraj import bezier_profile, kernel
 from beztraj._types import FloatArray
 from beztraj.timing import JointMoves, duration_from_peaks
 
@@ -109,7 +109,7 @@ def joint_durations(m_t: FloatArray, m_p: FloatArray, limits: JointMoves) -> Flo
     ndarray, shape (n, ...)
         Durations, s.
     """
-    peaks = bezier_profile.normalized_peaks(m_t, m_p)
+    peaks = kernel.normalized_peaks(m_t, m_p)
     extra = (1,) * (m_t.ndim - 1)
     return duration_from_peaks(
         peaks,

@@ -47,6 +47,11 @@ pieces are equal (a valley), or a point where three are (a vertex). The solver:
 The returned peaks are :func:`beztraj.bezier_profile.normalized_peaks` at the returned
 shape, so the limits hold with certified suprema. Everything is deterministic.
 
+At run time :func:`solve_exact` runs all of this compiled (:mod:`.compiled`, C99 in
+``csrc/bz_solver.c``), joint by joint; the numpy functions of this package are the
+reference the tests compare it against (:func:`solve_exact_reference`) and the
+fallback for a joint the compiled search cannot certify (counted).
+
 The package is split by stage: :mod:`.certificate` (step 1), :mod:`.search` with
 :mod:`.steps` and :mod:`.pieces` (step 2), :mod:`.table` with its loader
 :mod:`.data` (step 3). Names inside the package are public to each other.
@@ -58,6 +63,7 @@ import numpy as np
 
 from beztraj._types import FloatArray
 from beztraj.solvers.exact.certificate import SMALL_DOF, certified_small, certify, stationary_peaks
+from beztraj.solvers.exact.compiled import CompiledSolution, solve_compiled
 from beztraj.solvers.exact.data import TABLE_Z_MIN, single_term_minimizers, table_nodes
 from beztraj.solvers.exact.pieces import shape_costs
 from beztraj.solvers.exact.search import minimize_direct
@@ -75,6 +81,7 @@ __all__ = [
     "shape_costs",
     "single_term_minimizers",
     "solve_exact",
+    "solve_exact_reference",
     "table_coordinates",
     "table_node_coefficients",
     "table_nodes",
@@ -142,8 +149,40 @@ def joint_coefficients(limits: JointMoves) -> FloatArray:
     )
 
 
-def solve_exact(limits: JointMoves) -> ShapeSolution:
+def solve_exact(limits: JointMoves, threads: int = 1) -> CompiledSolution:
     """Globally optimal shape of every joint (deterministic), with certified peaks.
+
+    The compiled solver (:mod:`.compiled`, the algorithm of this package in C); a
+    joint it cannot certify is solved by :func:`minimize_shapes` and counted in
+    ``fallbacks``. The numpy solver, :func:`solve_exact_reference`, is the
+    reference the tests compare it against.
+
+    Parameters
+    ----------
+    limits : JointMoves
+        ``|D|`` and limits, shape (n,).
+    threads : int, optional
+        Threads the compiled loop runs on (the GIL is released); the result does
+        not depend on it.
+
+    Returns
+    -------
+    CompiledSolution
+        A :class:`~beztraj.solvers.solution.ShapeSolution`: ``durations`` (s) from
+        eq 14 at the certified peaks of the returned shapes, and ``fallbacks``.
+
+    Examples
+    --------
+    >>> one = np.ones(1)
+    >>> sol = solve_exact(JointMoves(one, one, 2 * one, 5 * one))
+    >>> round(float(sol.durations[0]), 5), sol.fallbacks
+    (2.06948, 0)
+    """
+    return solve_compiled(limits, minimize_shapes, threads)
+
+
+def solve_exact_reference(limits: JointMoves) -> ShapeSolution:
+    """:func:`solve_exact` in numpy: the reference the compiled solver is tested against.
 
     Parameters
     ----------
@@ -158,7 +197,7 @@ def solve_exact(limits: JointMoves) -> ShapeSolution:
     Examples
     --------
     >>> one = np.ones(1)
-    >>> sol = solve_exact(JointMoves(one, one, 2 * one, 5 * one))
+    >>> sol = solve_exact_reference(JointMoves(one, one, 2 * one, 5 * one))
     >>> round(float(sol.durations[0]), 5)
     2.06948
     """

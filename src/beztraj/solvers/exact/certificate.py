@@ -14,7 +14,7 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
-from beztraj import bezier_profile
+from beztraj import bezier_profile, kernel
 from beztraj._types import FloatArray, IntArray
 from beztraj.solvers.exact.data import single_term_minimizers, single_term_powers
 from beztraj.solvers.solution import REACHED_RTOL, STATIONARY_SHAPE, Regime, ShapeSolution
@@ -109,7 +109,7 @@ def certified_small(limits: JointMoves) -> ShapeSolution | None:
     that no other term exceeds; near ties are left to it, so both decide alike)
     without its ~30 numpy calls. A certified joint's duration (eq 14) is its own
     term, computed as :func:`beztraj.timing.duration_from_peaks` computes it,
-    operation by operation (one ``np.cbrt`` for all jerk terms), so it equals the
+    operation by operation (one kernel ``cbrt`` for all jerk terms), so it equals the
     array path's to the bit: the other two terms are smaller by at least
     ``TIE_RTOL``, far more than the few ulp by which the terms of the decision
     differ. ``None`` when a joint needs the search (mixed regime): the array
@@ -131,10 +131,11 @@ def certified_small(limits: JointMoves) -> ShapeSolution | None:
     sqrt, round_up = math.sqrt, DURATION_ROUND_UP
     below, above = 1.0 - TIE_RTOL, 1.0 + TIE_RTOL
     distance = limits.distance
-    # The jerk term at the jerk minimizer, for all joints in one np.cbrt as in the
-    # array path (math.cbrt differs from it in the last bit, and only np.cbrt is
-    # exact under scaling by powers of 8: tests/test_scale_invariance).
-    jerk_terms = np.cbrt(distance * s3_jerk / limits.max_jerk).tolist()
+    # The jerk term at the jerk minimizer, for all joints in one call of the kernel's
+    # cube root, as in the array path (timing.limit_terms): math.cbrt and np.cbrt
+    # differ from it in the last bit, and only it is exact under scaling by powers
+    # of 8 on every machine (tests/test_scale_invariance).
+    jerk_terms = kernel.cbrt(distance * s3_jerk / limits.max_jerk).tolist()
     picks, durations = [], []  # per joint: the row of rows, the duration
     regimes = []  # per joint: its Regime (decided as regimes_from_terms does)
     stationary, mixed, reached_share = int(Regime.NONE), int(Regime.MIXED), 1.0 - REACHED_RTOL

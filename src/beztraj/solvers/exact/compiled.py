@@ -16,19 +16,26 @@ goes to the numpy solver; :attr:`CompiledSolution.fallbacks` counts them.
 from __future__ import annotations
 
 import functools
+from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
 
-from beztraj import _ckernel, kernel, profile
-from beztraj.solvers import exact
-from beztraj.solvers.base import STATIONARY_SHAPE, JointLimits, ShapeSolution
+import beztraj._ckernel as _ckernel
+from beztraj import bezier_profile, kernel
+from beztraj._types import FloatArray
+from beztraj.solvers.exact.data import TABLE_Z_MIN, table_file, table_nodes, table_shapes
+from beztraj.solvers.exact.search import GRID_SHAPE
+from beztraj.solvers.solution import STATIONARY_SHAPE, ShapeSolution, regimes_from_terms
+from beztraj.timing import JointMoves, duration_from_terms, limit_terms, time_scales
 
 __all__ = ["CompiledSolution", "solve_compiled"]
 
-FloatArray = NDArray[np.float64]
+#: The numpy solver's entry the fallback calls: coefficients (3, M) -> shapes (M, 2)
+#: and certified peaks (3, M) (:func:`beztraj.solvers.exact.minimize_shapes`).
+Minimizer = Callable[[FloatArray], tuple[FloatArray, FloatArray]]
 
 #: Joints per thread below which extra threads cost more than they save (a thread
 #: start is ~50 us, a mixed joint ~10 us).
@@ -51,18 +58,18 @@ class CompiledSolution(ShapeSolution):
 @functools.cache
 def _solver() -> _ckernel.ExactSolver:
     """The C solver's read-only data, built once (about 10 ms: the grid's peaks)."""
-    data = exact._table_file()
+    data = table_file()
     single = np.ascontiguousarray(data["single_shapes"], dtype=np.float64)
     single_peaks = np.ascontiguousarray(kernel.normalized_peaks(single[:, 0], single[:, 1]).T)
     exponents = np.array([1.0, 0.5, 1.0 / 3.0])
     powers = np.ascontiguousarray(single_peaks**exponents)  # [r, i] = S_i(r)^(1/i)
     stationary = np.array(STATIONARY_SHAPE, dtype=np.float64)
     stationary_peaks = np.ascontiguousarray(kernel.normalized_peaks(*stationary))
-    table_x, table_z = exact.table_nodes()
-    shapes = np.ascontiguousarray(exact._table(), dtype=np.float64)
-    nt, n_p = exact._GRID_SHAPE
-    mt = np.linspace(*profile.M_T_BOUNDS, nt)
-    mp = np.linspace(*profile.M_P_BOUNDS, n_p)
+    table_x, table_z = table_nodes()
+    shapes = np.ascontiguousarray(table_shapes(), dtype=np.float64)
+    nt, n_p = GRID_SHAPE
+    mt = np.linspace(*bezier_profile.M_T_BOUNDS, nt)
+    mp = np.linspace(*bezier_profile.M_P_BOUNDS, n_p)
     grid = np.ascontiguousarray(
         np.stack(np.meshgrid(mt, mp, indexing="ij"), axis=-1).reshape(-1, 2)
     )
@@ -79,7 +86,7 @@ def _solver() -> _ckernel.ExactSolver:
         np.ascontiguousarray(table_x),
         np.ascontiguousarray(table_z),
         shapes,
-        exact._TABLE_Z_MIN,
+        TABLE_Z_MIN,
         grid,
         grid_terms,
         nt,
@@ -87,13 +94,17 @@ def _solver() -> _ckernel.ExactSolver:
     )
 
 
-def solve_compiled(limits: JointLimits, threads: int = 1) -> CompiledSolution:
+def solve_compiled(limits: JointMoves, fallback: Minimizer, threads: int = 1) -> CompiledSolution:
     """Globally optimal shape of every joint (deterministic), with certified peaks.
 
     Parameters
     ----------
-    limits : JointLimits
+    limits : JointMoves
         ``|D|`` and limits, shape (n,).
+    fallback : callable
+        The numpy minimizer for joints the compiled search cannot certify
+        (:func:`beztraj.solvers.exact.minimize_shapes`; passed in, as the package
+        that holds it imports this module).
     threads : int, optional
         Threads the C loop runs on (the GIL is released); the result does not
         depend on it.
@@ -107,55 +118,58 @@ def solve_compiled(limits: JointLimits, threads: int = 1) -> CompiledSolution:
 
     Examples
     --------
+    >>> from beztraj.solvers.exact import minimize_shapes
     >>> one = np.ones(1)
-    >>> sol = solve_compiled(JointLimits(one, one, 2 * one, 5 * one))
+    >>> sol = solve_compiled(JointMoves(one, one, 2 * one, 5 * one), minimize_shapes)
     >>> round(float(sol.durations[0]), 5), sol.fallbacks
     (2.06948, 0)
     """
-    columns = [
+    d, v, a, j = (
         np.ascontiguousarray(x, dtype=np.float64)
         for x in (limits.distance, limits.max_velocity, limits.max_acceleration, limits.max_jerk)
-    ]
-    n = columns[0].size
+    )
+    n = d.size
     out = np.empty((7, n))  # rows: m_t, m_p, T, S_1, S_2, S_3, regime (-1: not certified)
     solver = _solver()
+
+    def solve_range(lo: int, hi: int) -> int:
+        return solver.solve(d, v, a, j, out, lo, hi)
+
     chunks = max(1, min(threads, n // _MIN_JOINTS_PER_THREAD))
     if chunks == 1:
-        failed = solver.solve(*columns, out, 0, n)
+        failed = solve_range(0, n)
     else:
         bounds = np.linspace(0, n, chunks + 1).astype(int).tolist()
         with ThreadPoolExecutor(chunks) as pool:
-            failed = sum(
-                pool.map(
-                    lambda lo, hi: solver.solve(*columns, out, lo, hi), bounds[:-1], bounds[1:]
-                )
-            )
+            failed = sum(pool.map(solve_range, bounds[:-1], bounds[1:]))
     if failed:
-        _fall_back(limits, out, np.flatnonzero(out[6] < 0.0))
+        _fall_back(limits, out, np.flatnonzero(out[6] < 0.0), fallback)
     out.setflags(write=False)  # the rows below are read-only views of it
+    regimes = out[6].astype(np.int8)
+    regimes.setflags(write=False)
     return CompiledSolution(
         m_t=out[0],
         m_p=out[1],
         durations=out[2],
         normalized_peaks=out[3:6],
         evaluations=0,
+        regimes=regimes,
         fallbacks=int(failed),
     )
 
 
-def _fall_back(limits: JointLimits, out: FloatArray, index: NDArray[np.intp]) -> None:
-    """Solve the joints ``index`` with the numpy solver into ``out`` (7, n)."""
-    sub = JointLimits(
-        limits.distance[index],
-        limits.max_velocity[index],
-        limits.max_acceleration[index],
-        limits.max_jerk[index],
+def _fall_back(
+    limits: JointMoves, out: FloatArray, index: NDArray[np.intp], minimize: Minimizer
+) -> None:
+    """Solve the joints ``index`` with the numpy minimizer into ``out`` (7, n)."""
+    d, v, a, j = (
+        x[index]
+        for x in (limits.distance, limits.max_velocity, limits.max_acceleration, limits.max_jerk)
     )
-    shapes, peaks = exact.minimize_shapes(exact.joint_coefficients(sub))
+    shapes, peaks = minimize(time_scales(d, v, a, j))
+    terms = limit_terms(peaks, d, v, a, j)
     out[0, index] = shapes[:, 0]
     out[1, index] = shapes[:, 1]
-    out[2, index] = kernel.duration_from_peaks(
-        peaks, sub.distance, sub.max_velocity, sub.max_acceleration, sub.max_jerk
-    )
+    out[2, index] = duration_from_terms(terms)
     out[3:6, index] = peaks
-    out[6, index] = 3.0  # regime MIXED: only mixed joints reach the search
+    out[6, index] = regimes_from_terms(terms)
