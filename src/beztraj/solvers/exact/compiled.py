@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import functools
 from collections.abc import Callable
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
@@ -139,6 +138,10 @@ def solve_compiled(limits: JointMoves, fallback: Minimizer, threads: int = 1) ->
     if chunks == 1:
         failed = solve_range(0, n)
     else:
+        # Imported here: only a large batch with threads needs the pool (its import
+        # costs a few ms of every `import beztraj` otherwise).
+        from concurrent.futures import ThreadPoolExecutor
+
         bounds = np.linspace(0, n, chunks + 1).astype(int).tolist()
         with ThreadPoolExecutor(chunks) as pool:
             failed = sum(pool.map(solve_range, bounds[:-1], bounds[1:]))
