@@ -140,3 +140,21 @@ def test_eq_14_has_one_implementation():
 
 def test_round_up_is_one_constant():
     assert kernel.DURATION_ROUND_UP == timing.DURATION_ROUND_UP == 1.0 + 1e-14
+
+
+def test_shaped_peaks_agree_with_the_numpy_formula():
+    from beztraj.shaping import make_shaper, shaped_peaks
+
+    for name in ("zv", "zvd"):
+        shaper = make_shaper(name, 150.8, 0.03)
+        for m_t, m_p, duration in [(0.3, 0.4, 1.0), (0.7, 1.2, 0.35), (0.05, 0.1, 2.5)]:
+            t = np.linspace(0.0, duration + shaper.delay, 1500)
+            total = np.zeros((3, t.size))
+            for amp, shift in zip(shaper.amplitudes, shaper.times, strict=True):
+                t_r = (t - shift) / duration
+                inside = (t_r > 0.0) & (t_r < 1.0)
+                d = profile.shape_derivatives(m_t, m_p, np.clip(t_r, 0.0, 1.0), max_order=3)[1:]
+                total += amp * np.where(inside, d, 0.0)
+            ref = np.abs(total).max(axis=1) * duration ** -np.arange(1.0, 4.0)
+            ours = shaped_peaks(m_t, m_p, duration, shaper, n_samples=1500)
+            np.testing.assert_allclose(ours, ref, rtol=1e-12)

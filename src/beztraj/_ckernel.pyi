@@ -16,6 +16,16 @@ def local_maxima(
 def shape_derivatives(m_t: _F, m_p: _F, t: _F, max_order: int, out: _F) -> None: ...
 def durations(peaks: _F, distance: _F, v: _F, a: _F, j: _F, out: _F) -> None: ...
 def limit_terms(peaks: _F, distance: _F, v: _F, a: _F, j: _F, out: _F) -> None: ...
+def shaped_peaks(
+    m_t: float,
+    m_p: float,
+    duration: float,
+    amplitudes: _F,
+    times: _F,
+    stop: float,
+    n_samples: int,
+    out: _F,
+) -> None: ...
 def cbrt(x: _F, out: _F) -> None: ...
 
 class ExactSolver:

@@ -48,6 +48,9 @@ cdef extern from "bz_kernel.h" nogil:
     void bz_limit_terms(const double *peaks, double distance, double v, double a, double j,
                         double *terms)
     int bz_regime(const double *terms)
+    void bz_shaped_peaks(double m_t, double m_p, double duration, int n_impulses,
+                         const double *amplitudes, const double *times, double stop,
+                         int n_samples, double *out)
     double BZ_REACHED_RTOL
     int bz_solve_joint(const bz_context *ctx, double distance, double v, double a, double j,
                        double *out)
@@ -130,6 +133,16 @@ def limit_terms(const double[:, ::1] peaks, const double[::1] distance,
             out[0, i] = t[0]
             out[1, i] = t[1]
             out[2, i] = t[2]
+
+
+def shaped_peaks(double m_t, double m_p, double duration, const double[::1] amplitudes,
+                 const double[::1] times, double stop, int n_samples, double[::1] out):
+    """Sampled peaks of a shaped unit move into out (3,) (see bz_kernel.h)."""
+    if times.shape[0] != amplitudes.shape[0] or out.shape[0] != 3 or n_samples < 1:
+        raise ValueError("shaped_peaks: inconsistent arguments")
+    with nogil:
+        bz_shaped_peaks(m_t, m_p, duration, <int>amplitudes.shape[0], &amplitudes[0], &times[0],
+                        stop, n_samples, &out[0])
 
 
 def cbrt(const double[::1] x, double[::1] out):

@@ -5,7 +5,7 @@ by ``setup.py``): they broadcast and lay out the arrays, the C loops do the work
 :func:`duration_from_peaks` is the one implementation of eq 14's final arithmetic
 (cube root included) that every runtime path uses, so that a plan equals a batch
 plan and scales by powers of two to the bit. The numpy implementation in
-:mod:`beztraj.profile` is the reference the tests compare against.
+:mod:`beztraj.bezier_profile` is the reference the tests compare against.
 """
 
 from __future__ import annotations
@@ -29,6 +29,8 @@ __all__ = [
     "duration_from_peaks",
     "limit_terms",
     "normalized_peaks",
+    "shape_derivatives",
+    "shaped_peaks",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -45,7 +47,7 @@ def _flat(x: ArrayLike) -> FloatArray:
 def normalized_peaks(m_t: ArrayLike, m_p: ArrayLike) -> FloatArray:
     r"""Certified suprema :math:`S_1, S_2, S_3` of :math:`|s'|, |s''|, |s'''|` (eq 14, T = 1).
 
-    The algorithm of :func:`beztraj.profile.normalized_peaks` (a 32-cell bracketing
+    The algorithm of :func:`beztraj.bezier_profile.normalized_peaks` (a 32-cell bracketing
     grid on ``[0, 1/2]``, safeguarded Newton on each bracket), compiled.
 
     Parameters
@@ -69,6 +71,83 @@ def normalized_peaks(m_t: ArrayLike, m_p: ArrayLike) -> FloatArray:
     out = np.empty((3, m_t.size))
     _ckernel.normalized_peaks(_flat(m_t), _flat(m_p), out)
     return out.reshape((3,) + m_t.shape)
+
+
+def shape_derivatives(m_t: float, m_p: float, t_r: ArrayLike, max_order: int = 3) -> FloatArray:
+    """Normalized position and its time derivatives of one shape at times ``t_r`` (eq 11).
+
+    :func:`beztraj.bezier_profile.shape_derivatives` (the reference) for one shape, compiled.
+
+    Parameters
+    ----------
+    m_t, m_p : float
+        Shape parameters.
+    t_r : array_like, shape (...)
+        Normalized time in ``[0, 1]``.
+    max_order : int
+        Highest derivative, ``0 <= max_order <= 5``.
+
+    Returns
+    -------
+    ndarray, shape (max_order + 1, ...)
+        ``out[r]`` is the r-th derivative at ``T = 1``.
+
+    Examples
+    --------
+    >>> shape_derivatives(0.3, 0.5, [0.5])[0].tolist()
+    [0.5]
+    """
+    t = np.asarray(t_r, dtype=np.float64)
+    flat = _flat(t)
+    out = np.empty((max_order + 1, flat.size))
+    _ckernel.shape_derivatives(
+        np.full(flat.size, float(m_t)), np.full(flat.size, float(m_p)), flat, max_order, out
+    )
+    return out.reshape((max_order + 1,) + t.shape)
+
+
+def shaped_peaks(
+    m_t: float,
+    m_p: float,
+    duration: float,
+    amplitudes: ArrayLike,
+    times: ArrayLike,
+    stop: float,
+    n_samples: int,
+) -> FloatArray:
+    """Sampled peaks of a shaped unit move (the search objective of :mod:`beztraj.shaping`).
+
+    Parameters
+    ----------
+    m_t, m_p : float
+        Shape.
+    duration : float
+        Unshaped duration ``T``, s.
+    amplitudes, times : array_like, shape (k,)
+        The shaper's impulses (dimensionless) and their times, s.
+    stop : float
+        Last sample time, s (``T`` plus the shaper's delay).
+    n_samples : int
+        Samples, uniform on ``[0, stop]``.
+
+    Returns
+    -------
+    ndarray, shape (3,)
+        Largest sampled ``|qd|, |qdd|, |qddd|`` of ``sum_i A_i s(u((t - t_i) / T))``
+        (1/s, 1/s², 1/s³): a lower bound of the suprema, not certified.
+
+    Examples
+    --------
+    >>> p = shaped_peaks(0.3, 0.4, 1.0, [1.0], [0.0], 1.0, 2001)
+    >>> bool(np.all(p <= normalized_peaks(0.3, 0.4)))
+    True
+    """
+    out = np.empty(3)
+    _ckernel.shaped_peaks(
+        float(m_t), float(m_p), float(duration), _flat(amplitudes), _flat(times), float(stop),
+        int(n_samples), out,
+    )  # fmt: skip
+    return out
 
 
 def _broadcast(

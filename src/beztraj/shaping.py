@@ -345,16 +345,11 @@ def shaped_peaks(
     >>> bool(np.all(p <= kernel.normalized_peaks(0.3, 0.4)))
     True
     """
-    t = np.linspace(0.0, duration + shaper.delay, n_samples)
-    total = np.zeros((3, n_samples))
-    for amp, shift in zip(shaper.amplitudes, shaper.times, strict=True):
-        t_r = (t - shift) / duration
-        inside = (t_r > 0.0) & (t_r < 1.0)
-        d = bezier_profile.shape_derivatives(m_t, m_p, np.clip(t_r, 0.0, 1.0), max_order=3)[1:]
-        total += amp * np.where(inside, d, 0.0)
-    scale = duration ** -np.arange(1.0, 4.0)
-    out: FloatArray = np.abs(total).max(axis=1) * scale
-    return out
+    # Compiled: samples t_k = linspace(0, T + delay, n), the impulses' sum of the
+    # shape's derivatives at (t_k - t_i) / T where inside (0, 1), maxima times T^-r.
+    return kernel.shaped_peaks(
+        m_t, m_p, duration, shaper.amplitudes, shaper.times, duration + shaper.delay, n_samples
+    )
 
 
 def _min_unshaped_duration(violation: object, upper: float) -> float:

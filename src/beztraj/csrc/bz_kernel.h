@@ -52,6 +52,13 @@ int bz_peaks_and_maxima(double m_t, double m_p, double peaks[3], bz_piece *piece
  * powers of 8 (glibc's cbrt is not: cbrt(8 x) != 2 cbrt(x) for some x). */
 double bz_cbrt(double x);
 
+/* Sampled peaks of the shaped unit move (beztraj.shaping.shaped_peaks): n_samples
+ * times in [0, stop] of sum_i amplitudes[i] s(u((t - times[i]) / duration)); out =
+ * the largest |velocity|, |acceleration|, |jerk| (1/s, 1/s^2, 1/s^3). */
+void bz_shaped_peaks(double m_t, double m_p, double duration, int n_impulses,
+                     const double *amplitudes, const double *times, double stop, int n_samples,
+                     double out[3]);
+
 /* Eq 14's three terms: |D| S1 / v, sqrt(|D| S2 / a), cbrt(|D| S3 / j) (s). */
 void bz_limit_terms(const double peaks[3], double distance, double v, double a, double j,
                     double terms[3]);

@@ -338,3 +338,29 @@ int bz_regime(const double terms[3]) {
     }
     return count == 1 ? which : BZ_REGIME_MIXED;
 }
+
+void bz_shaped_peaks(double m_t, double m_p, double duration, int n_impulses,
+                     const double *amplitudes, const double *times, double stop, int n_samples,
+                     double out[3]) {
+    /* shaping.shaped_peaks: samples t_k = linspace(0, stop, n_samples) of the shaped
+     * unit move sum_i A_i s(u((t - t_i) / T)), its derivatives 1..3 at T = 1, their
+     * largest magnitudes, scaled by T^-r. */
+    shape_rows rows;
+    shape_init(&rows, m_t, m_p);
+    const double step = n_samples > 1 ? stop / (double)(n_samples - 1) : 0.0;
+    double best[3] = {0.0, 0.0, 0.0};
+    for (int k = 0; k < n_samples; ++k) {
+        const double t = k == n_samples - 1 ? stop : (double)k * step;
+        double total[3] = {0.0, 0.0, 0.0};
+        for (int i = 0; i < n_impulses; ++i) {
+            const double t_r = (t - times[i]) / duration;
+            if (!(t_r > 0.0 && t_r < 1.0)) continue;
+            double d[6];
+            shape_eval(&rows, t_r, d);
+            for (int r = 0; r < 3; ++r) total[r] += amplitudes[i] * d[r + 1];
+        }
+        for (int r = 0; r < 3; ++r)
+            if (fabs(total[r]) > best[r]) best[r] = fabs(total[r]);
+    }
+    for (int r = 0; r < 3; ++r) out[r] = best[r] * pow(duration, -(double)(r + 1));
+}
