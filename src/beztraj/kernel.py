@@ -29,7 +29,6 @@ __all__ = [
     "duration_from_peaks",
     "limit_terms",
     "normalized_peaks",
-    "shape_derivatives",
     "shaped_peaks",
 ]
 
@@ -71,39 +70,6 @@ def normalized_peaks(m_t: ArrayLike, m_p: ArrayLike) -> FloatArray:
     out = np.empty((3, m_t.size))
     _ckernel.normalized_peaks(_flat(m_t), _flat(m_p), out)
     return out.reshape((3,) + m_t.shape)
-
-
-def shape_derivatives(m_t: float, m_p: float, t_r: ArrayLike, max_order: int = 3) -> FloatArray:
-    """Normalized position and its time derivatives of one shape at times ``t_r`` (eq 11).
-
-    :func:`beztraj.bezier_profile.shape_derivatives` (the reference) for one shape, compiled.
-
-    Parameters
-    ----------
-    m_t, m_p : float
-        Shape parameters.
-    t_r : array_like, shape (...)
-        Normalized time in ``[0, 1]``.
-    max_order : int
-        Highest derivative, ``0 <= max_order <= 5``.
-
-    Returns
-    -------
-    ndarray, shape (max_order + 1, ...)
-        ``out[r]`` is the r-th derivative at ``T = 1``.
-
-    Examples
-    --------
-    >>> shape_derivatives(0.3, 0.5, [0.5])[0].tolist()
-    [0.5]
-    """
-    t = np.asarray(t_r, dtype=np.float64)
-    flat = _flat(t)
-    out = np.empty((max_order + 1, flat.size))
-    _ckernel.shape_derivatives(
-        np.full(flat.size, float(m_t)), np.full(flat.size, float(m_p)), flat, max_order, out
-    )
-    return out.reshape((max_order + 1,) + t.shape)
 
 
 def shaped_peaks(
