@@ -20,4 +20,5 @@ kernel = Extension(
     libraries=["m"],
 )
 
-setup(ext_modules=cythonize([kernel], language_level=3))
+if __name__ == "__main__":  # (scripts/build_inplace.py reads ``kernel`` only)
+    setup(ext_modules=cythonize([kernel], language_level=3))
