@@ -158,3 +158,14 @@ def test_shaped_peaks_agree_with_the_numpy_formula():
             ref = np.abs(total).max(axis=1) * duration ** -np.arange(1.0, 4.0)
             ours = shaped_peaks(m_t, m_p, duration, shaper, n_samples=1500)
             np.testing.assert_allclose(ours, ref, rtol=1e-12)
+
+
+def test_motion_derivatives_agree_with_numpy_and_rest_exactly_outside():
+    rng = np.random.default_rng(13)
+    m_t, m_p = rng.uniform(0, 0.75, 7), rng.uniform(0, 1.5, 7)
+    t = np.concatenate([[-0.5, 0.0, 1.0, 1.5], rng.uniform(0, 1, 200)])[:, None]
+    ours = kernel.motion_derivatives(m_t, m_p, t)
+    ref = profile.shape_derivatives(m_t, m_p, np.clip(t, 0.0, 1.0), max_order=3)
+    np.testing.assert_allclose(ours, ref, rtol=0, atol=1e-12 * np.abs(ref).max())
+    assert np.all(ours[0, :2] == 0.0) and np.all(ours[0, 2:4] == 1.0)
+    assert np.all(ours[1:, :4] == 0.0)

@@ -103,6 +103,25 @@ def shape_derivatives(const double[::1] m_t, const double[::1] m_p, const double
                 out[r, i] = d[r]
 
 
+def motion_derivatives(const double[::1] m_t, const double[::1] m_p, const double[::1] t,
+                       double[:, ::1] out):
+    """Orders 0-3 of shapes at times t, all (n,), into out (4, n); exactly at rest
+    outside (0, 1): (0, 0, 0, 0) for t <= 0 and (1, 0, 0, 0) for t >= 1 (eq 12)."""
+    cdef Py_ssize_t i, r, n = t.shape[0]
+    cdef double d[6]
+    with nogil:
+        for i in range(n):
+            if t[i] <= 0.0 or t[i] >= 1.0:
+                out[0, i] = 0.0 if t[i] <= 0.0 else 1.0
+                out[1, i] = 0.0
+                out[2, i] = 0.0
+                out[3, i] = 0.0
+            else:
+                bz_shape_derivatives(m_t[i], m_p[i], t[i], 3, d)
+                for r in range(4):
+                    out[r, i] = d[r]
+
+
 def durations(const double[:, ::1] peaks, const double[::1] distance,
               const double[::1] v, const double[::1] a, const double[::1] j,
               double[::1] out):

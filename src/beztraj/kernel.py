@@ -28,6 +28,7 @@ __all__ = [
     "cbrt",
     "duration_from_peaks",
     "limit_terms",
+    "motion_derivatives",
     "normalized_peaks",
     "shaped_peaks",
 ]
@@ -70,6 +71,38 @@ def normalized_peaks(m_t: ArrayLike, m_p: ArrayLike) -> FloatArray:
     out = np.empty((3, m_t.size))
     _ckernel.normalized_peaks(_flat(m_t), _flat(m_p), out)
     return out.reshape((3,) + m_t.shape)
+
+
+def motion_derivatives(m_t: ArrayLike, m_p: ArrayLike, t_r: ArrayLike) -> FloatArray:
+    """Normalized position, velocity, acceleration and jerk of shapes at times (eq 8-11).
+
+    :func:`beztraj.bezier_profile.shape_derivatives` (the reference) to order 3,
+    compiled, and exactly at rest outside ``(0, 1)`` (eq 12): ``s = 0`` and no motion
+    for ``t_r <= 0``, ``s = 1`` and no motion for ``t_r >= 1``.
+
+    Parameters
+    ----------
+    m_t, m_p, t_r : array_like
+        Shapes and normalized times, broadcast together to shape (...).
+
+    Returns
+    -------
+    ndarray, shape (4, ...)
+        The position and its first three time derivatives at ``T = 1``.
+
+    Examples
+    --------
+    >>> motion_derivatives(0.3, 0.5, [0.0, 0.5, 1.0])[0].tolist()
+    [0.0, 0.5, 1.0]
+    """
+    m_t, m_p, t = np.broadcast_arrays(
+        np.asarray(m_t, dtype=np.float64),
+        np.asarray(m_p, dtype=np.float64),
+        np.asarray(t_r, dtype=np.float64),
+    )
+    out = np.empty((4, t.size))
+    _ckernel.motion_derivatives(_flat(m_t), _flat(m_p), _flat(t), out)
+    return out.reshape((4,) + t.shape)
 
 
 def shaped_peaks(

@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from beztraj import bezier_profile, kernel
+from beztraj import kernel
 from beztraj._types import FloatArray
 from beztraj.motion import Immutable, Motion, frozen_array
 
@@ -116,7 +116,7 @@ class BezierMotion(Immutable, Motion):
             zeros = np.zeros(shape)
             return np.broadcast_to(start, shape).copy(), zeros, zeros.copy(), zeros.copy()
         t_r = np.clip(t / self.duration, 0.0, 1.0)[..., None]
-        d = bezier_profile.shape_derivatives(self.m_t, self.m_p, t_r, max_order=3)
+        d = kernel.motion_derivatives(self.m_t, self.m_p, t_r)
         s = d[0]
         # Two branches so that q is exactly start at s = 0 and exactly goal at s = 1.
         q = np.where(s <= 0.5, start + dist * s, goal - dist * (1.0 - s))
