@@ -23,6 +23,7 @@ velocity and jerk are even about :math:`t = 1/2`, acceleration is odd, and every
 from __future__ import annotations
 
 import functools
+from collections.abc import Callable
 from typing import NamedTuple
 
 import numpy as np
@@ -406,13 +407,32 @@ def _refine_maxima(
     start: FloatArray,
     order: NDArray[np.intp],
 ) -> tuple[FloatArray, FloatArray]:
-    """Refine local maxima of ``|s^(order)|`` bracketed in ``[lo, hi]``; all shape (M,).
+    """:func:`refine_maxima` of the shapes ``(m_t, m_p)``, all shape (M,)."""
 
-    On entry the derivative of ``|s^(order)|`` is ``> 0`` at ``lo`` and ``<= 0`` at
+    def evaluate(x: FloatArray, max_order: int) -> FloatArray:
+        return _flat_derivatives(m_t, m_p, x, max_order)
+
+    return refine_maxima(evaluate, lo, hi, start, order)
+
+
+def refine_maxima(
+    evaluate: Callable[[FloatArray, int], FloatArray],
+    lo: FloatArray,
+    hi: FloatArray,
+    start: FloatArray,
+    order: NDArray[np.intp],
+) -> tuple[FloatArray, FloatArray]:
+    """Refine local maxima of ``|f^(order)|`` bracketed in ``[lo, hi]``; all shape (M,).
+
+    ``evaluate(x, k)`` returns ``f, f', ..., f^(k)`` at the points ``x`` (shape
+    (M,)), shape ``(k + 1, M)``: the normalized shape (:func:`_refine_maxima`) or any
+    other smooth function, such as a shaped motion (:mod:`beztraj.shaping`).
+
+    On entry the derivative of ``|f^(order)|`` is ``> 0`` at ``lo`` and ``<= 0`` at
     ``hi``, and ``start`` lies in the bracket. Each step takes a Newton step on
-    ``s^(order+1) = 0`` and falls back to bisection when the step leaves the
+    ``f^(order+1) = 0`` and falls back to bisection when the step leaves the
     bracket, so the bracket always holds a maximum. Returns the largest
-    ``|s^(order)|`` met and the time where it was met, both shape (M,): every
+    ``|f^(order)|`` met and the time where it was met, both shape (M,): every
     value is attained, so the result never exceeds the true supremum.
     """
     cols = np.arange(order.size)
@@ -424,7 +444,7 @@ def _refine_maxima(
         # Every bracket is evaluated at every step, converged or not: the arrays
         # keep one length, so each value's rounding does not depend on which other
         # brackets (or shapes) share the call.
-        d = _flat_derivatives(m_t, m_p, x, max_order=_MAX_ORDER)
+        d = evaluate(x, _MAX_ORDER)
         f = d[order, cols]
         better = np.abs(f) > best
         where = np.where(better, x, where)
@@ -452,7 +472,7 @@ def _refine_maxima(
         active &= ~((take & (np.abs(newton) <= _STEP_TOL)) | (hi - lo <= _STEP_TOL))
         if not active.any():
             break
-    f = np.abs(_flat_derivatives(m_t, m_p, x, max_order=3)[order, cols])
+    f = np.abs(evaluate(x, 3)[order, cols])
     where = np.where(f > best, x, where)
     np.maximum(best, f, out=best)
     return best, where

@@ -13,20 +13,29 @@ to 1 at multiples of half the damped period :math:`T_d/2 = \pi/\omega_d`. With
 Because the amplitudes are positive and sum to 1, every derivative of the shaped
 motion is a convex combination of shifted copies, so its peaks never exceed the
 unshaped ones and it starts and ends at rest; the duration grows by the last
-impulse time. Its peaks are certified: each smooth piece between the shifted
-breakpoints is sampled, every sampled local maximum of ``|q_s^{(r)}|`` is refined
-by golden-section search, and the supremum is the largest refined value.
+impulse time. A convex combination of motions that each move monotonically from
+start to goal moves monotonically too, so a shaped beztraj motion never leaves
+``[min(start, goal), max(start, goal)]`` (:attr:`ShapedTrajectory.position_extremes`).
+
+Its peaks are certified. Between the known breakpoints ``t_i`` and ``t_i + T``
+the shaped motion of a Bezier motion is a sum of shifted polynomial pieces, so
+:func:`unit_shaped_peaks` brackets the maxima of each piece on a grid and refines
+them by Newton's method, as :func:`beztraj.profile.normalized_peaks` does for one
+shape. Any other inner motion is sampled on each smooth piece and every sampled
+local maximum is refined by golden-section search (:func:`certified_suprema`).
 
 :func:`plan_shaped` re-optimizes the Bezier shape of the paper (eq 8-14) for the
 *shaped* duration: the shaped peaks are lower than the unshaped ones, so the
 unshaped motion may be faster than eq 14 allows before shaping. It minimizes
-``T_u + t_last`` over ``(m_t, m_p, T_u)`` subject to the certified shaped peaks
-being within the limits.
+``T_u + t_last`` over ``(m_t, m_p, T_u)`` subject to the shaped peaks being within
+the limits, then certifies the synchronized result by a final correction that
+converges whichever limit binds (:func:`_certified_shaped`).
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -47,6 +56,7 @@ __all__ = [
     "make_shaper",
     "plan_shaped",
     "shaped_peaks",
+    "unit_shaped_peaks",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -58,10 +68,23 @@ SHAPER_NAMES = ("zv", "zvd")
 _SAMPLES_PER_PIECE = 257
 #: Golden-section iterations: the bracket shrinks by 0.618^80 < 1e-16.
 _GOLDEN_STEPS = 80
-#: Relative margin added when the certified check stretches a searched duration.
-_PEAK_RTOL = 1e-9
-#: Samples of the normalized shaped motion in the (uncertified) search objective.
+#: Samples of the normalized shaped motion in :func:`shaped_peaks` (a sampled,
+#: uncertified estimate kept for comparison; the planner uses :func:`unit_shaped_peaks`).
 _SEARCH_SAMPLES = 1500
+#: Bracketing cells per unit of normalized time in :func:`unit_shaped_peaks`: the
+#: density of the certified kernel of :mod:`beztraj.profile` (32 cells on ``[0, 1/2]``).
+_CELLS_PER_UNIT = 64
+#: Fewest bracketing cells on one piece of a shaped motion (short overlap pieces).
+_MIN_CELLS = 8
+#: The duration search stops when its feasible/infeasible bracket is this tight
+#: (relative): far below the 6 digits any table prints.
+_SEARCH_RTOL = 1e-12
+#: Root-stretch and secant steps of the duration search before it only bisects.
+_FIXED_POINT_STEPS = 20
+#: Bisection steps after that: each halves the bracket in log T.
+_BISECTION_STEPS = 80
+#: The derivative order of each peak row (velocity 1, acceleration 2, jerk 3).
+_ORDERS = np.array([1.0, 2.0, 3.0])
 _GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0
 
 
@@ -215,6 +238,24 @@ def certified_suprema(motion: Motion, cuts: FloatArray) -> FloatArray:
     return out
 
 
+def _bezier_shaped_peaks(inner: BezierMotion, shaper: Shaper) -> FloatArray:
+    """Certified shaped peaks of a Bezier motion, joint by joint; shape (3, n_dof)."""
+    dist = np.abs(inner.goal - inner.start)
+    peaks = np.zeros((3, inner.n_dof))
+    if inner.duration <= 0.0:
+        return peaks
+    for k in np.flatnonzero(dist > 0.0):
+        unit = unit_shaped_peaks(
+            float(inner.m_t[k]),
+            float(inner.m_p[k]),
+            inner.duration,
+            shaper,
+            inner.normalized_peaks[:, k],
+        )
+        peaks[:, k] = dist[k] * unit
+    return peaks
+
+
 class ShapedTrajectory(WrappedMotion):
     """A motion convolved with an input shaper: ``q_s(t) = sum_i A_i q(t - t_i)``.
 
@@ -255,7 +296,11 @@ class ShapedTrajectory(WrappedMotion):
             raise InputError(f"shaper: must be a Shaper, got {type(shaper).__name__}")
         object.__setattr__(self, "inner", inner)
         object.__setattr__(self, "shaper", shaper)
-        object.__setattr__(self, "_peaks", frozen_array(certified_suprema(self, self.breakpoints)))
+        if isinstance(inner, BezierMotion):
+            peaks = _bezier_shaped_peaks(inner, shaper)
+        else:
+            peaks = certified_suprema(self, self.breakpoints)
+        object.__setattr__(self, "_peaks", frozen_array(peaks))
 
     def __repr__(self) -> str:
         return (
@@ -274,6 +319,26 @@ class ShapedTrajectory(WrappedMotion):
         inner_cuts = np.union1d(_breakpoints(self.inner), [0.0, self.inner.duration])
         cuts = (inner_cuts[None, :] + np.array(self.shaper.times)[:, None]).ravel()
         return frozen_array(np.unique(cuts))
+
+    @property
+    def position_extremes(self) -> FloatArray:
+        """Certified smallest and largest position per joint, shape (2, n_dof).
+
+        ``[min(start, goal), max(start, goal)]``: every beztraj motion moves
+        monotonically from start to goal, and the shaped one is a convex
+        combination of shifted copies, so it does too; its computed positions are
+        kept inside these bounds to the bit.
+        """
+        start, _, _, _ = self.inner._evaluate(np.zeros(1))
+        goal, _, _, _ = self.inner._evaluate(np.full(1, self.inner.duration + 1.0))
+        return frozen_array(
+            np.stack([np.minimum(start[0], goal[0]), np.maximum(start[0], goal[0])])
+        )
+
+    @property
+    def certified_peaks(self) -> FloatArray:
+        """Certified peaks of ``|qd|, |qdd|, |qddd|`` per joint, shape (3, n_dof)."""
+        return frozen_array(self._peaks)
 
     @property
     def peak_velocity(self) -> FloatArray:
@@ -310,6 +375,9 @@ class ShapedTrajectory(WrappedMotion):
         before = (t <= 0.0)[..., None]
         after = (t >= self.duration)[..., None]
         q = np.where(before, start[0], np.where(after, goal[0], q))
+        # The sum of positive multiples of positions between start and goal is
+        # between them in exact arithmetic; clipping removes the rounding.
+        q = np.clip(q, np.minimum(start[0], goal[0]), np.maximum(start[0], goal[0]))
         zero = before | after
         return q, np.where(zero, 0.0, qd), np.where(zero, 0.0, qdd), np.where(zero, 0.0, qddd)
 
@@ -358,31 +426,164 @@ def shaped_peaks(
     return out
 
 
-def _min_unshaped_duration(violation: object, upper: float) -> float:
-    """Smallest ``T`` in ``(0, upper]`` with ``violation(T) <= 0``, by bisection-safe brentq.
+def unit_shaped_peaks(
+    m_t: float,
+    m_p: float,
+    duration: float,
+    shaper: Shaper,
+    normalized: FloatArray | None = None,
+    refine: bool = True,
+) -> FloatArray:
+    r"""Certified peaks of a shaped unit Bezier move (``D = 1``), per smooth piece.
 
-    ``violation(upper) <= 0`` on entry. Returns a feasible ``T`` (``violation <= 0``).
+    The shaped motion :math:`\sum_i A_i\, s((t - t_i)/T)` is, between the known
+    breakpoints :math:`t_i` and :math:`t_i + T`, a sum of the shifted copies whose
+    impulses are active there: a polynomial on each piece. In normalized time
+    :math:`x = t / T` each piece gets a bracketing grid of ``_CELLS_PER_UNIT`` cells
+    per unit (the density of :func:`beztraj.profile.normalized_peaks`), every local
+    maximum of :math:`|f^{(r)}|` bracketed there is refined by the same safeguarded
+    Newton iteration (:func:`beztraj.profile.refine_maxima`), and the supremum is the
+    largest refined or grid value; piece ends are evaluated as one-sided limits.
+    When the impulses are at least ``T`` apart the copies do not overlap, and the
+    peaks are :math:`\max_i A_i\, S_r / T^r` exactly.
+
+    Parameters
+    ----------
+    m_t, m_p : float
+        Shape, inside :data:`beztraj.profile.M_T_BOUNDS`, ``M_P_BOUNDS``.
+    duration : float
+        Unshaped duration ``T``, s, ``> 0``.
+    shaper : Shaper
+        The shaper.
+    normalized : ndarray, shape (3,), optional
+        :func:`beztraj.profile.normalized_peaks` of the shape, if known.
+    refine : bool
+        ``True`` (default): refine every bracketed maximum to machine precision
+        (certified). ``False``: one Newton step from each bracket's secant estimate
+        of the maximum (a lower bound, close to the supremum: the search objective,
+        which the final correction of :func:`plan_shaped` certifies).
+
+    Returns
+    -------
+    ndarray, shape (3,)
+        Suprema of ``|qd|, |qdd|, |qddd|`` of the shaped unit move (1/s, 1/s², 1/s³).
+
+    Examples
+    --------
+    >>> zv = make_shaper("zv", 150.8, 0.03)
+    >>> p = unit_shaped_peaks(0.3, 0.4, 1.0, zv)
+    >>> bool(np.all(p <= profile.normalized_peaks(0.3, 0.4)))
+    True
+    >>> bool(np.all(p >= shaped_peaks(0.3, 0.4, 1.0, zv)))   # never below a sample
+    True
     """
-    g = violation
-    lower = upper
-    for _ in range(60):
-        lower *= 0.8
-        if g(lower) > 0.0:  # type: ignore[operator]
+    amps = np.array(shaper.amplitudes)
+    times = np.array(shaper.times)
+    scale = duration**-_ORDERS
+    if amps.size == 1 or float(np.min(np.diff(times))) >= duration:
+        # Separate copies: the largest impulse sets every peak.
+        if normalized is None:
+            normalized = profile.normalized_peaks(m_t, m_p)
+        out: FloatArray = float(amps.max()) * np.asarray(normalized) * scale
+        return out
+    delays = times / duration
+    edges = np.unique(np.concatenate([delays, delays + 1.0]))
+    lo_edge, widths = edges[:-1], np.diff(edges)
+    keep = widths > 0.0
+    lo_edge, widths = lo_edge[keep], widths[keep]
+    # active[k, i]: impulse i's copy is moving on piece k.
+    active = (delays[None, :] <= lo_edge[:, None]) & (
+        delays[None, :] + 1.0 >= (lo_edge + widths)[:, None]
+    )
+    weights = np.where(active, amps[None, :], 0.0)  # (pieces, impulses)
+    cells = np.maximum(_MIN_CELLS, np.ceil(_CELLS_PER_UNIT * widths)).astype(np.intp)
+    piece = np.repeat(np.arange(lo_edge.size), cells + 1)
+    step = np.concatenate([np.arange(c + 1) / c for c in cells])
+    x = lo_edge[piece] + widths[piece] * step
+
+    def evaluate_on(pieces: NDArray[np.intp]) -> Callable[[FloatArray, int], FloatArray]:
+        def evaluate(at: FloatArray, max_order: int) -> FloatArray:
+            args = np.clip(at[None, :] - delays[:, None], 0.0, 1.0)  # (impulses, M)
+            d = profile.shape_derivatives(m_t, m_p, args, max_order)  # (R+1, impulses, M)
+            out_: FloatArray = np.einsum("rim,mi->rm", d, weights[pieces])
+            return out_
+
+        return evaluate
+
+    d = evaluate_on(piece)(x, 4)
+    peaks = np.abs(d[1:4]).max(axis=1)
+    slope_of_abs = np.where(d[1:4] < 0.0, -d[2:5], d[2:5])  # (3, points)
+    same_piece = piece[:-1] == piece[1:]
+    order, cell = np.nonzero(
+        (slope_of_abs[:, :-1] > 0.0) & (slope_of_abs[:, 1:] <= 0.0) & same_piece[None, :]
+    )
+    if order.size:
+        lo, hi = x[cell], x[cell + 1]
+        slope_lo = slope_of_abs[order, cell]
+        slope_hi = slope_of_abs[order, cell + 1]
+        secant = slope_lo / (slope_lo - slope_hi)
+        start = lo + (hi - lo) * np.clip(secant, 0.05, 0.95)
+        if refine:
+            refined, _ = profile.refine_maxima(evaluate_on(piece[cell]), lo, hi, start, order + 1)
+        else:
+            # One Newton step from the secant estimate (quadratic convergence).
+            evaluate = evaluate_on(piece[cell])
+            cols = np.arange(order.size)
+            d_start = evaluate(start, 5)
+            f, g, dg = d_start[order + 1, cols], d_start[order + 2, cols], d_start[order + 3, cols]
+            with np.errstate(divide="ignore", invalid="ignore"):
+                newton = np.clip(start - g / dg, lo, hi)
+            newton = np.where(np.isfinite(newton), newton, start)
+            refined = np.maximum(np.abs(f), np.abs(evaluate(newton, 3)[order + 1, cols]))
+        np.maximum.at(peaks, order, refined)
+    result: FloatArray = peaks * scale
+    return result
+
+
+def _shortest_feasible(
+    ratios: Callable[[float], FloatArray], lo: float, hi: float, first: float
+) -> float:
+    """Shrink a bracket ``(lo, hi]`` of durations onto the shortest feasible one met.
+
+    ``ratios(T)`` gives peak / limit, shape (3, ...), rows for velocity,
+    acceleration and jerk; ``T`` is feasible when every ratio is ``<= 1``. On entry
+    ``hi`` is feasible and ``lo`` (``>= 0``) is infeasible or not of interest;
+    ``first`` is the first duration tried. Each later trial is a secant step on
+    ``phi(ln T) = ln max_r ratio_r**(1/r)`` through the last two trials, or, with
+    one trial, the root stretch ``T * exp(phi)``: the exact answer when the shaped
+    peaks scale like the unshaped ones (``T**-r``; velocity-limited shaped moves do
+    not, as the impulses spread a longer move less). A trial outside the bracket
+    is replaced by its geometric middle, and after ``_FIXED_POINT_STEPS`` trials
+    only the middle is taken, so the bracket always shrinks. Returns ``hi`` once
+    it is within ``_SEARCH_RTOL`` of ``lo``: feasible, and no more than that above
+    an infeasible duration.
+    """
+    duration = first
+    previous: tuple[float, float] | None = None
+    for step in range(_FIXED_POINT_STEPS + _BISECTION_STEPS):
+        ratio = ratios(duration)
+        if float(ratio.max()) <= 1.0:
+            hi = duration
+        else:
+            lo = duration
+        if lo > 0.0 and hi <= lo * (1.0 + _SEARCH_RTOL):
             break
-    else:
-        return lower
-    from scipy.optimize import brentq  # here: plain plans need no scipy.optimize
-
-    root = float(brentq(g, lower, upper, xtol=1e-13, rtol=4 * np.finfo(float).eps))
-    step = max(abs(root), 1.0) * 1e-12
-    while g(root) > 0.0:  # type: ignore[operator]
-        root += step
-        step *= 2.0
-    return root
-
-
-def _limits_violation(peaks: FloatArray, limits: FloatArray) -> float:
-    return float(np.max(peaks / limits) - 1.0)
+        x = math.log(duration)
+        phi = math.log(
+            float(np.max(ratio ** (1.0 / _ORDERS.reshape((3,) + (1,) * (ratio.ndim - 1)))))
+        )
+        if previous is not None and phi != previous[1]:
+            proposal = math.exp(x - phi * (x - previous[0]) / (phi - previous[1]))
+        else:
+            proposal = duration * math.exp(phi)
+        previous = (x, phi)
+        if step >= _FIXED_POINT_STEPS or not lo < proposal < hi:
+            proposal = math.sqrt(lo * hi) if lo > 0.0 else 0.5 * hi
+        # Never closer than the tolerance to a bracket end, so the bracket shrinks.
+        duration = min(
+            max(proposal, lo * (1.0 + 0.5 * _SEARCH_RTOL)), hi * (1.0 - 0.5 * _SEARCH_RTOL)
+        )
+    return hi
 
 
 def _optimize_joint(
@@ -392,19 +593,32 @@ def _optimize_joint(
     start_shape: tuple[float, float],
     upper: float,
 ) -> tuple[float, float, float]:
-    """Search ``(m_t, m_p)`` minimizing the shaped duration of one joint (sampled peaks)."""
+    """Search ``(m_t, m_p)`` minimizing the shaped duration of one joint.
+
+    The objective is the smallest unshaped duration whose shaped peaks
+    (:func:`unit_shaped_peaks` without the final refinement) are within the limits
+    (:func:`_shortest_feasible`); :func:`_certified_shaped` certifies the result.
+    """
     dist = abs(distance)
 
     def unshaped_duration(x: FloatArray) -> float:
         m_t = float(np.clip(x[0], *profile.M_T_BOUNDS))
         m_p = float(np.clip(x[1], *profile.M_P_BOUNDS))
-        s = profile.normalized_peaks(m_t, m_p)
-        plain = float(profile.duration_from_peaks(s, dist, *limits))
+        normalized = profile.normalized_peaks(m_t, m_p)
+        plain = float(profile.duration_from_peaks(normalized, dist, *limits))
 
-        def g(duration: float) -> float:
-            return _limits_violation(dist * shaped_peaks(m_t, m_p, duration, shaper), limits)
+        def ratios(duration: float) -> FloatArray:
+            unit = unit_shaped_peaks(m_t, m_p, duration, shaper, normalized, refine=False)
+            out: FloatArray = dist * unit / limits
+            return out
 
-        return _min_unshaped_duration(g, plain)
+        # Neighbouring shapes have nearly the same answer: start from the last one.
+        first = min(last[0], plain) if last else plain
+        found = _shortest_feasible(ratios, 0.0, plain, first)
+        last[:] = [found]
+        return found
+
+    last: list[float] = []
 
     # A coarse grid of shapes plus the plain optimum picks the basin; Nelder-Mead
     # polishes the best two (the objective is continuous but not smooth).
@@ -416,18 +630,58 @@ def _optimize_joint(
     best_x, best_t = candidates[int(order[0])], float(scores[int(order[0])])
     from scipy.optimize import minimize  # here: plain plans need no scipy.optimize
 
-    for i in order[:2]:
+    # The optimum often sits on a kink where two limits bind; a restart from the
+    # best point (a fresh simplex) gets Nelder-Mead off a premature stop there.
+    starts = [candidates[int(i)] for i in order[:2]]
+    for restart in range(len(starts) + 1):
+        x0 = starts[restart] if restart < len(starts) else best_x
         res = minimize(
             unshaped_duration,
-            candidates[int(i)],
+            x0,
             method="Nelder-Mead",
-            options={"xatol": 1e-6, "fatol": 1e-10, "maxiter": 300},
+            options={"xatol": 1e-7, "fatol": 1e-11, "maxiter": 300},
         )
         if res.fun < best_t:
             best_x, best_t = res.x, float(res.fun)
     m_t = float(np.clip(best_x[0], *profile.M_T_BOUNDS))
     m_p = float(np.clip(best_x[1], *profile.M_P_BOUNDS))
     return m_t, m_p, min(best_t, upper)
+
+
+def _certified_shaped(
+    start: FloatArray,
+    goal: FloatArray,
+    m_t: FloatArray,
+    m_p: FloatArray,
+    duration: float,
+    feasible: float,
+    shaper: Shaper,
+    limits: FloatArray,
+) -> ShapedTrajectory:
+    """The shaped motion at the shortest certified duration ``>= duration``.
+
+    The final correction: the certified peaks of the motion with the common
+    duration are checked against the limits; on an excess the duration is searched
+    in ``[duration, feasible]`` by :func:`_shortest_feasible` (root stretch and
+    secant steps on the binding ratio, bisection as the safeguard), where
+    ``feasible`` is the largest plain eq-14 duration of the joints' shapes: there
+    every shaped peak is within its limit, as shaping never raises a peak (a convex
+    combination). So it converges whichever limit binds.
+    """
+    motions: dict[float, ShapedTrajectory] = {}
+
+    def ratios(trial: float) -> FloatArray:
+        motion = ShapedTrajectory(BezierMotion(start, goal, m_t, m_p, trial), shaper)
+        motions[trial] = motion
+        out: FloatArray = motion.certified_peaks / limits
+        return out
+
+    best = _shortest_feasible(ratios, duration / (1.0 + _SEARCH_RTOL), feasible, duration)
+    if best not in motions:
+        ratios(best)
+    if float(ratios(best).max()) > 1.0:  # pragma: no cover - feasible is feasible
+        raise RuntimeError("plan_shaped: could not certify the shaped peaks")
+    return motions[best]
 
 
 def plan_shaped(
@@ -502,15 +756,10 @@ def plan_shaped(
             float(plain.joint_durations[k]),
         )
     duration = float(durations.max())
-    # Certify: the shaped peaks of the final motion must be within the limits.
-    for _ in range(20):
-        shaped = ShapedTrajectory(
-            BezierMotion(problem.start, problem.goal, m_t, m_p, duration), impulses
-        )
-        peaks = np.stack([shaped.peak_velocity, shaped.peak_acceleration, shaped.peak_jerk])
-        ratio = float(np.max(peaks / limits))
-        if ratio <= 1.0:
-            return shaped
-        # Sampled search peaks were slightly low: stretch by the excess and recheck.
-        duration *= ratio ** (1.0 / 3.0) * (1.0 + _PEAK_RTOL)
-    raise RuntimeError("plan_shaped: could not certify the shaped peaks")  # pragma: no cover
+    # Every shaped peak is within its limit at the plain eq-14 duration of the
+    # shapes chosen (shaping never raises a peak): the correction's last resort.
+    plain_durations = profile.duration_from_peaks(profile.normalized_peaks(m_t, m_p), dist, *limits)
+    feasible = max(float(plain_durations.max()), duration)
+    return _certified_shaped(
+        problem.start, problem.goal, m_t, m_p, duration, feasible, impulses, limits
+    )
