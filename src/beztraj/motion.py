@@ -9,13 +9,26 @@ from __future__ import annotations
 
 import abc
 import math
+from collections.abc import Iterator
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from beztraj.errors import InputError
 
-__all__ = ["Motion", "WrappedMotion", "check_times", "frozen_array", "sample_times"]
+__all__ = [
+    "MAX_SAMPLES",
+    "MAX_SAMPLE_BYTES",
+    "Motion",
+    "WrappedMotion",
+    "check_dt",
+    "check_sample_memory",
+    "check_times",
+    "frozen_array",
+    "sample_chunks",
+    "sample_count",
+    "sample_times",
+]
 
 FloatArray = NDArray[np.float64]
 
@@ -53,6 +66,67 @@ def frozen_array(array: ArrayLike) -> FloatArray:
     return out
 
 
+#: Most samples one clock may have (any motion, any number of joints).
+MAX_SAMPLES = 50_000_000
+#: Largest in-memory sampled trajectory, bytes (``t`` plus four ``(n, n_dof)``
+#: float64 arrays): 1 GiB, so :meth:`Motion.sample` fails as bad input, before
+#: allocating, rather than as an internal MemoryError. File exports that stream
+#: (:mod:`beztraj.io.export` CSV and JSON) need no such array.
+MAX_SAMPLE_BYTES = 1 << 30
+#: Values (a time and four per joint) of one piece of :func:`sample_chunks`, so
+#: evaluation intermediates and a streaming export's text stay a few MB whatever
+#: the motion's length.
+CHUNK_VALUES = 1 << 16
+
+
+def check_dt(dt: object) -> float:
+    """Validate a sample period: a finite number > 0, s; returns it as float.
+
+    Examples
+    --------
+    >>> check_dt(0.001)
+    0.001
+    """
+    if isinstance(dt, bool) or not isinstance(dt, (int, float, np.floating, np.integer)):
+        raise InputError(f"dt: must be a number, got {type(dt).__name__}")
+    value = float(dt)
+    if not math.isfinite(value) or value <= 0.0:
+        raise InputError(f"dt: must be a finite number > 0, got {value!r}")
+    return value
+
+
+def sample_count(duration: float, dt: float) -> int:
+    """Number of samples :func:`sample_times` gives, computed without allocating.
+
+    Raises
+    ------
+    InputError
+        If ``dt`` is bad or gives more than :data:`MAX_SAMPLES` samples.
+
+    Examples
+    --------
+    >>> sample_count(1.0, 0.375), sample_count(1.0, 0.25), sample_count(0.0, 0.001)
+    (4, 5, 1)
+    """
+    return _grid_size(duration, check_dt(dt)) + (1 if duration > 0 else 0)
+
+
+def _grid_size(duration: float, dt: float) -> int:
+    """Count of the grid times ``k dt`` before the closing sample (``k = 0, 1, ...``)."""
+    if duration <= 0:
+        return 1
+    ratio = duration / dt  # may be inf for a subnormal dt: compared before int()
+    if not ratio * (1.0 + _GRID_RTOL) < MAX_SAMPLES:
+        raise InputError(
+            f"dt: {dt!r} s gives more than {MAX_SAMPLES:,} samples over {duration:g} s"
+        )
+    n_full = int(math.floor(ratio * (1.0 + _GRID_RTOL)))
+    k = np.arange(max(n_full - 2, 0), n_full + 1, dtype=np.float64)
+    # The grid is k * dt for k below the first k whose time reaches the end.
+    below = k * dt < duration * (1.0 - _GRID_RTOL)
+    return int(k[0]) + int(np.count_nonzero(below)) if below.size else 0
+
+
 def sample_times(duration: float, dt: float) -> FloatArray:
     """Return the controller clock ``0, dt, 2 dt, ...`` closed by exactly ``duration``.
 
@@ -72,7 +146,8 @@ def sample_times(duration: float, dt: float) -> FloatArray:
     Raises
     ------
     InputError
-        If ``dt`` is not a finite positive number.
+        If ``dt`` is not a finite positive number or gives more than
+        :data:`MAX_SAMPLES` samples.
 
     Examples
     --------
@@ -83,17 +158,43 @@ def sample_times(duration: float, dt: float) -> FloatArray:
     >>> sample_times(0.0, 0.001).tolist()
     [0.0]
     """
-    if isinstance(dt, bool) or not isinstance(dt, (int, float, np.floating, np.integer)):
-        raise InputError(f"dt: must be a number, got {type(dt).__name__}")
-    dt = float(dt)
-    if not math.isfinite(dt) or dt <= 0.0:
-        raise InputError(f"dt: must be a finite number > 0, got {dt!r}")
-    n_full = int(math.floor(duration / dt * (1.0 + _GRID_RTOL)))
-    if n_full > 50_000_000:
-        raise InputError(f"dt: {dt!r} s gives more than 50,000,000 samples over {duration} s")
-    t = np.arange(n_full + 1, dtype=np.float64) * dt
-    t = t[t < duration * (1.0 - _GRID_RTOL)] if duration > 0 else t[:1]
-    return np.append(t, duration) if duration > 0 else t
+    return np.concatenate(list(_time_chunks(duration, check_dt(dt), MAX_SAMPLES)))
+
+
+def _time_chunks(duration: float, dt: float, size: int) -> Iterator[FloatArray]:
+    """The times of :func:`sample_times` in consecutive pieces of at most ``size``."""
+    n_grid = _grid_size(duration, dt)
+    for first in range(0, n_grid, size):
+        yield np.arange(first, min(first + size, n_grid), dtype=np.float64) * dt
+    if duration > 0:
+        yield np.array([float(duration)])
+
+
+def check_sample_memory(n_samples: int, n_dof: int) -> None:
+    """Refuse an in-memory sampling larger than :data:`MAX_SAMPLE_BYTES`, naming ``dt``."""
+    size = n_samples * (1 + 4 * n_dof) * 8
+    if size > MAX_SAMPLE_BYTES:
+        raise InputError(
+            f"dt: {n_samples:,} samples of {n_dof} joint(s) need {size / 2**30:.1f} GiB of "
+            f"arrays, above the {MAX_SAMPLE_BYTES / 2**30:g} GiB bound; use a larger dt "
+            "(or a .csv/.json export, which streams)"
+        )
+
+
+def sample_chunks(
+    motion: Motion, dt: float
+) -> Iterator[tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]]:
+    """:meth:`Motion.sample` in consecutive pieces, for exports that stream.
+
+    Yields ``(t, q, qd, qdd, qddd)`` for at most ``CHUNK_VALUES / (1 + 4 n_dof)``
+    samples at a time; concatenated they equal :meth:`Motion.sample` exactly (every value is
+    evaluated at the same time, by the same elementwise kernel).
+    """
+    dt = check_dt(dt)
+    size = max(1, CHUNK_VALUES // (1 + 4 * motion.n_dof))
+    for t in _time_chunks(motion.duration, dt, size):
+        q, qd, qdd, qddd = motion._evaluate(t)
+        yield t, q, qd, qdd, qddd
 
 
 def check_times(t: ArrayLike) -> FloatArray:
@@ -176,6 +277,10 @@ class Motion(abc.ABC):
     ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
         """Sample on a controller clock of period ``dt`` s (see :func:`sample_times`).
 
+        Evaluated in pieces (:func:`sample_chunks`), so only the result is held in
+        memory; a result above :data:`MAX_SAMPLE_BYTES` is refused before any
+        allocation (:class:`~beztraj.errors.InputError` naming ``dt``).
+
         Returns
         -------
         t : ndarray, shape (n,)
@@ -183,8 +288,16 @@ class Motion(abc.ABC):
         q, qd, qdd, qddd : ndarray, shape (n, n_dof)
             Position, velocity, acceleration, jerk.
         """
-        t = sample_times(self.duration, dt)
-        q, qd, qdd, qddd = self._evaluate(t)
+        n_samples = sample_count(self.duration, dt)
+        check_sample_memory(n_samples, self.n_dof)
+        t = np.empty(n_samples)
+        q, qd, qdd, qddd = (np.empty((n_samples, self.n_dof)) for _ in range(4))
+        first = 0
+        for chunk in sample_chunks(self, dt):
+            last = first + chunk[0].shape[0]
+            for out, part in zip((t, q, qd, qdd, qddd), chunk, strict=True):
+                out[first:last] = part
+            first = last
         return t, q, qd, qdd, qddd
 
 

@@ -126,9 +126,10 @@ def make_shaper(name: str, natural_frequency: float, damping_ratio: float = 0.0)
     name : {"zv", "zvd"}
         Shaper type.
     natural_frequency : float
-        :math:`\omega_n`, rad/s, ``> 0``.
+        :math:`\omega_n`, rad/s, in
+        :data:`beztraj.vibration.NATURAL_FREQUENCY_RANGE` (``[1e-30, 1e30]``).
     damping_ratio : float
-        :math:`\xi`, ``0 <= xi < 1``.
+        :math:`\xi`, ``0 <= xi <= 0.99`` (:data:`beztraj.vibration.DAMPING_RATIO_MAX`).
 
     Returns
     -------
@@ -310,8 +311,16 @@ class ShapedTrajectory(WrappedMotion):
 
     @property
     def duration(self) -> float:
-        """Shaped duration, s."""
-        return self.inner.duration + self.shaper.delay
+        """Shaped duration, s: ``inner.duration + shaper.delay``, rounded up.
+
+        Never below the exact sum, so the last copy has come to rest by then even
+        when the delay is so much longer than the move that the sum rounds down.
+        """
+        inner, delay = self.inner.duration, self.shaper.delay
+        total = inner + delay
+        while math.fsum([total, -inner, -delay]) < 0.0:  # the exact sign of the error
+            total = math.nextafter(total, math.inf)
+        return total
 
     @property
     def breakpoints(self) -> FloatArray:
@@ -709,7 +718,7 @@ def plan_shaped(
     natural_frequency : float
         Mode's :math:`\omega_n`, rad/s, ``> 0``.
     damping_ratio : float
-        Mode's :math:`\xi`, ``0 <= xi < 1``.
+        Mode's :math:`\xi`, ``0 <= xi <= 0.99``.
     reoptimize : bool
         ``True`` (default): choose ``(m_t, m_p)`` and the unshaped duration to
         minimize the shaped duration. ``False``: shape the plain time-optimal

@@ -42,6 +42,9 @@ from beztraj.errors import InputError
 from beztraj.motion import Motion
 
 __all__ = [
+    "DAMPING_RATIO_MAX",
+    "MASS_RATIO_RANGE",
+    "NATURAL_FREQUENCY_RANGE",
     "BaseModel",
     "BaseResponse",
     "PiecewiseSmooth",
@@ -106,6 +109,28 @@ def _finite_number(
     return out
 
 
+#: Accepted natural frequencies, rad/s, inclusive (docs/numerical_range.md): a
+#: shaper's delay ``pi / omega_d`` is then in ``[3e-31, 2.3e31]`` s, within the range
+#: of motion durations, so a shaped duration is a finite normal float.
+NATURAL_FREQUENCY_RANGE: tuple[float, float] = (1e-30, 1e30)
+#: Largest accepted damping ratio: ``sqrt(1 - xi**2) >= 0.14`` (the damped period is
+#: at most 7.1 undamped ones) and a ZVD shaper's smallest impulse
+#: ``K**2 = exp(-2 pi xi / sqrt(1 - xi**2)) >= 7e-20`` stays a normal float (it
+#: underflows to 0 above xi = 0.99996).
+DAMPING_RATIO_MAX = 0.99
+#: Accepted mass ratios m2/m1, inclusive: the range of the limits of a problem,
+#: so a residual (mass ratio times a displacement) is a normal float.
+MASS_RATIO_RANGE: tuple[float, float] = (1e-100, 1e100)
+
+
+def _in_range(name: str, value: float, lo: float, hi: float) -> float:
+    if not lo <= value <= hi:
+        raise InputError(
+            f"{name}: must be in [{lo:g}, {hi:g}] (certified numerical range), got {value!r}"
+        )
+    return value
+
+
 @dataclass(frozen=True)
 class BaseModel:
     r"""The flexible base of eq 21-22: mass ratio, natural frequency, damping ratio.
@@ -115,9 +140,11 @@ class BaseModel:
     mass_ratio : float
         :math:`m_2 / m_1`, moving mass over base mass, dimensionless, ``> 0``.
     natural_frequency : float
-        Undamped angular natural frequency :math:`\omega_n`, rad/s, ``> 0``.
+        Undamped angular natural frequency :math:`\omega_n`, rad/s, in
+        :data:`NATURAL_FREQUENCY_RANGE`.
     damping_ratio : float
-        :math:`\xi`, dimensionless, ``0 <= xi < 1`` (underdamped base).
+        :math:`\xi`, dimensionless, ``0 <= xi <= DAMPING_RATIO_MAX`` (0.99;
+        underdamped base).
 
     Examples
     --------
@@ -134,12 +161,12 @@ class BaseModel:
 
     def __post_init__(self) -> None:
         set_ = object.__setattr__
-        set_(self, "mass_ratio", _finite_number("mass_ratio", self.mass_ratio, lower=0.0))
-        set_(
-            self,
-            "natural_frequency",
-            _finite_number("natural_frequency", self.natural_frequency, lower=0.0),
-        )
+        lo, hi = MASS_RATIO_RANGE
+        mass_ratio = _finite_number("mass_ratio", self.mass_ratio, lower=0.0)
+        set_(self, "mass_ratio", _in_range("mass_ratio", mass_ratio, lo, hi))
+        lo, hi = NATURAL_FREQUENCY_RANGE
+        frequency = _finite_number("natural_frequency", self.natural_frequency, lower=0.0)
+        set_(self, "natural_frequency", _in_range("natural_frequency", frequency, lo, hi))
         set_(
             self,
             "damping_ratio",
@@ -147,9 +174,9 @@ class BaseModel:
                 "damping_ratio",
                 self.damping_ratio,
                 lower=0.0,
-                upper=1.0,
+                upper=DAMPING_RATIO_MAX,
                 lower_open=False,
-                upper_open=True,
+                upper_open=False,
             ),
         )
 
@@ -398,10 +425,18 @@ def simulate_base(
     (True, True)
     """
     joint, window = _check_common(motion, joint, window)
+    horizon = motion.duration + window
     if dt is None:
         dt = _default_dt(model)
+        if horizon / dt > _MAX_SAMPLES:
+            # The default step resolves the period (or 0.1 ms): name what sets it.
+            field = "natural_frequency" if dt < _MAX_DEFAULT_DT else "window"
+            raise InputError(
+                f"{field}: simulating {horizon:g} s (motion and window) at "
+                f"{model.natural_frequency:g} rad/s needs {horizon / dt:.3g} steps of "
+                f"{dt:.3g} s, more than {_MAX_SAMPLES:,}"
+            )
     dt = _finite_number("dt", dt, lower=0.0, upper=1.0)
-    horizon = motion.duration + window
     if horizon / dt > _MAX_SAMPLES:
         raise InputError(f"dt: {dt!r} s gives more than {_MAX_SAMPLES} samples")
     t = _grid(motion.duration, horizon, dt, _breakpoints(motion))

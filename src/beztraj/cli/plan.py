@@ -18,8 +18,8 @@ from pathlib import Path
 from typing import Any
 
 from beztraj.errors import InputError
-from beztraj.io.atomic import write_files
-from beztraj.io.export import SAMPLE_SUFFIXES, check_output_path, encode_samples, sample_motion
+from beztraj.io.atomic import Content, write_files
+from beztraj.io.export import SAMPLE_SUFFIXES, check_output_path, sample_motion, samples_content
 from beztraj.io.moveit import LimitsFile, load_joint_limits, merge_limits
 from beztraj.io.problem_file import (
     ProblemFile,
@@ -27,7 +27,12 @@ from beztraj.io.problem_file import (
     problem_from_mapping,
     read_problem_document,
 )
-from beztraj.io.ros import ROS_SUFFIXES, encode_joint_trajectory, joint_trajectory_from_samples
+from beztraj.io.ros import (
+    ROS_SUFFIXES,
+    check_document_size,
+    encode_joint_trajectory,
+    joint_trajectory_from_samples,
+)
 from beztraj.io.urdf import load_urdf_limits
 from beztraj.motion import sample_times
 from beztraj.planner import DEFAULT_SOLVER, plan_problem
@@ -210,7 +215,7 @@ def _check_outputs(args: argparse.Namespace) -> dict[str, str]:
     return suffixes
 
 
-def _write_all(outputs: dict[str, tuple[str, bytes]]) -> None:
+def _write_all(outputs: dict[str, tuple[str, Content]]) -> None:
     """Write every output atomically; if one fails, none is left behind.
 
     An ``OSError`` (disk full, permissions) becomes a one-line :class:`InputError`
@@ -240,11 +245,13 @@ def run(args: argparse.Namespace) -> int:
     suffixes = _check_outputs(args)
     traj = plan_from_args(args)
     if suffixes:
-        samples = sample_motion(traj, args.dt, traj.joint_names)
-        outputs: dict[str, tuple[str, bytes]] = {}
+        outputs: dict[str, tuple[str, Content]] = {}
         if "--samples" in suffixes:
-            outputs["--samples"] = (args.samples, encode_samples(samples, suffixes["--samples"]))
+            content = samples_content(traj, args.dt, traj.joint_names, suffixes["--samples"])
+            outputs["--samples"] = (args.samples, content)
         if "--ros" in suffixes:
+            check_document_size(traj.duration, args.dt, traj.n_dof)
+            samples = sample_motion(traj, args.dt, traj.joint_names)
             doc = joint_trajectory_from_samples(samples)
             outputs["--ros"] = (args.ros, encode_joint_trajectory(doc, suffixes["--ros"]))
         _write_all(outputs)

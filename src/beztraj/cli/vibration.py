@@ -72,7 +72,7 @@ def register(sub: Any) -> None:
         "--damping",
         type=float,
         default=0.03,
-        help="base damping ratio xi, 0 <= xi < 1 (default 0.03)",
+        help="base damping ratio xi, 0 <= xi <= 0.99 (default 0.03)",
     )
     p.add_argument(
         "--mass-ratio",
@@ -109,18 +109,7 @@ def _build(args: argparse.Namespace) -> tuple[BaseModel, list[Motion], list[Moti
     _positive("--window", args.window)
     if args.window > 1e3:
         raise InputError(f"--window: must be <= 1000 s, got {args.window!r}")
-    try:
-        base = BaseModel(args.mass_ratio, args.natural_frequency, args.damping)
-    except InputError as err:
-        flag = {
-            "mass_ratio": "--mass-ratio",
-            "natural_frequency": "--natural-frequency",
-            "damping_ratio": "--damping",
-        }
-        message = str(err)
-        for field, option in flag.items():
-            message = message.replace(f"{field}:", f"{option}:", 1)
-        raise InputError(message) from None
+    base = BaseModel(args.mass_ratio, args.natural_frequency, args.damping)
     move = ([0.0], [distance], [v], [a], [j])
     own: list[Motion] = [plan(*move)]
     for shaper in ("zv", "zvd"):
@@ -188,8 +177,28 @@ def _table(rows: list[_Row], limits: tuple[float, float, float], title: str) -> 
     return out
 
 
+#: Python field names in error messages and the options that set them.
+_OPTIONS = {
+    "mass_ratio": "--mass-ratio",
+    "natural_frequency": "--natural-frequency",
+    "damping_ratio": "--damping",
+    "window": "--window",
+}
+
+
 def run(args: argparse.Namespace) -> int:
-    """Run ``beztraj vibration``."""
+    """Run ``beztraj vibration``; an error names the option, not the Python field."""
+    try:
+        return _run(args)
+    except InputError as err:
+        message = str(err)
+        field = message.split(":", 1)[0]
+        if field in _OPTIONS:
+            message = _OPTIONS[field] + message[len(field) :]
+        raise InputError(message) from None
+
+
+def _run(args: argparse.Namespace) -> int:
     base, own, common = _build(args)
     own_rows = _rows(own, base, args.window)
     if args.json:

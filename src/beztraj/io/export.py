@@ -16,6 +16,9 @@ chosen by the file's extension:
 
 Values keep full float64 precision (CSV and JSON write ``repr``, 17 significant
 digits), so every format round-trips to the same floats. Every write is atomic.
+CSV and JSON files stream: the motion is sampled chunk by chunk while the file is
+written (:func:`samples_content`), so their size is bounded only by
+:data:`beztraj.motion.MAX_SAMPLES`, not by memory.
 """
 
 from __future__ import annotations
@@ -24,16 +27,17 @@ import csv
 import io
 import json
 import zipfile
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, BinaryIO
 
 import numpy as np
 from numpy.typing import NDArray
 
 from beztraj.errors import InputError
-from beztraj.io.atomic import write_file
-from beztraj.motion import Motion
+from beztraj.io.atomic import Content, check_target, write_file
+from beztraj.motion import Motion, check_dt, sample_chunks, sample_count
 
 __all__ = [
     "SAMPLE_SUFFIXES",
@@ -42,6 +46,7 @@ __all__ = [
     "encode_samples",
     "read_samples",
     "sample_motion",
+    "samples_content",
     "write_bytes",
     "write_samples",
     "write_samples_csv",
@@ -124,8 +129,10 @@ def check_output_path(path: str | Path, suffixes: tuple[str, ...], field: str) -
     Raises
     ------
     InputError
-        If the extension is not one of ``suffixes``, the folder does not exist, or
-        the name is an existing folder.
+        If the extension is not one of ``suffixes``, the name is longer than
+        :data:`beztraj.io.atomic.NAME_MAX` bytes, the folder does not exist, or the
+        name is an existing folder. A symbolic link is followed (its target is
+        written).
     """
     p = Path(path)
     suffix = p.suffix.lower()
@@ -133,40 +140,74 @@ def check_output_path(path: str | Path, suffixes: tuple[str, ...], field: str) -
         raise InputError(
             f"{field}: unknown file type {suffix or p.name!r}; use {', '.join(suffixes)}"
         )
-    folder = p.parent if str(p.parent) else Path(".")
-    if not folder.is_dir():
-        raise InputError(f"{field}: folder does not exist: {str(folder)!r}")
-    if p.is_dir():
-        raise InputError(f"{field}: is a folder: {str(p)!r}")
+    check_target(p, field)
     return suffix
 
 
-def _csv_bytes(samples: Samples) -> bytes:
+Chunk = tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]
+
+
+def _chunks_of(samples: Samples) -> Callable[[], Iterator[Chunk]]:
+    def chunks() -> Iterator[Chunk]:
+        yield samples.t, samples.position, samples.velocity, samples.acceleration, samples.jerk
+
+    return chunks
+
+
+def _chunks_of_motion(motion: Motion, dt: float) -> Callable[[], Iterator[Chunk]]:
+    def chunks() -> Iterator[Chunk]:
+        return sample_chunks(motion, dt)
+
+    return chunks
+
+
+def _write_csv(fh: BinaryIO, names: tuple[str, ...], chunks: Callable[[], Iterator[Chunk]]) -> None:
+    """CSV: the header, then one row per sample, written chunk by chunk."""
     header = ["t"]
-    for name in samples.joint_names:
+    for name in names:
         header += [f"{name}_{short}" for _, short in _QUANTITIES]
-    n_dof = len(samples.joint_names)
-    table = np.empty((samples.t.size, 1 + 4 * n_dof))
-    table[:, 0] = samples.t
-    for i, (attr, _) in enumerate(_QUANTITIES):
-        table[:, 1 + i :: 4] = getattr(samples, attr)
+    n_dof = len(names)
     buf = io.StringIO()
     writer = csv.writer(buf, lineterminator="\n")
     writer.writerow(header)
-    writer.writerows([[repr(float(x)) for x in row] for row in table])
-    return buf.getvalue().encode("utf-8")
+    fh.write(buf.getvalue().encode("utf-8"))
+    for t, *quantities in chunks():
+        table = np.empty((t.size, 1 + 4 * n_dof))
+        table[:, 0] = t
+        for i, values in enumerate(quantities):
+            table[:, 1 + i :: 4] = values
+        buf = io.StringIO()
+        writer = csv.writer(buf, lineterminator="\n")
+        writer.writerows([[repr(x) for x in row] for row in table.tolist()])
+        fh.write(buf.getvalue().encode("utf-8"))
 
 
-def _json_document(samples: Samples) -> dict[str, Any]:
-    doc: dict[str, Any] = {
-        "joint_names": list(samples.joint_names),
-        "dt": samples.dt,
-        "duration": samples.duration,
-        "t": samples.t.tolist(),
-    }
-    for attr, _ in _QUANTITIES:
-        doc[attr] = getattr(samples, attr).tolist()
-    return doc
+def _write_json(
+    fh: BinaryIO,
+    names: tuple[str, ...],
+    dt: float,
+    duration: float,
+    chunks: Callable[[], Iterator[Chunk]],
+) -> None:
+    """JSON: the document of the module docstring, one array at a time, chunk by chunk.
+
+    The bytes equal ``json.dumps(document)`` and a newline; each array takes one pass over
+    the chunks, so no array of all samples is ever held.
+    """
+    head = {"joint_names": list(names), "dt": dt, "duration": duration}
+    fh.write(json.dumps(head, allow_nan=False)[:-1].encode("utf-8"))
+    for key, index in (("t", 0), *((attr, 1 + i) for i, (attr, _) in enumerate(_QUANTITIES))):
+        fh.write(f", {json.dumps(key)}: [".encode())
+        first = True
+        for chunk in chunks():
+            values = chunk[index]
+            if values.size == 0:
+                continue
+            text = json.dumps(values.tolist(), allow_nan=False)[1:-1]
+            fh.write(((", " if not first else "") + text).encode("utf-8"))
+            first = False
+        fh.write(b"]")
+    fh.write(b"}\n")
 
 
 def _npz_bytes(samples: Samples) -> bytes:
@@ -185,13 +226,47 @@ def _npz_bytes(samples: Samples) -> bytes:
 
 def encode_samples(samples: Samples, suffix: str) -> bytes:
     """The file content for ``suffix`` (one of :data:`SAMPLE_SUFFIXES`), as bytes."""
-    if suffix == ".csv":
-        return _csv_bytes(samples)
-    if suffix == ".json":
-        return (json.dumps(_json_document(samples), allow_nan=False) + "\n").encode("utf-8")
     if suffix == ".npz":
         return _npz_bytes(samples)
-    raise InputError(f"--samples: unknown file type {suffix!r}; use {', '.join(SAMPLE_SUFFIXES)}")
+    if suffix not in (".csv", ".json"):
+        raise InputError(
+            f"--samples: unknown file type {suffix!r}; use {', '.join(SAMPLE_SUFFIXES)}"
+        )
+    buf = io.BytesIO()
+    if suffix == ".csv":
+        _write_csv(buf, samples.joint_names, _chunks_of(samples))
+    else:
+        _write_json(buf, samples.joint_names, samples.dt, samples.duration, _chunks_of(samples))
+    return buf.getvalue()
+
+
+def samples_content(
+    motion: Motion, dt: float, joint_names: tuple[str, ...], suffix: str
+) -> Content:
+    """What :func:`beztraj.io.atomic.write_files` writes for a ``--samples`` file.
+
+    ``.csv`` and ``.json`` stream: a function that samples ``motion`` chunk by chunk
+    (:func:`beztraj.motion.sample_chunks`) while it writes, so a long move's file
+    needs no array of all samples. ``.npz`` needs the arrays: their size is checked
+    first (:data:`beztraj.motion.MAX_SAMPLE_BYTES`).
+
+    Raises
+    ------
+    InputError
+        For a bad ``dt``, too many samples, a name count that does not match, or an
+        unknown suffix.
+    """
+    if len(joint_names) != motion.n_dof:
+        raise InputError(f"joint_names: has {len(joint_names)} entries, expected {motion.n_dof}")
+    dt = check_dt(dt)
+    sample_count(motion.duration, dt)  # refuses too many samples now, not mid-write
+    names = tuple(joint_names)
+    chunks = _chunks_of_motion(motion, dt)
+    if suffix == ".csv":
+        return lambda fh: _write_csv(fh, names, chunks)
+    if suffix == ".json":
+        return lambda fh: _write_json(fh, names, dt, motion.duration, chunks)
+    return encode_samples(sample_motion(motion, dt, names), suffix)
 
 
 def write_bytes(path: str | Path, data: bytes, field: str) -> None:
@@ -202,24 +277,24 @@ def write_bytes(path: str | Path, data: bytes, field: str) -> None:
 def write_samples(path: str | Path, motion: Motion, dt: float, joint_names: tuple[str, ...]) -> int:
     """Sample ``motion`` every ``dt`` s and write ``path`` (.csv, .json or .npz).
 
+    CSV and JSON stream (see :func:`samples_content`).
+
     Returns
     -------
     int
         The number of samples written.
     """
     suffix = check_output_path(path, SAMPLE_SUFFIXES, "--samples")
-    samples = sample_motion(motion, dt, joint_names)
-    write_bytes(path, encode_samples(samples, suffix), "--samples")
-    return int(samples.t.size)
+    write_file(path, samples_content(motion, dt, joint_names, suffix), "--samples")
+    return sample_count(motion.duration, dt)
 
 
 def write_samples_csv(
     path: str | Path, motion: Motion, dt: float, joint_names: tuple[str, ...]
 ) -> int:
     """Sample ``motion`` every ``dt`` s and write the CSV layout; returns the row count."""
-    samples = sample_motion(motion, dt, joint_names)
-    write_bytes(path, _csv_bytes(samples), "--samples")
-    return int(samples.t.size)
+    write_file(path, samples_content(motion, dt, joint_names, ".csv"), "--samples")
+    return sample_count(motion.duration, dt)
 
 
 def _as_table(name: str, value: Any, n: int, n_dof: int) -> FloatArray:

@@ -29,10 +29,12 @@ import numpy as np
 
 from beztraj.errors import InputError
 from beztraj.io.export import Samples, check_output_path, sample_motion, write_bytes
-from beztraj.motion import Motion
+from beztraj.motion import Motion, sample_count
 
 __all__ = [
+    "MAX_DOCUMENT_VALUES",
     "ROS_SUFFIXES",
+    "check_document_size",
     "duration_message",
     "encode_joint_trajectory",
     "joint_trajectory",
@@ -45,6 +47,22 @@ __all__ = [
 ROS_SUFFIXES = (".yaml", ".yml", ".json")
 
 _NS_PER_S = 1_000_000_000
+#: Most numbers (times and joint values) one JointTrajectory document may hold:
+#: each costs about 100 bytes as a Python object and again as YAML text, so this
+#: keeps a document near 1 GB (about 2,800 s of a 6-joint arm at 1 ms).
+MAX_DOCUMENT_VALUES = 10_000_000
+
+
+def check_document_size(duration: float, dt: float, n_dof: int) -> None:
+    """Refuse, before sampling, a document above :data:`MAX_DOCUMENT_VALUES` (naming ``--dt``)."""
+    values = sample_count(duration, dt) * (1 + 3 * n_dof)
+    if values > MAX_DOCUMENT_VALUES:
+        raise InputError(
+            f"--dt: {dt!r} s gives a JointTrajectory of {values:,} numbers over {duration:g} s, "
+            f"more than the {MAX_DOCUMENT_VALUES:,} a document may hold; use a larger --dt"
+        )
+
+
 #: ``builtin_interfaces/Duration.sec`` is an int32.
 _MAX_SEC = 2**31 - 1
 
@@ -113,6 +131,7 @@ def joint_trajectory(motion: Motion, dt: float, joint_names: tuple[str, ...]) ->
     """
     if dt < 1e-9:
         raise InputError(f"--dt: {dt!r} s is below the 1 ns resolution of ROS time")
+    check_document_size(motion.duration, dt, motion.n_dof)
     return joint_trajectory_from_samples(sample_motion(motion, dt, joint_names))
 
 

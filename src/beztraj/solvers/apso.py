@@ -28,7 +28,16 @@ from beztraj import profile
 from beztraj.errors import InputError
 from beztraj.solvers.base import STATIONARY_SHAPE, JointLimits, ShapeSolution, joint_durations
 
-__all__ = ["APSOSettings", "solve_apso"]
+__all__ = ["MAX_SWARM_SHAPES", "APSOSettings", "solve_apso"]
+
+
+#: Most shapes one APSO iteration evaluates (particles times joints): the whole
+#: swarm is one array, and the certified peak kernel needs about
+#: ``_BYTES_PER_SHAPE`` of intermediates per shape, so this bounds an iteration
+#: near 0.8 GB (the paper's 6 joints x 50 particles are 300 shapes).
+MAX_SWARM_SHAPES = 100_000
+#: Peak memory of :func:`beztraj.profile.normalized_peaks` per shape, bytes (measured).
+_BYTES_PER_SHAPE = 8_000
 
 
 @dataclass(frozen=True)
@@ -61,6 +70,11 @@ class APSOSettings:
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, int) or value < 1:
                 raise InputError(f"{name}: must be an integer >= 1, got {value!r}")
+        if self.n_particles > MAX_SWARM_SHAPES:
+            raise InputError(
+                f"n_particles: must be <= {MAX_SWARM_SHAPES:,} (the peak kernel needs about "
+                f"{_BYTES_PER_SHAPE // 1000} KB per particle and joint), got {self.n_particles:,}"
+            )
         if self.n_particles * self.n_iterations > 10_000_000:
             raise InputError("n_particles: swarm too large (n_particles * n_iterations > 1e7)")
         for name, lo, hi in (("alpha0", 0.0, 10.0), ("alpha_decay", 0.0, 1.0), ("beta", 0.0, 1.0)):
@@ -105,6 +119,12 @@ def solve_apso(
     settings = settings or APSOSettings()
     n = limits.distance.shape[0]
     p = settings.n_particles
+    if n * p > MAX_SWARM_SHAPES:
+        raise InputError(
+            f"n_particles: {p:,} particles x {n} joints = {n * p:,} shapes per iteration, "
+            f"more than the {MAX_SWARM_SHAPES:,} that fit in memory (about "
+            f"{_BYTES_PER_SHAPE // 1000} KB each)"
+        )
     width = _UPPER - _LOWER
     step_scale = width if settings.scale_to_bounds else np.ones(2)
     x = _LOWER + width * rng.random((n, p, 2))
