@@ -9,6 +9,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from beztraj import profile
 from beztraj.motion import Motion, frozen_array
+from beztraj.position import correctly_rounded_positions
 
 if TYPE_CHECKING:
     from beztraj.problem import Problem
@@ -26,6 +27,11 @@ class BezierMotion(Motion):
     shape :math:`(m_{t,k}, m_{p,k})` and the common duration ``T`` (eq 8-11). The
     duration is an input here: :class:`Trajectory` is the planned, time-optimal
     case, and the shaped planner uses faster-than-eq-14 inner motions.
+
+    Positions are the floats nearest to the exact positions
+    (:func:`beztraj.position.correctly_rounded_positions`): they never step
+    backwards and never leave ``[min(start, goal), max(start, goal)]``, to the bit,
+    whatever the times asked for.
 
     Parameters
     ----------
@@ -118,9 +124,9 @@ class BezierMotion(Motion):
             return np.broadcast_to(start, shape).copy(), zeros, zeros.copy(), zeros.copy()
         t_r = np.clip(t / self.duration, 0.0, 1.0)[..., None]
         d = profile.shape_derivatives(self.m_t, self.m_p, t_r, max_order=3)
-        s = d[0]
-        # Two branches so that q is exactly start at s = 0 and exactly goal at s = 1.
-        q = np.where(s <= 0.5, start + dist * s, goal - dist * (1.0 - s))
+        # The float nearest to the exact position: monotone and within
+        # [min(start, goal), max(start, goal)] to the bit (beztraj.position).
+        q = correctly_rounded_positions(start, goal, self.m_t, self.m_p, self.duration, t)
         # The derivatives vanish exactly at t_r = 0 and 1 (eq 12), so clipping keeps
         # the motion at rest outside [0, T]; "+ 0.0" turns -0.0 into 0.0.
         qd = dist * d[1] / self.duration + 0.0
