@@ -73,7 +73,7 @@ def test_still_joints_and_index_errors():
 
 def test_batch_enforces_the_numerical_range():
     """As plan() does: a move too small for its limits is refused, not returned as 0 s."""
-    with pytest.raises(ValueError, match="goal\\[0\\]"):
+    with pytest.raises(ValueError, match="goal\\[0, 0\\]"):
         beztraj.plan_batch([[0.0]], [[1e-250]], [1e100], [1e100], [1e100])
     with pytest.raises(ValueError, match="max_jerk"):
         beztraj.plan_batch([[0.0]], [[1.0]], [1.0], [1.0], [1e-120])

@@ -16,7 +16,13 @@ from numpy.typing import ArrayLike, NDArray
 
 from beztraj.errors import InputError
 from beztraj.motion import frozen_array
-from beztraj.problem import MAX_DOF, check_numerical_range, make_problem
+from beztraj.problem import (
+    MASKED_MESSAGE,
+    MAX_DOF,
+    check_numerical_range,
+    index_text,
+    make_problem,
+)
 from beztraj.solvers import JointLimits, ShapeSolution, solve_exact
 from beztraj.trajectory import Trajectory
 
@@ -93,15 +99,23 @@ class BatchResult:
 
 
 def _array(name: str, value: ArrayLike) -> FloatArray:
+    if isinstance(value, np.ma.MaskedArray):
+        raise InputError(f"{name}: {MASKED_MESSAGE}")
     try:
         out = np.asarray(value)
     except (ValueError, TypeError) as exc:  # ragged nested lists
         raise InputError(f"{name}: must be a rectangular array of numbers ({exc})") from None
     if out.dtype.kind not in "iuf":
         raise InputError(f"{name}: must hold real numbers, got dtype {out.dtype}")
-    out = out.astype(np.float64)
-    if not np.all(np.isfinite(out)):
-        raise InputError(f"{name}: must be finite, got {out[~np.isfinite(out)][0]!r}")
+    try:
+        out = out.astype(np.float64)
+    except OverflowError:  # pragma: no cover - integer dtypes always fit a float
+        raise InputError(f"{name}: must hold numbers within the float range") from None
+    bad = np.flatnonzero(~np.isfinite(out))
+    if bad.size:
+        k = int(bad[0])
+        value_k = float(out.reshape(-1)[k])
+        raise InputError(f"{name}[{index_text(k, out.shape)}]: must be finite, got {value_k!r}")
     return out
 
 
@@ -150,8 +164,11 @@ def plan_batch(
             raise InputError(
                 f"{name}: has shape {arr.shape}, expected {q0.shape} or {q0.shape[1:]}"
             )
-        if np.any(arr <= 0.0):
-            raise InputError(f"{name}: must be > 0, got {float(arr[arr <= 0.0][0])!r}")
+        bad = np.flatnonzero(arr <= 0.0)
+        if bad.size:
+            k = int(bad[0])
+            value_k = float(arr.reshape(-1)[k])
+            raise InputError(f"{name}[{index_text(k, arr.shape)}]: must be > 0, got {value_k!r}")
         limits.append(np.broadcast_to(arr, q0.shape))
     v, a, j = limits
     check_numerical_range(q0, q1, v, a, j)  # the range make_problem enforces for plan()

@@ -209,11 +209,20 @@ def check_times(t: ArrayLike) -> FloatArray:
     --------
     >>> check_times([0.0, 0.5]).tolist()
     [0.0, 0.5]
+    >>> check_times("0.5")
+    Traceback (most recent call last):
+    ...
+    beztraj.errors.InputError: t: must be a number or an array of numbers, got dtype <U3
     """
+    if isinstance(t, np.ma.MaskedArray):
+        raise InputError("t: masked arrays are not accepted (a masked entry has no value)")
     try:
-        arr = np.asarray(t, dtype=np.float64)
+        raw = np.asarray(t)
     except (TypeError, ValueError):
         raise InputError("t: must be a number or an array of numbers") from None
+    if raw.dtype.kind not in "iuf":  # strings, booleans, objects: not times
+        raise InputError(f"t: must be a number or an array of numbers, got dtype {raw.dtype}")
+    arr = raw.astype(np.float64, copy=False)
     if not np.all(np.isfinite(arr)):
         raise InputError("t: must be finite")
     return arr

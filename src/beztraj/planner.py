@@ -10,7 +10,7 @@ from numpy.typing import ArrayLike
 
 from beztraj import profile
 from beztraj.errors import InputError
-from beztraj.problem import Problem, as_seed, make_problem
+from beztraj.problem import Problem, as_seed, check_problem, make_problem
 from beztraj.solvers import (
     SOLVERS,
     APSOSettings,
@@ -122,7 +122,7 @@ def plan(
             damping_ratio=damping_ratio,
         )
     problem = make_problem(start, goal, max_velocity, max_acceleration, max_jerk, joint_names)
-    return plan_problem(problem, solver=solver, seed=seed, rng=rng, apso=apso, sync=sync)
+    return _plan_checked(problem, solver=solver, seed=seed, rng=rng, apso=apso, sync=sync)
 
 
 def plan_problem(
@@ -134,10 +134,32 @@ def plan_problem(
     apso: APSOSettings | None = None,
     sync: str = "time",
 ) -> Trajectory:
-    """:func:`plan` for an already validated :class:`~beztraj.problem.Problem`."""
-    if solver not in SOLVERS:
+    """:func:`plan` for a :class:`~beztraj.problem.Problem`.
+
+    A problem built directly (not by :func:`~beztraj.problem.make_problem`) is
+    validated first, so a NaN or out-of-range field is an
+    :class:`~beztraj.errors.InputError` here too.
+    """
+    return _plan_checked(
+        check_problem(problem), solver=solver, seed=seed, rng=rng, apso=apso, sync=sync
+    )
+
+
+def _plan_checked(
+    problem: Problem,
+    *,
+    solver: str,
+    seed: int | None,
+    rng: np.random.Generator | None,
+    apso: APSOSettings | None,
+    sync: str,
+) -> Trajectory:
+    """:func:`plan_problem` for a problem that :func:`make_problem` built."""
+    if apso is not None and not isinstance(apso, APSOSettings):
+        raise InputError(f"apso: must be an APSOSettings, got {type(apso).__name__}")
+    if not isinstance(solver, str) or solver not in SOLVERS:
         raise InputError(f"solver: unknown solver {solver!r}; choose one of {', '.join(SOLVERS)}")
-    if sync not in SYNC_MODES:
+    if not isinstance(sync, str) or sync not in SYNC_MODES:
         raise InputError(f"sync: unknown mode {sync!r}; choose one of {', '.join(SYNC_MODES)}")
     if rng is not None and not isinstance(rng, np.random.Generator):
         raise InputError(f"rng: must be a numpy.random.Generator, got {type(rng).__name__}")

@@ -40,6 +40,7 @@ import math
 import numbers
 from collections.abc import Sequence
 from dataclasses import dataclass
+from fractions import Fraction
 from typing import Any
 
 import numpy as np
@@ -59,6 +60,8 @@ __all__ = [
     "as_vector",
     "as_seed",
     "check_numerical_range",
+    "check_problem",
+    "index_text",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -83,6 +86,8 @@ TIME_SCALE_RANGE: tuple[float, float] = (1e-40, 1e40)
 DISPLACEMENT_MIN = 1e-150
 
 _LIMIT_NAMES = ("max_velocity", "max_acceleration", "max_jerk")
+#: Why a masked array is refused: a masked entry has no value to plan with.
+MASKED_MESSAGE = "masked arrays are not accepted (a masked entry has no value); pass .filled(...)"
 
 #: Joints up to which :func:`make_problem` first tries :func:`_small_problem`: for a
 #: few joints, float arithmetic beats the ~20 numpy calls of the general checks.
@@ -190,6 +195,8 @@ def as_vector(name: str, value: ArrayLike, n: int | None = None) -> FloatArray:
     ...
     beztraj.errors.InputError: start[1]: must be a number, got bool
     """
+    if isinstance(value, np.ma.MaskedArray):
+        raise InputError(f"{name}: {MASKED_MESSAGE}")
     fast = _fast_vector(value, n)
     if fast is not None:
         return fast
@@ -311,6 +318,27 @@ def make_problem(
     return Problem(start_v, goal_v, limits[0], limits[1], limits[2], names)
 
 
+def check_problem(problem: object) -> Problem:
+    """Validate a :class:`Problem` built without :func:`make_problem`; returns a checked copy.
+
+    Raises
+    ------
+    InputError
+        If ``problem`` is not a :class:`Problem` or breaks a rule of
+        :func:`make_problem` (naming the field).
+    """
+    if not isinstance(problem, Problem):
+        raise InputError(f"problem: must be a beztraj Problem, got {type(problem).__name__}")
+    return make_problem(
+        problem.start,
+        problem.goal,
+        problem.max_velocity,
+        problem.max_acceleration,
+        problem.max_jerk,
+        problem.joint_names,
+    )
+
+
 def _small_problem(vectors: tuple[Any, ...], joint_names: Sequence[str] | None) -> Problem | None:
     """:func:`make_problem` for a few joints given as plain numbers, or ``None``.
 
@@ -374,21 +402,86 @@ def _default_names(n: int) -> tuple[str, ...]:
     return tuple(f"j{i + 1}" for i in range(n))
 
 
+#: Relative distance to an edge of the time-scale or displacement rule under which
+#: the float verdict is not trusted and the rule is evaluated in exact rationals:
+#: the float time scale is within a few ulps (rounding of ``goal - start``, of the
+#: quotient and of the root), far inside this margin.
+_EXACT_MARGIN = 1e-12
+
+
+def _float_scales(
+    start: FloatArray, goal: FloatArray, limits: list[FloatArray]
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """``|D|``, the three ratios of the time scale (shape (3, n)) and their maximum."""
+    dist = np.abs(goal - start)
+    scales = np.stack([dist / limits[0], np.sqrt(dist / limits[1]), np.cbrt(dist / limits[2])])
+    return dist, scales, scales.max(axis=0)
+
+
+def _near_edge(dist: FloatArray, tau: FloatArray) -> NDArray[np.bool_]:
+    """Moving joints whose float time scale or displacement is within the margin of an edge."""
+    t_lo, t_hi = TIME_SCALE_RANGE
+    margin = _EXACT_MARGIN
+    near = np.zeros(dist.shape, dtype=bool)
+    for edge, value in ((t_lo, tau), (t_hi, tau), (DISPLACEMENT_MIN, dist)):
+        near |= np.abs(value - edge) <= margin * edge
+    return near & (dist > 0.0)
+
+
+def _exact_verdict(
+    start: float, goal: float, v: float, a: float, j: float
+) -> tuple[bool, bool, bool]:
+    """``(tiny, too_long, too_short)`` of one joint in exact rational arithmetic.
+
+    The documented rule itself: ``|D|`` is ``goal - start`` exactly, the bounds are
+    the float constants as the rationals they are, and ``tau >= B`` is decided as
+    ``|D| / limit >= B**r`` (r = 1, 2, 3), with no root taken.
+    """
+    dist = abs(Fraction(goal) - Fraction(start))
+    if dist == 0:
+        return False, False, False
+    t_lo, t_hi = Fraction(TIME_SCALE_RANGE[0]), Fraction(TIME_SCALE_RANGE[1])
+    ratios = [(dist / Fraction(limit), r) for limit, r in ((v, 1), (a, 2), (j, 3))]
+    tiny = dist < Fraction(DISPLACEMENT_MIN)
+    too_long = any(x > t_hi**r for x, r in ratios)
+    too_short = all(x < t_lo**r for x, r in ratios)
+    return tiny, too_long, too_short
+
+
+def _scale_flags(
+    start: FloatArray, goal: FloatArray, limits: list[FloatArray]
+) -> tuple[
+    FloatArray, FloatArray, FloatArray, NDArray[np.bool_], NDArray[np.bool_], NDArray[np.bool_]
+]:
+    """``|D|``, ratios, ``tau`` and the masks ``tiny, too_long, too_short`` of every joint.
+
+    Floats decide where the answer is clear; joints within ``_EXACT_MARGIN`` of an
+    edge are decided in exact rationals (:func:`_exact_verdict`), so the check is
+    the documented rule to the last bit.
+    """
+    t_lo, t_hi = TIME_SCALE_RANGE
+    dist, scales, tau = _float_scales(start, goal, limits)
+    moving = dist > 0.0
+    tiny = moving & (dist < DISPLACEMENT_MIN)
+    too_long = tau > t_hi
+    too_short = moving & (tau < t_lo)
+    for k in np.flatnonzero(_near_edge(dist, tau)):
+        tiny[k], too_long[k], too_short[k] = _exact_verdict(
+            float(start[k]), float(goal[k]), *(float(x[k]) for x in limits)
+        )
+    return dist, scales, tau, tiny, too_long, too_short
+
+
 def _in_range(start: FloatArray, goal: FloatArray, limits: list[FloatArray]) -> bool:
     """Whether every rule of :func:`_check_range` holds (the fast, common answer)."""
     lo, hi = LIMIT_RANGE
-    t_lo, t_hi = TIME_SCALE_RANGE
     stacked = np.stack(limits)
     if not ((stacked >= lo).all() and (stacked <= hi).all()):
         return False
     if max(np.abs(start).max(), np.abs(goal).max()) > POSITION_MAX:
         return False
-    dist = np.abs(goal - start)
-    tau = np.maximum.reduce(
-        [dist / limits[0], np.sqrt(dist / limits[1]), np.cbrt(dist / limits[2])]
-    )
-    moving_ok = (dist >= DISPLACEMENT_MIN) & (tau >= t_lo) & (tau <= t_hi)
-    return bool(np.all((dist == 0.0) | moving_ok))
+    _, _, _, tiny, too_long, too_short = _scale_flags(start, goal, limits)
+    return not bool(np.any(tiny | too_long | too_short))
 
 
 def check_numerical_range(
@@ -402,7 +495,8 @@ def check_numerical_range(
 
     For entry points that validate arrays themselves (batches): the arguments are
     float arrays of one shape, already finite with limits ``> 0``; they are checked
-    element by element, and an error names the field and the flat index.
+    element by element, and an error names the field and the index (``[row, col]``
+    for 2-D arrays).
 
     Raises
     ------
@@ -420,19 +514,41 @@ def check_numerical_range(
     ...     print(str(err)[:45])
     max_jerk[0]: must be in [1e-100, 1e+100] (cer
     """
+    shape = np.shape(start)
     limits = [np.ravel(x) for x in (max_velocity, max_acceleration, max_jerk)]
-    _check_range(np.ravel(start), np.ravel(goal), limits)
+    _check_range(np.ravel(start), np.ravel(goal), limits, shape)
 
 
-def _check_range(start: FloatArray, goal: FloatArray, limits: list[FloatArray]) -> None:
-    """Refuse inputs outside the certified numerical range (see the module docstring)."""
+def index_text(k: int, shape: tuple[int, ...]) -> str:
+    """The index of flat element ``k`` of an array of ``shape``, as ``"2"`` or ``"2, 1"``.
+
+    Examples
+    --------
+    >>> index_text(7, (3, 3)), index_text(7, (9,))
+    ('2, 1', '7')
+    """
+    return ", ".join(str(int(i)) for i in np.unravel_index(k, shape))
+
+
+def _check_range(
+    start: FloatArray,
+    goal: FloatArray,
+    limits: list[FloatArray],
+    shape: tuple[int, ...] | None = None,
+) -> None:
+    """Refuse inputs outside the certified numerical range (see the module docstring).
+
+    ``shape`` is the shape of the caller's arrays (flat inputs by default), for the
+    index in the message.
+    """
     if _in_range(start, goal, limits):
         return
+    where = shape if shape is not None else start.shape
     for name, vec in (("start", start), ("goal", goal)):
         bad = np.flatnonzero(np.abs(vec) > POSITION_MAX)
         if bad.size:
             raise InputError(
-                f"{name}[{bad[0]}]: |{name}| must be <= {POSITION_MAX:g} "
+                f"{name}[{index_text(int(bad[0]), where)}]: |{name}| must be <= {POSITION_MAX:g} "
                 f"(certified numerical range), got {float(vec[bad[0]])!r}"
             )
     lo, hi = LIMIT_RANGE
@@ -440,38 +556,32 @@ def _check_range(start: FloatArray, goal: FloatArray, limits: list[FloatArray]) 
         bad = np.flatnonzero((vec < lo) | (vec > hi))
         if bad.size:
             raise InputError(
-                f"{name}[{bad[0]}]: must be in [{lo:g}, {hi:g}] "
+                f"{name}[{index_text(int(bad[0]), where)}]: must be in [{lo:g}, {hi:g}] "
                 f"(certified numerical range), got {float(vec[bad[0]])!r}"
             )
-    dist = np.abs(goal - start)
-    tiny = np.flatnonzero((dist > 0.0) & (dist < DISPLACEMENT_MIN))
-    if tiny.size:
-        k = int(tiny[0])
+    dist, scales, tau, tiny, too_long, too_short = _scale_flags(start, goal, limits)
+    if tiny.any():
+        k = int(np.flatnonzero(tiny)[0])
         raise InputError(
-            f"goal[{k}]: |goal - start| = {float(dist[k]):g} is nonzero but below "
-            f"{DISPLACEMENT_MIN:g} (certified numerical range; use goal == start for a "
+            f"goal[{index_text(k, where)}]: |goal - start| = {float(dist[k]):g} is nonzero but "
+            f"below {DISPLACEMENT_MIN:g} (certified numerical range; use goal == start for a "
             "joint that does not move)"
         )
-    # All three ratios are normal floats here: |D| <= 2e100 and limits >= 1e-100.
-    scales = np.stack([dist / limits[0], np.sqrt(dist / limits[1]), np.cbrt(dist / limits[2])])
-    tau = scales.max(axis=0)
     t_lo, t_hi = TIME_SCALE_RANGE
-    too_long = np.flatnonzero(tau > t_hi)
-    if too_long.size:
-        k = int(too_long[0])
+    if too_long.any():
+        k = int(np.flatnonzero(too_long)[0])
         name = _LIMIT_NAMES[int(np.argmax(scales[:, k]))]
         raise InputError(
-            f"{name}[{k}]: too small for |goal - start| = {float(dist[k]):g}: the time scale "
-            f"max(|D|/v, sqrt(|D|/a), cbrt(|D|/j)) = {float(tau[k]):g} s exceeds "
-            f"{t_hi:g} s (certified range [{t_lo:g}, {t_hi:g}] s)"
+            f"{name}[{index_text(k, where)}]: too small for |goal - start| = {float(dist[k]):g}: "
+            f"the time scale max(|D|/v, sqrt(|D|/a), cbrt(|D|/j)) = {float(tau[k]):g} s "
+            f"exceeds {t_hi:g} s (certified range [{t_lo:g}, {t_hi:g}] s)"
         )
-    too_short = np.flatnonzero((dist > 0.0) & (tau < t_lo))
-    if too_short.size:
-        k = int(too_short[0])
+    if too_short.any():
+        k = int(np.flatnonzero(too_short)[0])
         raise InputError(
-            f"goal[{k}]: |goal - start| = {float(dist[k]):g} is too small for the limits: "
-            f"the time scale max(|D|/v, sqrt(|D|/a), cbrt(|D|/j)) = {float(tau[k]):g} s is "
-            f"below {t_lo:g} s (certified range [{t_lo:g}, {t_hi:g}] s; "
+            f"goal[{index_text(k, where)}]: |goal - start| = {float(dist[k]):g} is too small "
+            f"for the limits: the time scale max(|D|/v, sqrt(|D|/a), cbrt(|D|/j)) = "
+            f"{float(tau[k]):g} s is below {t_lo:g} s (certified range [{t_lo:g}, {t_hi:g}] s; "
             "use goal == start for a joint that does not move)"
         )
 
