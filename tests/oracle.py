@@ -3,14 +3,20 @@
 They share no code with the package: de Casteljau evaluation of the two Bezier
 curves, a Chebyshev interpolant of the composed position (exact: u(t) is cubic, as
 its fourth difference 0 - 4 m_t + 3 - 4 (1 - m_t) + 1 vanishes, and s has degree
-10), the roots of its derivatives from the colleague matrix, and exact rational
-arithmetic on the monomial form.
+10), the roots of its derivatives from the colleague matrix, exact rational
+arithmetic on the monomial form, and a vectorized peak oracle (de Casteljau on
+hodographs, dense samples, every large local maximum refined by golden section;
+about 1e-14 relative) for the random harness and the long property run.
 """
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from numpy.polynomial import chebyshev as C
+
+_PHI = (5.0**0.5 - 1.0) / 2.0
 
 
 def de_casteljau(control, x):
@@ -98,3 +104,68 @@ def exact_derivative(poly, t, order):
             falling *= k - i
         total += poly[k] * falling * t ** (k - order)
     return float(total)
+
+
+# --- vectorized oracle: de Casteljau on hodographs, samples and golden section -------
+def _de_casteljau(control: list[Any], x: np.ndarray) -> np.ndarray:
+    pts = list(control)
+    while len(pts) > 1:
+        pts = [a + x * (b - a) for a, b in zip(pts[:-1], pts[1:], strict=True)]
+    return np.asarray(pts[0] + 0.0 * x)
+
+
+def _hodograph(control: list[Any]) -> list[Any]:
+    n = len(control) - 1
+    return [n * (b - a) for a, b in zip(control[:-1], control[1:], strict=True)]
+
+
+def shape_rates(m_t: np.ndarray, m_p: np.ndarray, t_r: np.ndarray) -> np.ndarray:
+    """``s', s'', s'''`` at ``T = 1`` (eq 8-11), shape ``(3,) + broadcast shape``."""
+    w0 = [0.0 * m_t, m_t, 0.5 + 0.0 * m_t, 1.0 - m_t, 1.0 + 0.0 * m_t]
+    z, o = 0.0 * m_p, 1.0 + 0.0 * m_p
+    p0 = [z, z, z, z, m_p, 0.5 + z, o - m_p, o, o, o, o]
+    w1 = _hodograph(w0)
+    w2 = _hodograph(w1)
+    w3 = _hodograph(w2)
+    p1 = _hodograph(p0)
+    p2 = _hodograph(p1)
+    p3 = _hodograph(p2)
+    u = _de_casteljau(w0, t_r)
+    du, ddu, dddu = (_de_casteljau(w, t_r) for w in (w1, w2, w3))
+    s1, s2, s3 = (_de_casteljau(p, u) for p in (p1, p2, p3))
+    return np.stack([s1 * du, s2 * du**2 + s1 * ddu, s3 * du**3 + 3.0 * s2 * du * ddu + s1 * dddu])
+
+
+def oracle_peaks(
+    m_t: np.ndarray, m_p: np.ndarray, cells: int = 512, keep: int = 6, iterations: int = 44
+) -> np.ndarray:
+    """Suprema of ``|s'|, |s''|, |s'''|`` per shape, shape (3, M): samples + golden section."""
+    m_t = np.asarray(m_t, dtype=float)[:, None]
+    m_p = np.asarray(m_p, dtype=float)[:, None]
+    grid = np.linspace(0.0, 1.0, cells + 1)
+    f = np.abs(shape_rates(m_t, m_p, grid[None, :]))
+    best = f.max(axis=2)
+    inner = f[..., 1:-1]
+    score = np.where((inner >= f[..., :-2]) & (inner >= f[..., 2:]), inner, -1.0)
+    top = np.argpartition(-score, keep - 1, axis=2)[..., :keep] + 1
+    valid = np.take_along_axis(score, top - 1, axis=2) >= 0.0
+    order = np.broadcast_to(np.arange(3)[:, None, None], top.shape)
+    idx = np.broadcast_to(np.arange(m_t.shape[0])[None, :, None], top.shape)
+    mt, mp = m_t[idx, 0], m_p[idx, 0]
+
+    def value(x: np.ndarray) -> np.ndarray:
+        return np.abs(np.take_along_axis(shape_rates(mt, mp, x), order[None], axis=0)[0])
+
+    a, b = grid[top - 1], grid[top + 1]
+    c, d = b - _PHI * (b - a), a + _PHI * (b - a)
+    fc, fd = value(c), value(d)
+    for _ in range(iterations):
+        left = fc > fd
+        a, b = np.where(left, a, c), np.where(left, d, b)
+        new = np.where(left, b - _PHI * (b - a), a + _PHI * (b - a))
+        fnew = value(new)
+        c, d = np.where(left, new, d), np.where(left, c, new)
+        fc, fd = np.where(left, fnew, fd), np.where(left, fc, fnew)
+    refined = np.where(valid, np.maximum(fc, fd), 0.0).max(axis=2)
+    out: np.ndarray = np.maximum(best, refined)
+    return out

@@ -1,0 +1,325 @@
+"""A Ruckig-style random harness: random valid problems, every solver, sync mode and shaper.
+
+Each :class:`Case` names a profile family, a solver, a sync mode and a shaper; the
+harness draws seeded random problems (:func:`random_problem`), plans them and
+checks every result independently of the package's own peak kernels:
+
+* **failures**: a valid input raised (every problem drawn is in the numerical range);
+* **nonfinite**: NaN or inf in the duration, the peaks or the sampled states;
+* **violations**: a true peak above its limit by more than ``LIMIT_RTOL``. The true
+  peak of a Bezier joint is ``|D| S_r / T**r`` with ``S_r`` from the vectorized
+  oracle of ``tests/oracle.py``; a shaped motion's is bounded below by dense
+  samples of the motion;
+* **mismatches**: a reported peak differing from the oracle's by more than
+  ``MATCH_RTOL`` (an under- or over-estimated certificate);
+* **end errors**: ``q(0) != start`` or ``q(T) != goal`` beyond ``END_RTOL``, or a
+  derivative at either end beyond ``END_RTOL`` of its limit;
+* **range errors**: a sampled position outside ``[min(start, goal), max(start, goal)]``
+  or a step backwards (to the bit);
+* **sync errors**: ``T != max T_k``, ``c_k != T_k / T``, or (phase) joints whose
+  normalized progress differs.
+
+A profile family is one entry of :data:`FAMILIES`: a function planning one
+problem for a case. The long run (``scripts/long_property_run.py``) uses the same
+cases, problems and checks.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from oracle import oracle_peaks
+
+import beztraj
+from beztraj.solvers import APSOSettings
+
+#: True peaks may exceed a limit by this relative amount (rounding of the oracle).
+LIMIT_RTOL = 1e-12
+#: Reported versus oracle peak: the oracle resolves a supremum to about 1e-14.
+MATCH_RTOL = 1e-9
+#: End states: positions and derivatives at t = 0 and T.
+END_RTOL = 1e-12
+#: Samples per problem for the range, monotonicity and phase checks.
+SAMPLES = 65
+#: A small swarm: the harness checks certificates, not APSO's optimality.
+HARNESS_APSO = APSOSettings(n_particles=8, n_iterations=4)
+COUNTERS = (
+    "problems",
+    "joints",
+    "failures",
+    "nonfinite",
+    "violations",
+    "mismatches",
+    "end_errors",
+    "range_errors",
+    "sync_errors",
+)
+
+Problem = tuple[list[float], list[float], list[float], list[float], list[float]]
+
+
+def random_problem(rng: np.random.Generator, max_dof: int, decades: float = 6.0) -> Problem:
+    """One random valid problem ``(start, goal, v, a, j)`` of 1 to ``max_dof`` joints.
+
+    Start positions and displacements log-uniform in ``10**-decades .. 10**decades``
+    with random signs (10 % of joints stationary, 10 % of starts at 0), limits
+    log-uniform in the same range, independently, so limit ratios reach
+    ``10**(2 * decades)``.
+    """
+    n = int(rng.integers(1, max_dof + 1))
+
+    def mag() -> np.ndarray:
+        return 10.0 ** rng.uniform(-decades, decades, n)
+
+    start = rng.choice([-1.0, 1.0], n) * mag() * (rng.random(n) >= 0.1)
+    disp = rng.choice([-1.0, 1.0], n) * mag() * (rng.random(n) >= 0.1)
+    goal = start + disp
+    return (start.tolist(), goal.tolist(), mag().tolist(), mag().tolist(), mag().tolist())
+
+
+@dataclass(frozen=True)
+class Case:
+    """One configuration of the harness.
+
+    Attributes
+    ----------
+    family : str
+        Key of :data:`FAMILIES`.
+    solver, sync : str
+        As ``beztraj.plan``.
+    shaper : str or None
+        ``"zv"``, ``"zvd"`` or ``None``.
+    count : int
+        Problems per run.
+    max_dof : int
+        Joints per problem, at most.
+    decades : float
+        Magnitudes drawn (see :func:`random_problem`).
+    """
+
+    family: str
+    solver: str = "exact"
+    sync: str = "time"
+    shaper: str | None = None
+    count: int = 100
+    max_dof: int = 6
+    decades: float = 6.0
+
+    @property
+    def name(self) -> str:
+        return "/".join([self.family, self.solver, self.sync, self.shaper or "unshaped"])
+
+
+def _plan_bezier(problem: Problem, case: Case, rng: np.random.Generator) -> Any:
+    if case.shaper is not None:
+        # A mode between a tenth and ten times the move's own frequency scale.
+        plain = beztraj.plan(*problem)
+        scale = 2.0 * math.pi / max(plain.duration, 1e-300)
+        omega = scale * 10.0 ** rng.uniform(-1.0, 1.0)
+        return beztraj.plan(
+            *problem,
+            shaper=case.shaper,
+            natural_frequency=omega,
+            damping_ratio=float(rng.uniform(0.0, 0.2)),
+        )
+    apso = HARNESS_APSO if case.solver == "apso" else None
+    return beztraj.plan(*problem, solver=case.solver, sync=case.sync, apso=apso, rng=rng)
+
+
+#: Profile families: how to plan one problem of a case. A new family (for example
+#: ``"optimal"``) is one more entry here and one more line in the case lists.
+FAMILIES: dict[str, Callable[[Problem, Case, np.random.Generator], Any]] = {
+    "bezier": _plan_bezier,
+}
+
+
+def _plan_batch(problems: list[Problem]) -> list[Any] | None:
+    """Exact, time-synchronized plans of equal-size problems by ``plan_batch``, or None."""
+    by_dof: dict[int, list[int]] = {}
+    for i, problem in enumerate(problems):
+        by_dof.setdefault(len(problem[0]), []).append(i)
+    out: list[Any] = [None] * len(problems)
+    for rows in by_dof.values():
+        arrays = [np.array([problems[i][f] for i in rows]) for f in range(5)]
+        try:
+            result = beztraj.plan_batch(*arrays)
+        except Exception:  # noqa: BLE001 - the one-by-one path finds the culprit
+            return None
+        for pos, i in enumerate(rows):
+            out[i] = result.trajectory(pos)
+    return out
+
+
+@dataclass
+class Report:
+    """Counters of one run and a few examples of each failure kind."""
+
+    counts: dict[str, int] = field(default_factory=lambda: dict.fromkeys(COUNTERS, 0))
+    worst_ratio: float = 0.0
+    examples: list[tuple[str, str, Any, str]] = field(default_factory=list)
+
+    def add(self, other: Report) -> None:
+        for key in COUNTERS:
+            self.counts[key] += other.counts[key]
+        self.worst_ratio = max(self.worst_ratio, other.worst_ratio)
+        self.examples.extend(other.examples[: max(0, 10 - len(self.examples))])
+
+    def flag(self, kind: str, case: Case, problem: Problem, detail: str = "") -> None:
+        self.counts[kind] += 1
+        if len(self.examples) < 10:
+            self.examples.append((kind, case.name, problem, detail))
+
+    @property
+    def bad(self) -> int:
+        return sum(v for k, v in self.counts.items() if k not in ("problems", "joints"))
+
+
+def run_case(case: Case, seed: int, index: int = 0, count: int | None = None) -> Report:
+    """Plan and check ``count`` (default ``case.count``) problems of ``case``."""
+    rng = np.random.default_rng([seed, index, len(case.name), *map(ord, case.name)])
+    n = case.count if count is None else count
+    problems = [random_problem(rng, case.max_dof, case.decades) for _ in range(n)]
+    report = Report()
+    motions: list[Any] | None = None
+    if case.family == "bezier" and case.solver == "exact" and case.sync == "time":
+        if case.shaper is None:
+            motions = _plan_batch(problems)
+    if motions is None:
+        motions = []
+        for problem in problems:
+            try:
+                motions.append(FAMILIES[case.family](problem, case, rng))
+            except Exception as err:  # noqa: BLE001 - counted and reported
+                motions.append(err)
+    bezier_rows = []
+    for problem, motion in zip(problems, motions, strict=True):
+        report.counts["problems"] += 1
+        report.counts["joints"] += len(problem[0])
+        if isinstance(motion, Exception):
+            report.flag("failures", case, problem, repr(motion))
+            continue
+        if _check_motion(motion, problem, case, report) and case.shaper is None:
+            bezier_rows.append((problem, motion))
+    _check_bezier_peaks(bezier_rows, case, report)
+    return report
+
+
+def _check_motion(motion: Any, problem: Problem, case: Case, report: Report) -> bool:
+    """Finite values, end states, positions in range and monotone, synchronization."""
+    start, goal = np.array(problem[0]), np.array(problem[1])
+    limits = np.array(problem[2:])
+    T = motion.duration
+    peaks = np.stack([motion.peak_velocity, motion.peak_acceleration, motion.peak_jerk])
+    t = np.linspace(0.0, T, SAMPLES)
+    q, qd, qdd, qddd = motion.at_time(t)
+    states = np.concatenate([x.ravel() for x in (q, qd, qdd, qddd)])
+    if not (math.isfinite(T) and np.all(np.isfinite(peaks)) and np.all(np.isfinite(states))):
+        report.flag("nonfinite", case, problem)
+        return False
+    scale = np.maximum(np.abs(goal - start), np.maximum(np.abs(start), np.abs(goal)))
+    derivs = [x[[0, -1]] for x in (qd, qdd, qddd)]
+    if (
+        np.any(np.abs(q[0] - start) > END_RTOL * scale)
+        or np.any(np.abs(q[-1] - goal) > END_RTOL * scale)
+        or any(np.any(np.abs(d) > END_RTOL * lim) for d, lim in zip(derivs, limits, strict=True))
+    ):
+        report.flag("end_errors", case, problem)
+    lo, hi = np.minimum(start, goal), np.maximum(start, goal)
+    steps = np.diff(q, axis=0) * np.sign(goal - start)
+    if np.any(q < lo) or np.any(q > hi) or np.any(steps < 0.0):
+        report.flag("range_errors", case, problem)
+    if np.any(peaks > limits * (1.0 + LIMIT_RTOL)):
+        report.flag("violations", case, problem, "reported peak above its limit")
+    if case.shaper is not None:
+        _check_shaped(motion, limits, peaks, case, problem, report)
+        return True
+    durations = np.asarray(motion.joint_durations)
+    factors = np.asarray(motion.sync_factors)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        expected = np.where(T > 0.0, durations / T, 0.0)
+    if T != durations.max(initial=0.0) or np.any(np.abs(factors - expected) > 1e-15):
+        report.flag("sync_errors", case, problem, "T or c_k")
+    if case.sync == "phase":
+        moving = goal != start
+        if moving.sum() > 1:
+            d = (goal - start)[moving]
+            progress = (q[:, moving] - start[moving]) / d
+            # Each position is correctly rounded: its progress is known to an ulp of
+            # the position over |D| (start 1e6, D 1e-6 leaves 1e-4), plus 1e-12.
+            tol = 1e-12 + 4.0 * np.finfo(float).eps * scale[moving] / np.abs(d)
+            if np.any((progress - tol).max(axis=1) > (progress + tol).min(axis=1)):
+                report.flag("sync_errors", case, problem, "phase progress differs")
+    return True
+
+
+def _check_shaped(
+    motion: Any,
+    limits: np.ndarray,
+    peaks: np.ndarray,
+    case: Case,
+    problem: Problem,
+    report: Report,
+) -> None:
+    """A shaped motion: dense samples never beat the certified peaks nor the limits."""
+    t = np.linspace(0.0, motion.duration, 20_001)
+    dense = np.stack([np.abs(x).max(axis=0) for x in motion.at_time(t)[1:]])
+    ratio = float(np.max(dense / limits))
+    report.worst_ratio = max(report.worst_ratio, ratio)
+    if ratio > 1.0 + LIMIT_RTOL:
+        report.flag("violations", case, problem, "dense sample above a limit")
+    if np.any(dense > peaks * (1.0 + LIMIT_RTOL) + 1e-300):
+        report.flag("mismatches", case, problem, "dense sample above the certified peak")
+
+
+def _check_bezier_peaks(rows: list[tuple[Problem, Any]], case: Case, report: Report) -> None:
+    """True peaks ``|D| S_r / T**r`` from the oracle, for every moving joint at once."""
+    mt, mp, dist, dur, lims, reps, owner = [], [], [], [], [], [], []
+    for i, (problem, traj) in enumerate(rows):
+        start, goal = np.array(problem[0]), np.array(problem[1])
+        d = np.abs(goal - start)
+        moving = d > 0.0
+        if not moving.any():
+            continue
+        mt.append(np.asarray(traj.m_t)[moving])
+        mp.append(np.asarray(traj.m_p)[moving])
+        dist.append(d[moving])
+        dur.append(np.full(int(moving.sum()), traj.duration))
+        lims.append(np.array(problem[2:])[:, moving])
+        reps.append(
+            np.stack([traj.peak_velocity, traj.peak_acceleration, traj.peak_jerk])[:, moving]
+        )
+        owner.append(np.full(int(moving.sum()), i))
+    if not mt:
+        return
+    m_t, m_p = np.concatenate(mt), np.concatenate(mp)
+    # Many joints share a shape (the jerk-limited optimum, say): ask the oracle once each.
+    shapes, inverse = np.unique(np.stack([m_t, m_p]), axis=1, return_inverse=True)
+    S = oracle_peaks(shapes[0], shapes[1])[:, inverse.ravel()]
+    D, T = np.concatenate(dist), np.concatenate(dur)
+    limit = np.concatenate(lims, axis=1)
+    reported = np.concatenate(reps, axis=1)
+    who = np.concatenate(owner)
+    truth = np.stack([D * S[r] / T ** (r + 1) for r in range(3)])
+    ratio = truth / limit
+    report.worst_ratio = max(report.worst_ratio, float(ratio.max()))
+    bad = (ratio > 1.0 + LIMIT_RTOL).any(axis=0)
+    off = (np.abs(reported - truth) > MATCH_RTOL * truth).any(axis=0)
+    for mask, kind in ((bad, "violations"), (off, "mismatches")):
+        for i in np.unique(who[mask]):
+            report.flag(kind, case, rows[int(i)][0])
+
+
+#: The CI run: about 20,000 problems over every family, solver, sync mode and
+#: shaper (shaped plans are slow, so few).
+CI_CASES = (
+    Case("bezier", "exact", "time", count=16_000),
+    Case("bezier", "exact", "phase", count=2_000),
+    Case("bezier", "apso", "time", count=1_400),
+    Case("bezier", "apso", "phase", count=600),
+    Case("bezier", "exact", "time", "zv", count=4, max_dof=2, decades=2.0),
+    Case("bezier", "exact", "time", "zvd", count=4, max_dof=2, decades=2.0),
+)
