@@ -14,7 +14,7 @@ import pytest
 
 from beztraj.shaping import ShapedTrajectory, make_shaper, plan_shaped, unit_shaped_peaks
 from beztraj.trajectory import BezierMotion
-from beztraj.vibration import BaseModel, residual_vibration
+from beztraj.vibration import FlexibleBase, residual_vibration
 
 #: Dense samples may not exceed a limit or a certified peak by more than rounding.
 _RTOL = 1e-12
@@ -40,7 +40,7 @@ def test_overhead_crane(shaper: str) -> None:
     # Velocity binds: the regime where a cube-root stretch stalled.
     assert m.certified_peaks[0, 0] == pytest.approx(0.5, rel=1e-9)
     # Zero residual at the design mode (an undamped pendulum driven by the trolley).
-    base = BaseModel(1.0, 0.99, 0.0)
+    base = FlexibleBase(1.0, 0.99, 0.0)
     plain_res = residual_vibration(m.inner, base, window=20.0).peak_to_peak_closed_form
     shaped_res = residual_vibration(m, base, window=20.0).peak_to_peak_closed_form
     assert shaped_res < 1e-9 * plain_res

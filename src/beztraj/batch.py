@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from beztraj._types import FloatArray
 from beztraj.errors import InputError
 from beztraj.motion import frozen_array
 from beztraj.problem import (
@@ -23,12 +24,12 @@ from beztraj.problem import (
     index_text,
     make_problem,
 )
-from beztraj.solvers import JointLimits, ShapeSolution, solve_exact
+from beztraj.solvers import ShapeSolution, solve_exact
+from beztraj.sync import time_synchronize
+from beztraj.timing import JointMoves
 from beztraj.trajectory import Trajectory
 
 __all__ = ["BatchResult", "plan_batch"]
-
-FloatArray = NDArray[np.float64]
 
 
 @dataclass(frozen=True, eq=False)
@@ -51,6 +52,8 @@ class BatchResult:
         Optimal shape of each joint.
     normalized_peaks : ndarray, shape (3, N, n_dof)
         Certified ``S_1, S_2, S_3`` of each joint's shape.
+    regimes : ndarray of int8, shape (N, n_dof)
+        :class:`~beztraj.solvers.solution.Regime` of each joint.
 
     Examples
     --------
@@ -72,6 +75,7 @@ class BatchResult:
     m_t: FloatArray
     m_p: FloatArray
     normalized_peaks: FloatArray
+    regimes: NDArray[np.int8]
 
     def __len__(self) -> int:
         return int(self.duration.shape[0])
@@ -94,6 +98,7 @@ class BatchResult:
             durations=self.joint_durations[i],
             normalized_peaks=self.normalized_peaks[:, i],
             evaluations=0,
+            regimes=self.regimes[i],
         )
         return Trajectory(problem, solution, float(self.duration[i]), self.sync_factors[i], "exact")
 
@@ -174,13 +179,11 @@ def plan_batch(
     check_numerical_range(q0, q1, v, a, j)  # the range make_problem enforces for plan()
     distance = np.abs(q1 - q0)
     sol = solve_exact(
-        JointLimits(distance.ravel(), v.ravel().copy(), a.ravel().copy(), j.ravel().copy())
+        JointMoves(distance.ravel(), v.ravel().copy(), a.ravel().copy(), j.ravel().copy())
     )
     shape = q0.shape
     joint_durations = sol.durations.reshape(shape)
-    duration = joint_durations.max(axis=1)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        factors = np.where(duration[:, None] > 0.0, joint_durations / duration[:, None], 0.0)
+    duration, factors = time_synchronize(joint_durations, axis=-1)
     return BatchResult(
         start=frozen_array(q0),
         goal=frozen_array(q1),
@@ -193,4 +196,12 @@ def plan_batch(
         m_t=frozen_array(sol.m_t.reshape(shape)),
         m_p=frozen_array(sol.m_p.reshape(shape)),
         normalized_peaks=frozen_array(sol.normalized_peaks.reshape((3,) + shape)),
+        regimes=_regimes(sol).reshape(shape),
     )
+
+
+def _regimes(solution: ShapeSolution) -> NDArray[np.int8]:
+    """The solver's regimes (:func:`~beztraj.solvers.exact.solve_exact` always sets them)."""
+    if solution.regimes is None:
+        raise RuntimeError("solve_exact returned no regimes")
+    return solution.regimes

@@ -29,11 +29,11 @@ from fractions import Fraction
 from math import comb
 
 import numpy as np
-from numpy.typing import NDArray
+
+from beztraj._types import FloatArray
 
 __all__ = ["correctly_rounded_positions", "exact_position"]
 
-FloatArray = NDArray[np.float64]
 
 #: Relative error of one double-double operation, with room to spare
 #: (Joldes, Muller & Popescu 2017 bound the accurate algorithms by 3 * 2**-106).

@@ -44,10 +44,12 @@ from fractions import Fraction
 from typing import Any
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
 from beztraj._compat import cbrt
+from beztraj._types import BoolArray, FloatArray
 from beztraj.errors import InputError
+from beztraj.timing import time_scales
 
 __all__ = [
     "as_limit",
@@ -64,7 +66,6 @@ __all__ = [
     "index_text",
 ]
 
-FloatArray = NDArray[np.float64]
 
 #: Most joints one problem may have; far above any machine, low enough that a
 #: hostile file cannot ask for gigabytes.
@@ -402,10 +403,8 @@ def _default_names(n: int) -> tuple[str, ...]:
     return tuple(f"j{i + 1}" for i in range(n))
 
 
-#: Relative distance to an edge of the time-scale or displacement rule under which
-#: the float verdict is not trusted and the rule is evaluated in exact rationals:
-#: the float time scale is within a few ulps (rounding of ``goal - start``, of the
-#: quotient and of the root), far inside this margin.
+#: Relative distance to an edge under which the rule is decided in exact rationals:
+#: the float time scale is within a few ulps of the exact one, far inside this.
 _EXACT_MARGIN = 1e-12
 
 
@@ -414,11 +413,11 @@ def _float_scales(
 ) -> tuple[FloatArray, FloatArray, FloatArray]:
     """``|D|``, the three ratios of the time scale (shape (3, n)) and their maximum."""
     dist = np.abs(goal - start)
-    scales = np.stack([dist / limits[0], np.sqrt(dist / limits[1]), np.cbrt(dist / limits[2])])
+    scales = time_scales(dist, *limits)
     return dist, scales, scales.max(axis=0)
 
 
-def _near_edge(dist: FloatArray, tau: FloatArray) -> NDArray[np.bool_]:
+def _near_edge(dist: FloatArray, tau: FloatArray) -> BoolArray:
     """Moving joints whose float time scale or displacement is within the margin of an edge."""
     t_lo, t_hi = TIME_SCALE_RANGE
     margin = _EXACT_MARGIN
@@ -450,9 +449,7 @@ def _exact_verdict(
 
 def _scale_flags(
     start: FloatArray, goal: FloatArray, limits: list[FloatArray]
-) -> tuple[
-    FloatArray, FloatArray, FloatArray, NDArray[np.bool_], NDArray[np.bool_], NDArray[np.bool_]
-]:
+) -> tuple[FloatArray, FloatArray, FloatArray, BoolArray, BoolArray, BoolArray]:
     """``|D|``, ratios, ``tau`` and the masks ``tiny, too_long, too_short`` of every joint.
 
     Floats decide where the answer is clear; joints within ``_EXACT_MARGIN`` of an

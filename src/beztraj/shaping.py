@@ -20,7 +20,7 @@ start to goal moves monotonically too, so a shaped beztraj motion never leaves
 Its peaks are certified. Between the known breakpoints ``t_i`` and ``t_i + T``
 the shaped motion of a Bezier motion is a sum of shifted polynomial pieces, so
 :func:`unit_shaped_peaks` brackets the maxima of each piece on a grid and refines
-them by Newton's method, as :func:`beztraj.profile.normalized_peaks` does for one
+them by Newton's method, as :func:`beztraj.bezier_profile.normalized_peaks` does for one
 shape. Any other inner motion is sampled on each smooth piece and every sampled
 local maximum is refined by golden-section search (:func:`certified_suprema`).
 
@@ -36,17 +36,27 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
-from beztraj import profile
+from beztraj import bezier_profile
+from beztraj._types import FloatArray
 from beztraj.errors import InputError
 from beztraj.motion import Motion, WrappedMotion, frozen_array
+from beztraj.planner import plan_validated
 from beztraj.problem import make_problem
+from beztraj.shapers import (
+    DERIVATIVE_ORDERS,
+    SHAPER_NAMES,
+    Shaper,
+    certified_suprema,
+    make_shaper,
+    shaped_peaks,
+    unit_shaped_peaks,
+)
+from beztraj.timing import duration_from_peaks
 from beztraj.trajectory import BezierMotion
-from beztraj.vibration import PiecewiseSmooth
 
 __all__ = [
     "SHAPER_NAMES",
@@ -58,185 +68,6 @@ __all__ = [
     "shaped_peaks",
     "unit_shaped_peaks",
 ]
-
-FloatArray = NDArray[np.float64]
-
-SHAPER_NAMES = ("zv", "zvd")
-#: Samples per smooth piece when locating the maxima of a shaped derivative. A
-#: piece is at most one unshaped duration long; the Bezier jerk has < 10 extrema
-#: there, so neighbouring maxima are separated by many samples.
-_SAMPLES_PER_PIECE = 257
-#: Golden-section iterations: the bracket shrinks by 0.618^80 < 1e-16.
-_GOLDEN_STEPS = 80
-#: Samples of the normalized shaped motion in :func:`shaped_peaks` (a sampled,
-#: uncertified estimate kept for comparison; the planner uses :func:`unit_shaped_peaks`).
-_SEARCH_SAMPLES = 1500
-#: Bracketing cells per unit of normalized time in :func:`unit_shaped_peaks`: the
-#: density of the certified kernel of :mod:`beztraj.profile` (32 cells on ``[0, 1/2]``).
-_CELLS_PER_UNIT = 64
-#: Fewest bracketing cells on one piece of a shaped motion (short overlap pieces).
-_MIN_CELLS = 8
-#: The duration search stops when its feasible/infeasible bracket is this tight
-#: (relative): far below the 6 digits any table prints.
-_SEARCH_RTOL = 1e-12
-#: Root-stretch and secant steps of the duration search before it only bisects.
-_FIXED_POINT_STEPS = 20
-#: Bisection steps after that: each halves the bracket in log T.
-_BISECTION_STEPS = 80
-#: The derivative order of each peak row (velocity 1, acceleration 2, jerk 3).
-_ORDERS = np.array([1.0, 2.0, 3.0])
-_GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0
-
-
-@dataclass(frozen=True)
-class Shaper:
-    """An input shaper: positive impulse amplitudes summing to 1 at given times.
-
-    Attributes
-    ----------
-    name : str
-        ``"zv"`` or ``"zvd"``.
-    amplitudes : tuple of float
-        Impulse amplitudes, dimensionless, each > 0, sum 1.
-    times : tuple of float
-        Impulse times, s, starting at 0, increasing.
-    natural_frequency : float
-        Mode's undamped angular frequency, rad/s.
-    damping_ratio : float
-        Mode's damping ratio.
-    """
-
-    name: str
-    amplitudes: tuple[float, ...]
-    times: tuple[float, ...]
-    natural_frequency: float
-    damping_ratio: float
-
-    @property
-    def delay(self) -> float:
-        """Duration added to the motion, s (the last impulse time)."""
-        return self.times[-1]
-
-
-def make_shaper(name: str, natural_frequency: float, damping_ratio: float = 0.0) -> Shaper:
-    r"""Build the ZV or ZVD shaper for the mode :math:`(\omega_n, \xi)` (Singer & Seering 1990).
-
-    Parameters
-    ----------
-    name : {"zv", "zvd"}
-        Shaper type.
-    natural_frequency : float
-        :math:`\omega_n`, rad/s, in
-        :data:`beztraj.vibration.NATURAL_FREQUENCY_RANGE` (``[1e-30, 1e30]``).
-    damping_ratio : float
-        :math:`\xi`, ``0 <= xi <= 0.99`` (:data:`beztraj.vibration.DAMPING_RATIO_MAX`).
-
-    Returns
-    -------
-    Shaper
-
-    Examples
-    --------
-    >>> s = make_shaper("zv", 2 * math.pi, 0.0)      # 1 Hz, undamped
-    >>> s.amplitudes, s.times
-    ((0.5, 0.5), (0.0, 0.5))
-    >>> sum(make_shaper("zvd", 150.8, 0.03).amplitudes)
-    1.0
-    """
-    from beztraj.vibration import BaseModel  # noqa: PLC0415 - validation only
-
-    if name not in SHAPER_NAMES:
-        raise InputError(f"shaper: must be one of {', '.join(SHAPER_NAMES)}, got {name!r}")
-    mode = BaseModel(1.0, natural_frequency, damping_ratio)  # validates both numbers
-    xi = mode.damping_ratio
-    k = math.exp(-xi * math.pi / math.sqrt(1.0 - xi * xi))
-    half = mode.damped_period / 2.0
-    if name == "zv":
-        raw = [1.0, k]
-    else:
-        raw = [1.0, 2.0 * k, k * k]
-    total = math.fsum(raw)
-    amplitudes = [r / total for r in raw]
-    amplitudes[0] = 1.0 - math.fsum(amplitudes[1:])  # sum exactly 1 in floating point
-    times = tuple(i * half for i in range(len(raw)))
-    return Shaper(name, tuple(amplitudes), times, mode.natural_frequency, xi)
-
-
-def _breakpoints(motion: Motion) -> FloatArray:
-    if isinstance(motion, PiecewiseSmooth):
-        return np.asarray(motion.breakpoints, dtype=np.float64)
-    return np.array([0.0, motion.duration])
-
-
-def _golden_max(func: object, lo: FloatArray, hi: FloatArray) -> FloatArray:
-    """Vectorized golden-section maximization of unimodal ``func`` on brackets; returns max."""
-    f = func  # callable: (n,) -> (n,)
-    c = hi - _GOLDEN * (hi - lo)
-    d = lo + _GOLDEN * (hi - lo)
-    fc, fd = f(c), f(d)  # type: ignore[operator]
-    best = np.maximum(fc, fd)
-    for _ in range(_GOLDEN_STEPS):
-        left = fc > fd  # maximum lies in [lo, d]
-        hi = np.where(left, d, hi)
-        lo = np.where(left, lo, c)
-        new_c = hi - _GOLDEN * (hi - lo)
-        new_d = lo + _GOLDEN * (hi - lo)
-        c, d = new_c, new_d
-        fc, fd = f(c), f(d)  # type: ignore[operator]
-        best = np.maximum(best, np.maximum(fc, fd))
-    out: FloatArray = best
-    return out
-
-
-def certified_suprema(motion: Motion, cuts: FloatArray) -> FloatArray:
-    """Suprema of ``|qd|, |qdd|, |qddd|`` per joint of a piecewise-smooth motion.
-
-    Parameters
-    ----------
-    motion : Motion
-        Smooth between consecutive ``cuts``.
-    cuts : ndarray, shape (k,)
-        Sorted times, s, including 0 and the duration.
-
-    Returns
-    -------
-    ndarray, shape (3, n_dof)
-        Velocity, acceleration, jerk suprema (units/s, /s², /s³). Every value is
-        attained (a lower bound of the supremum) and equals it to rounding once the
-        sampling separates the local maxima; piece ends are evaluated as one-sided
-        limits.
-    """
-    edges = np.unique(np.clip(cuts, 0.0, motion.duration))
-    lo_edge, hi_edge = edges[:-1], edges[1:]
-    keep = hi_edge > lo_edge
-    lo_edge, hi_edge = lo_edge[keep], hi_edge[keep]
-    n_dof = motion.n_dof
-    if lo_edge.size == 0:
-        return np.zeros((3, n_dof))
-    u = np.linspace(0.0, 1.0, _SAMPLES_PER_PIECE)
-    t = lo_edge[:, None] + (hi_edge - lo_edge)[:, None] * u[None, :]
-    t[:, 0] = np.nextafter(lo_edge, np.inf)
-    t[:, -1] = np.nextafter(hi_edge, -np.inf)
-    _, qd, qdd, qddd = motion._evaluate(t)
-    values = np.abs(np.stack([qd, qdd, qddd]))  # (3, pieces, samples, n_dof)
-    best = values.max(axis=(1, 2))
-    mid = values[:, :, 1:-1, :]
-    is_max = (mid >= values[:, :, :-2, :]) & (mid >= values[:, :, 2:, :]) & (mid > 0.0)
-    order, piece, sample, joint = np.nonzero(is_max)
-    if order.size:
-        lo = t[piece, sample]
-        hi = t[piece, sample + 2]
-
-        def abs_derivative(x: FloatArray) -> FloatArray:
-            q = motion._evaluate(x)
-            rows = np.stack(q[1:])  # (3, m, n_dof)
-            out: FloatArray = np.abs(rows[order, np.arange(order.size), joint])
-            return out
-
-        refined = _golden_max(abs_derivative, lo, hi)
-        np.maximum.at(best, (order, joint), refined)
-    out: FloatArray = np.asarray(best, dtype=np.float64)
-    return out
 
 
 def _bezier_shaped_peaks(inner: BezierMotion, shaper: Shaper) -> FloatArray:
@@ -325,7 +156,8 @@ class ShapedTrajectory(WrappedMotion):
     @property
     def breakpoints(self) -> FloatArray:
         """Inner breakpoints shifted by every impulse time, s; shape (k,)."""
-        inner_cuts = np.union1d(_breakpoints(self.inner), [0.0, self.inner.duration])
+        inner = np.asarray(self.inner.breakpoints, dtype=np.float64)
+        inner_cuts = np.union1d(inner, [0.0, self.inner.duration])
         cuts = (inner_cuts[None, :] + np.array(self.shaper.times)[:, None]).ravel()
         return frozen_array(np.unique(cuts))
 
@@ -338,8 +170,8 @@ class ShapedTrajectory(WrappedMotion):
         combination of shifted copies, so it does too; its computed positions are
         kept inside these bounds to the bit.
         """
-        start, _, _, _ = self.inner._evaluate(np.zeros(1))
-        goal, _, _, _ = self.inner._evaluate(np.full(1, self.inner.duration + 1.0))
+        start, _, _, _ = self.inner.evaluate_unchecked(np.zeros(1))
+        goal, _, _, _ = self.inner.evaluate_unchecked(np.full(1, self.inner.duration + 1.0))
         return frozen_array(
             np.stack([np.minimum(start[0], goal[0]), np.maximum(start[0], goal[0])])
         )
@@ -366,21 +198,24 @@ class ShapedTrajectory(WrappedMotion):
             return self.inner.peak_jerk  # raises for impulsive jerk
         return frozen_array(self._peaks[2])
 
-    def _evaluate(self, t: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    def evaluate_unchecked(
+        self, t: FloatArray
+    ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+        """q, qd, qdd, qddd at trusted times ``t`` (:meth:`Motion.evaluate_unchecked`)."""
         out = None
         for amp, shift in zip(self.shaper.amplitudes, self.shaper.times, strict=True):
-            parts = self.inner._evaluate(t - shift)
+            parts = self.inner.evaluate_unchecked(t - shift)
             out = (
                 [amp * p for p in parts]
                 if out is None
                 else [o + amp * p for o, p in zip(out, parts, strict=True)]
             )
-        assert out is not None  # noqa: S101 - a shaper has at least one impulse
+        assert out is not None  # a shaper has at least one impulse
         q, qd, qdd, qddd = out
         # Exact rest values at and beyond the ends (the sum of amplitudes is 1 only
         # to rounding).
-        start, _, _, _ = self.inner._evaluate(np.zeros(1))
-        goal, _, _, _ = self.inner._evaluate(np.full(1, self.inner.duration + 1.0))
+        start, _, _, _ = self.inner.evaluate_unchecked(np.zeros(1))
+        goal, _, _, _ = self.inner.evaluate_unchecked(np.full(1, self.inner.duration + 1.0))
         before = (t <= 0.0)[..., None]
         after = (t >= self.duration)[..., None]
         q = np.where(before, start[0], np.where(after, goal[0], q))
@@ -393,160 +228,13 @@ class ShapedTrajectory(WrappedMotion):
 
 # ----------------------------------------------------------------- re-optimization
 
-
-def shaped_peaks(
-    m_t: float, m_p: float, duration: float, shaper: Shaper, n_samples: int = _SEARCH_SAMPLES
-) -> FloatArray:
-    """Sampled peaks of the shaped normalized shape, for ``D = 1`` (search objective only).
-
-    Parameters
-    ----------
-    m_t, m_p : float
-        Shape.
-    duration : float
-        Unshaped duration ``T_u``, s.
-    shaper : Shaper
-        The shaper.
-    n_samples : int
-        Samples over the shaped motion.
-
-    Returns
-    -------
-    ndarray, shape (3,)
-        Sampled maxima of ``|qd|, |qdd|, |qddd|`` of the shaped unit move (1/s,
-        1/s², 1/s³). Not certified (a lower bound); :class:`ShapedTrajectory` certifies.
-
-    Examples
-    --------
-    >>> zv = make_shaper("zv", 150.8, 0.03)
-    >>> p = shaped_peaks(0.3, 0.4, 1.0, zv)
-    >>> bool(np.all(p <= profile.normalized_peaks(0.3, 0.4)))
-    True
-    """
-    t = np.linspace(0.0, duration + shaper.delay, n_samples)
-    total = np.zeros((3, n_samples))
-    for amp, shift in zip(shaper.amplitudes, shaper.times, strict=True):
-        t_r = (t - shift) / duration
-        inside = (t_r > 0.0) & (t_r < 1.0)
-        d = profile.shape_derivatives(m_t, m_p, np.clip(t_r, 0.0, 1.0), max_order=3)[1:]
-        total += amp * np.where(inside, d, 0.0)
-    scale = duration ** -np.arange(1.0, 4.0)
-    out: FloatArray = np.abs(total).max(axis=1) * scale
-    return out
-
-
-def unit_shaped_peaks(
-    m_t: float,
-    m_p: float,
-    duration: float,
-    shaper: Shaper,
-    normalized: FloatArray | None = None,
-    refine: bool = True,
-) -> FloatArray:
-    r"""Certified peaks of a shaped unit Bezier move (``D = 1``), per smooth piece.
-
-    The shaped motion :math:`\sum_i A_i\, s((t - t_i)/T)` is, between the known
-    breakpoints :math:`t_i` and :math:`t_i + T`, a sum of the shifted copies whose
-    impulses are active there: a polynomial on each piece. In normalized time
-    :math:`x = t / T` each piece gets a bracketing grid of ``_CELLS_PER_UNIT`` cells
-    per unit (the density of :func:`beztraj.profile.normalized_peaks`), every local
-    maximum of :math:`|f^{(r)}|` bracketed there is refined by the same safeguarded
-    Newton iteration (:func:`beztraj.profile.refine_maxima`), and the supremum is the
-    largest refined or grid value; piece ends are evaluated as one-sided limits.
-    When the impulses are at least ``T`` apart the copies do not overlap, and the
-    peaks are :math:`\max_i A_i\, S_r / T^r` exactly.
-
-    Parameters
-    ----------
-    m_t, m_p : float
-        Shape, inside :data:`beztraj.profile.M_T_BOUNDS`, ``M_P_BOUNDS``.
-    duration : float
-        Unshaped duration ``T``, s, ``> 0``.
-    shaper : Shaper
-        The shaper.
-    normalized : ndarray, shape (3,), optional
-        :func:`beztraj.profile.normalized_peaks` of the shape, if known.
-    refine : bool
-        ``True`` (default): refine every bracketed maximum to machine precision
-        (certified). ``False``: one Newton step from each bracket's secant estimate
-        of the maximum (a lower bound, close to the supremum: the search objective,
-        which the final correction of :func:`plan_shaped` certifies).
-
-    Returns
-    -------
-    ndarray, shape (3,)
-        Suprema of ``|qd|, |qdd|, |qddd|`` of the shaped unit move (1/s, 1/s², 1/s³).
-
-    Examples
-    --------
-    >>> zv = make_shaper("zv", 150.8, 0.03)
-    >>> p = unit_shaped_peaks(0.3, 0.4, 1.0, zv)
-    >>> bool(np.all(p <= profile.normalized_peaks(0.3, 0.4)))
-    True
-    >>> bool(np.all(p >= shaped_peaks(0.3, 0.4, 1.0, zv)))   # never below a sample
-    True
-    """
-    amps = np.array(shaper.amplitudes)
-    times = np.array(shaper.times)
-    scale = duration**-_ORDERS
-    if amps.size == 1 or float(np.min(np.diff(times))) >= duration:
-        # Separate copies: the largest impulse sets every peak.
-        if normalized is None:
-            normalized = profile.normalized_peaks(m_t, m_p)
-        out: FloatArray = float(amps.max()) * np.asarray(normalized) * scale
-        return out
-    delays = times / duration
-    edges = np.unique(np.concatenate([delays, delays + 1.0]))
-    lo_edge, widths = edges[:-1], np.diff(edges)
-    keep = widths > 0.0
-    lo_edge, widths = lo_edge[keep], widths[keep]
-    # active[k, i]: impulse i's copy is moving on piece k.
-    active = (delays[None, :] <= lo_edge[:, None]) & (
-        delays[None, :] + 1.0 >= (lo_edge + widths)[:, None]
-    )
-    weights = np.where(active, amps[None, :], 0.0)  # (pieces, impulses)
-    cells = np.maximum(_MIN_CELLS, np.ceil(_CELLS_PER_UNIT * widths)).astype(np.intp)
-    piece = np.repeat(np.arange(lo_edge.size), cells + 1)
-    step = np.concatenate([np.arange(c + 1) / c for c in cells])
-    x = lo_edge[piece] + widths[piece] * step
-
-    def evaluate_on(pieces: NDArray[np.intp]) -> Callable[[FloatArray, int], FloatArray]:
-        def evaluate(at: FloatArray, max_order: int) -> FloatArray:
-            args = np.clip(at[None, :] - delays[:, None], 0.0, 1.0)  # (impulses, M)
-            d = profile.shape_derivatives(m_t, m_p, args, max_order)  # (R+1, impulses, M)
-            out_: FloatArray = np.einsum("rim,mi->rm", d, weights[pieces])
-            return out_
-
-        return evaluate
-
-    d = evaluate_on(piece)(x, 4)
-    peaks = np.abs(d[1:4]).max(axis=1)
-    slope_of_abs = np.where(d[1:4] < 0.0, -d[2:5], d[2:5])  # (3, points)
-    same_piece = piece[:-1] == piece[1:]
-    order, cell = np.nonzero(
-        (slope_of_abs[:, :-1] > 0.0) & (slope_of_abs[:, 1:] <= 0.0) & same_piece[None, :]
-    )
-    if order.size:
-        lo, hi = x[cell], x[cell + 1]
-        slope_lo = slope_of_abs[order, cell]
-        slope_hi = slope_of_abs[order, cell + 1]
-        secant = slope_lo / (slope_lo - slope_hi)
-        start = lo + (hi - lo) * np.clip(secant, 0.05, 0.95)
-        if refine:
-            refined, _ = profile.refine_maxima(evaluate_on(piece[cell]), lo, hi, start, order + 1)
-        else:
-            # One Newton step from the secant estimate (quadratic convergence).
-            evaluate = evaluate_on(piece[cell])
-            cols = np.arange(order.size)
-            d_start = evaluate(start, 5)
-            f, g, dg = d_start[order + 1, cols], d_start[order + 2, cols], d_start[order + 3, cols]
-            with np.errstate(divide="ignore", invalid="ignore"):
-                newton = np.clip(start - g / dg, lo, hi)
-            newton = np.where(np.isfinite(newton), newton, start)
-            refined = np.maximum(np.abs(f), np.abs(evaluate(newton, 3)[order + 1, cols]))
-        np.maximum.at(peaks, order, refined)
-    result: FloatArray = peaks * scale
-    return result
+#: The duration search stops when its feasible/infeasible bracket is this tight
+#: (relative): far below the 6 digits any table prints.
+_SEARCH_RTOL = 1e-12
+#: Root-stretch and secant steps of the duration search before it only bisects.
+_FIXED_POINT_STEPS = 20
+#: Bisection steps after that: each halves the bracket in log T.
+_BISECTION_STEPS = 80
 
 
 def _shortest_feasible(
@@ -579,7 +267,9 @@ def _shortest_feasible(
             break
         x = math.log(duration)
         phi = math.log(
-            float(np.max(ratio ** (1.0 / _ORDERS.reshape((3,) + (1,) * (ratio.ndim - 1)))))
+            float(
+                np.max(ratio ** (1.0 / DERIVATIVE_ORDERS.reshape((3,) + (1,) * (ratio.ndim - 1))))
+            )
         )
         if previous is not None and phi != previous[1]:
             proposal = math.exp(x - phi * (x - previous[0]) / (phi - previous[1]))
@@ -611,10 +301,10 @@ def _optimize_joint(
     dist = abs(distance)
 
     def unshaped_duration(x: FloatArray) -> float:
-        m_t = float(np.clip(x[0], *profile.M_T_BOUNDS))
-        m_p = float(np.clip(x[1], *profile.M_P_BOUNDS))
-        normalized = profile.normalized_peaks(m_t, m_p)
-        plain = float(profile.duration_from_peaks(normalized, dist, *limits))
+        m_t = float(np.clip(x[0], *bezier_profile.M_T_BOUNDS))
+        m_p = float(np.clip(x[1], *bezier_profile.M_P_BOUNDS))
+        normalized = bezier_profile.normalized_peaks(m_t, m_p)
+        plain = float(duration_from_peaks(normalized, dist, *limits))
 
         def ratios(duration: float) -> FloatArray:
             unit = unit_shaped_peaks(m_t, m_p, duration, shaper, normalized, refine=False)
@@ -652,8 +342,8 @@ def _optimize_joint(
         )
         if res.fun < best_t:
             best_x, best_t = res.x, float(res.fun)
-    m_t = float(np.clip(best_x[0], *profile.M_T_BOUNDS))
-    m_p = float(np.clip(best_x[1], *profile.M_P_BOUNDS))
+    m_t = float(np.clip(best_x[0], *bezier_profile.M_T_BOUNDS))
+    m_p = float(np.clip(best_x[1], *bezier_profile.M_P_BOUNDS))
     return m_t, m_p, min(best_t, upper)
 
 
@@ -738,13 +428,11 @@ def plan_shaped(
     >>> bool(m.peak_jerk[0] <= 80.0), round(m.duration - m.inner.duration, 6)
     (True, 0.020842)
     """
-    from beztraj.planner import plan_problem  # noqa: PLC0415 - avoid an import cycle
-
     problem = make_problem(start, goal, max_velocity, max_acceleration, max_jerk)
     if not isinstance(reoptimize, bool):
         raise InputError(f"reoptimize: must be True or False, got {reoptimize!r}")
     impulses = make_shaper(shaper, natural_frequency, damping_ratio)
-    plain = plan_problem(problem)
+    plain = plan_validated(problem)
     m_t = np.array(plain.m_t, dtype=np.float64)
     m_p = np.array(plain.m_p, dtype=np.float64)
     limits = np.stack([problem.max_velocity, problem.max_acceleration, problem.max_jerk])
@@ -767,7 +455,7 @@ def plan_shaped(
     duration = float(durations.max())
     # Every shaped peak is within its limit at the plain eq-14 duration of the
     # shapes chosen (shaping never raises a peak): the correction's last resort.
-    plain_durations = profile.duration_from_peaks(profile.normalized_peaks(m_t, m_p), dist, *limits)
+    plain_durations = duration_from_peaks(bezier_profile.normalized_peaks(m_t, m_p), dist, *limits)
     feasible = max(float(plain_durations.max()), duration)
     return _certified_shaped(
         problem.start, problem.goal, m_t, m_p, duration, feasible, impulses, limits

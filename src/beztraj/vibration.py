@@ -33,21 +33,26 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Protocol, runtime_checkable
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from beztraj._types import FloatArray
 from beztraj.errors import InputError
 from beztraj.motion import Motion
+from beztraj.option_ranges import (
+    DAMPING_RATIO_MAX,
+    MASS_RATIO_RANGE,
+    NATURAL_FREQUENCY_RANGE,
+    check_in_range,
+)
 
 __all__ = [
     "DAMPING_RATIO_MAX",
     "MASS_RATIO_RANGE",
     "NATURAL_FREQUENCY_RANGE",
-    "BaseModel",
+    "FlexibleBase",
     "BaseResponse",
-    "PiecewiseSmooth",
     "ResidualVibration",
     "SensitivityCurve",
     "TABLE4_BASE",
@@ -56,7 +61,6 @@ __all__ = [
     "simulate_base",
 ]
 
-FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]
 
 #: Default simulation samples per damped period: the sampled peak-to-peak then
@@ -74,15 +78,6 @@ _PHI_SERIES_RADIUS = 0.5
 _PHI_SERIES_TERMS = 20
 #: Most samples one simulation may use.
 _MAX_SAMPLES = 20_000_000
-
-
-@runtime_checkable
-class PiecewiseSmooth(Protocol):
-    """A motion that reports the times where its acceleration is not smooth."""
-
-    @property
-    def breakpoints(self) -> FloatArray:
-        """Sorted times in ``[0, duration]``, s, where a derivative jumps; shape (k,)."""
 
 
 def _finite_number(
@@ -109,30 +104,8 @@ def _finite_number(
     return out
 
 
-#: Accepted natural frequencies, rad/s, inclusive (docs/numerical_range.md): a
-#: shaper's delay ``pi / omega_d`` is then in ``[3e-31, 2.3e31]`` s, within the range
-#: of motion durations, so a shaped duration is a finite normal float.
-NATURAL_FREQUENCY_RANGE: tuple[float, float] = (1e-30, 1e30)
-#: Largest accepted damping ratio: ``sqrt(1 - xi**2) >= 0.14`` (the damped period is
-#: at most 7.1 undamped ones) and a ZVD shaper's smallest impulse
-#: ``K**2 = exp(-2 pi xi / sqrt(1 - xi**2)) >= 7e-20`` stays a normal float (it
-#: underflows to 0 above xi = 0.99996).
-DAMPING_RATIO_MAX = 0.99
-#: Accepted mass ratios m2/m1, inclusive: the range of the limits of a problem,
-#: so a residual (mass ratio times a displacement) is a normal float.
-MASS_RATIO_RANGE: tuple[float, float] = (1e-100, 1e100)
-
-
-def _in_range(name: str, value: float, lo: float, hi: float) -> float:
-    if not lo <= value <= hi:
-        raise InputError(
-            f"{name}: must be in [{lo:g}, {hi:g}] (certified numerical range), got {value!r}"
-        )
-    return value
-
-
 @dataclass(frozen=True)
-class BaseModel:
+class FlexibleBase:
     r"""The flexible base of eq 21-22: mass ratio, natural frequency, damping ratio.
 
     Parameters
@@ -143,12 +116,11 @@ class BaseModel:
         Undamped angular natural frequency :math:`\omega_n`, rad/s, in
         :data:`NATURAL_FREQUENCY_RANGE`.
     damping_ratio : float
-        :math:`\xi`, dimensionless, ``0 <= xi <= DAMPING_RATIO_MAX`` (0.99;
-        underdamped base).
+        :math:`\xi`, dimensionless, ``0 <= xi <= DAMPING_RATIO_MAX`` (0.99, underdamped).
 
     Examples
     --------
-    >>> base = BaseModel()
+    >>> base = FlexibleBase()
     >>> round(base.natural_frequency / (2 * math.pi), 3)     # 24 Hz (Table 4 case)
     24.001
     >>> round(base.damped_period, 6)
@@ -161,12 +133,12 @@ class BaseModel:
 
     def __post_init__(self) -> None:
         set_ = object.__setattr__
-        lo, hi = MASS_RATIO_RANGE
-        mass_ratio = _finite_number("mass_ratio", self.mass_ratio, lower=0.0)
-        set_(self, "mass_ratio", _in_range("mass_ratio", mass_ratio, lo, hi))
-        lo, hi = NATURAL_FREQUENCY_RANGE
-        frequency = _finite_number("natural_frequency", self.natural_frequency, lower=0.0)
-        set_(self, "natural_frequency", _in_range("natural_frequency", frequency, lo, hi))
+        for name, (lo, hi) in (
+            ("mass_ratio", MASS_RATIO_RANGE),
+            ("natural_frequency", NATURAL_FREQUENCY_RANGE),
+        ):
+            value = _finite_number(name, getattr(self, name), lower=0.0)
+            set_(self, name, check_in_range(name, value, lo, hi))
         set_(
             self,
             "damping_ratio",
@@ -195,13 +167,13 @@ class BaseModel:
         r"""The modal pole :math:`\lambda = -\xi\omega_n + i\omega_d`, 1/s."""
         return complex(-self.damping_ratio * self.natural_frequency, self.damped_frequency)
 
-    def with_natural_frequency(self, natural_frequency: float) -> BaseModel:
+    def with_natural_frequency(self, natural_frequency: float) -> FlexibleBase:
         """The same base with another natural frequency, rad/s."""
-        return BaseModel(self.mass_ratio, natural_frequency, self.damping_ratio)
+        return FlexibleBase(self.mass_ratio, natural_frequency, self.damping_ratio)
 
 
 #: The paper's base (§4.2): m2/m1 = 0.1, 24 Hz, 3 % damping.
-TABLE4_BASE = BaseModel(mass_ratio=0.1, natural_frequency=150.8, damping_ratio=0.03)
+TABLE4_BASE = FlexibleBase(mass_ratio=0.1, natural_frequency=150.8, damping_ratio=0.03)
 
 
 @dataclass(frozen=True)
@@ -352,12 +324,6 @@ def _grid(duration: float, horizon: float, dt: float, breakpoints: FloatArray) -
     return np.sort(np.concatenate([uniform[keep], inner, inner]))
 
 
-def _breakpoints(motion: Motion) -> FloatArray:
-    if isinstance(motion, PiecewiseSmooth):
-        return np.asarray(motion.breakpoints, dtype=np.float64)
-    return np.array([0.0, motion.duration])
-
-
 def _acceleration_on_grid(motion: Motion, joint: int, t: FloatArray) -> FloatArray:
     """Acceleration at ``t``; at a repeated time, the left then the right limit."""
     repeated_first = np.zeros(t.size, dtype=bool)
@@ -367,7 +333,7 @@ def _acceleration_on_grid(motion: Motion, joint: int, t: FloatArray) -> FloatArr
     query = t.copy()
     query[repeated_first] = np.nextafter(t[repeated_first], -np.inf)
     query[repeated_second] = np.nextafter(t[repeated_second], np.inf)
-    acc: FloatArray = motion._evaluate(query)[2][:, joint]
+    acc: FloatArray = motion.evaluate_unchecked(query)[2][:, joint]
     return acc
 
 
@@ -384,13 +350,13 @@ def _check_common(motion: Motion, joint: int, window: float) -> tuple[int, float
     return int(joint), window
 
 
-def _default_dt(model: BaseModel) -> float:
+def _default_dt(model: FlexibleBase) -> float:
     return min(_MAX_DEFAULT_DT, model.damped_period / _SAMPLES_PER_PERIOD)
 
 
 def simulate_base(
     motion: Motion,
-    model: BaseModel = TABLE4_BASE,
+    model: FlexibleBase = TABLE4_BASE,
     *,
     joint: int = 0,
     window: float = 1.0,
@@ -402,7 +368,7 @@ def simulate_base(
     ----------
     motion : Motion
         Any beztraj motion; joint ``joint`` drives the base.
-    model : BaseModel
+    model : FlexibleBase
         The base.
     joint : int
         Index of the driving joint.
@@ -420,7 +386,7 @@ def simulate_base(
     --------
     >>> from beztraj.baselines import SCurve
     >>> move = SCurve([0.0], [0.8], [1.24], [6.0], [80.0])
-    >>> resp = simulate_base(move, BaseModel(), window=0.5)
+    >>> resp = simulate_base(move, FlexibleBase(), window=0.5)
     >>> bool(resp.t[-1] == move.duration + 0.5), bool(abs(resp.x[0]) == 0.0)
     (True, True)
     """
@@ -428,18 +394,16 @@ def simulate_base(
     horizon = motion.duration + window
     if dt is None:
         dt = _default_dt(model)
-        if horizon / dt > _MAX_SAMPLES:
-            # The default step resolves the period (or 0.1 ms): name what sets it.
+        if horizon / dt > _MAX_SAMPLES:  # the default step: name what sets it
             field = "natural_frequency" if dt < _MAX_DEFAULT_DT else "window"
             raise InputError(
-                f"{field}: simulating {horizon:g} s (motion and window) at "
-                f"{model.natural_frequency:g} rad/s needs {horizon / dt:.3g} steps of "
-                f"{dt:.3g} s, more than {_MAX_SAMPLES:,}"
+                f"{field}: simulating {horizon:g} s at {model.natural_frequency:g} rad/s needs "
+                f"{horizon / dt:.3g} steps of {dt:.3g} s, more than {_MAX_SAMPLES:,}"
             )
     dt = _finite_number("dt", dt, lower=0.0, upper=1.0)
     if horizon / dt > _MAX_SAMPLES:
         raise InputError(f"dt: {dt!r} s gives more than {_MAX_SAMPLES} samples")
-    t = _grid(motion.duration, horizon, dt, _breakpoints(motion))
+    t = _grid(motion.duration, horizon, dt, np.asarray(motion.breakpoints, dtype=np.float64))
     force = model.mass_ratio * _acceleration_on_grid(motion, joint, t)
     z = modal_response_foh(t, force, model.pole)
     wd = model.damped_frequency
@@ -451,7 +415,8 @@ def simulate_base(
 def _quadrature_nodes(motion: Motion, shortest_period: float) -> tuple[FloatArray, FloatArray]:
     """Gauss-Legendre nodes and weights on ``[0, T]``, panels split at breakpoints, s."""
     duration = motion.duration
-    edges = np.union1d(np.clip(_breakpoints(motion), 0.0, duration), [0.0, duration])
+    cuts = np.asarray(motion.breakpoints, dtype=np.float64)
+    edges = np.union1d(np.clip(cuts, 0.0, duration), [0.0, duration])
     panel = shortest_period / _PANELS_PER_PERIOD
     nodes_std, weights_std = np.polynomial.legendre.leggauss(_GAUSS_NODES)
     nodes = []
@@ -474,7 +439,7 @@ def _end_states(motion: Motion, joint: int, mass_ratio: float, poles: ComplexArr
     tau, w = _quadrature_nodes(motion, shortest)
     if tau.size == 0:
         return np.zeros(poles.shape, dtype=np.complex128)
-    force = mass_ratio * motion._evaluate(tau)[2][:, joint]
+    force = mass_ratio * motion.evaluate_unchecked(tau)[2][:, joint]
     kernel = np.exp(poles[:, None] * (motion.duration - tau)[None, :])
     out: ComplexArray = (kernel @ (w * force)).astype(np.complex128)
     return out
@@ -525,7 +490,7 @@ def free_peak_to_peak(z0: ComplexArray, pole: ComplexArray, window: float) -> Fl
 
 def residual_vibration(
     motion: Motion,
-    model: BaseModel = TABLE4_BASE,
+    model: FlexibleBase = TABLE4_BASE,
     *,
     joint: int = 0,
     window: float = 1.0,
@@ -537,7 +502,7 @@ def residual_vibration(
     ----------
     motion : Motion
         Any beztraj motion; joint ``joint`` drives the base.
-    model : BaseModel
+    model : FlexibleBase
         The base (eq 22 with the corrected damping term).
     joint : int
         Index of the driving joint.
@@ -576,7 +541,7 @@ def residual_vibration(
 
 def sensitivity_curve(
     motion: Motion,
-    model: BaseModel = TABLE4_BASE,
+    model: FlexibleBase = TABLE4_BASE,
     frequencies_hz: ArrayLike | None = None,
     *,
     joint: int = 0,
@@ -594,7 +559,7 @@ def sensitivity_curve(
     ----------
     motion : Motion
         Any beztraj motion.
-    model : BaseModel
+    model : FlexibleBase
         Supplies mass ratio and damping ratio.
     frequencies_hz : array_like, shape (n,), optional
         Natural frequencies, Hz, each ``> 0``.

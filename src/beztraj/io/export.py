@@ -33,8 +33,8 @@ from pathlib import Path
 from typing import Any, BinaryIO
 
 import numpy as np
-from numpy.typing import NDArray
 
+from beztraj._types import FloatArray
 from beztraj.errors import InputError
 from beztraj.io.atomic import Content, check_target, write_file
 from beztraj.motion import Motion, check_dt, sample_chunks, sample_count
@@ -47,12 +47,9 @@ __all__ = [
     "read_samples",
     "sample_motion",
     "samples_content",
-    "write_bytes",
     "write_samples",
-    "write_samples_csv",
 ]
 
-FloatArray = NDArray[np.float64]
 
 #: File types ``--samples`` writes, by extension.
 SAMPLE_SUFFIXES = (".csv", ".json", ".npz")
@@ -224,14 +221,15 @@ def _npz_bytes(samples: Samples) -> bytes:
     return buf.getvalue()
 
 
-def encode_samples(samples: Samples, suffix: str) -> bytes:
-    """The file content for ``suffix`` (one of :data:`SAMPLE_SUFFIXES`), as bytes."""
+def encode_samples(samples: Samples, suffix: str, field: str = "suffix") -> bytes:
+    """The file content for ``suffix`` (one of :data:`SAMPLE_SUFFIXES`), as bytes.
+
+    ``field`` names the input in the error for another suffix.
+    """
     if suffix == ".npz":
         return _npz_bytes(samples)
     if suffix not in (".csv", ".json"):
-        raise InputError(
-            f"--samples: unknown file type {suffix!r}; use {', '.join(SAMPLE_SUFFIXES)}"
-        )
+        raise InputError(f"{field}: unknown file type {suffix!r}; use {', '.join(SAMPLE_SUFFIXES)}")
     buf = io.BytesIO()
     if suffix == ".csv":
         _write_csv(buf, samples.joint_names, _chunks_of(samples))
@@ -241,14 +239,15 @@ def encode_samples(samples: Samples, suffix: str) -> bytes:
 
 
 def samples_content(
-    motion: Motion, dt: float, joint_names: tuple[str, ...], suffix: str
+    motion: Motion, dt: float, joint_names: tuple[str, ...], suffix: str, field: str = "suffix"
 ) -> Content:
-    """What :func:`beztraj.io.atomic.write_files` writes for a ``--samples`` file.
+    """What :func:`beztraj.io.atomic.write_files` writes for a samples file.
 
     ``.csv`` and ``.json`` stream: a function that samples ``motion`` chunk by chunk
     (:func:`beztraj.motion.sample_chunks`) while it writes, so a long move's file
     needs no array of all samples. ``.npz`` needs the arrays: their size is checked
-    first (:data:`beztraj.motion.MAX_SAMPLE_BYTES`).
+    first (:data:`beztraj.motion.MAX_SAMPLE_BYTES`). ``field`` names ``suffix`` in
+    the error for another suffix.
 
     Raises
     ------
@@ -266,34 +265,28 @@ def samples_content(
         return lambda fh: _write_csv(fh, names, chunks)
     if suffix == ".json":
         return lambda fh: _write_json(fh, names, dt, motion.duration, chunks)
-    return encode_samples(sample_motion(motion, dt, names), suffix)
+    return encode_samples(sample_motion(motion, dt, names), suffix, field)
 
 
-def write_bytes(path: str | Path, data: bytes, field: str) -> None:
-    """Write ``data`` to ``path`` atomically (temporary file, then rename)."""
-    write_file(path, data, field)
-
-
-def write_samples(path: str | Path, motion: Motion, dt: float, joint_names: tuple[str, ...]) -> int:
+def write_samples(
+    path: str | Path,
+    motion: Motion,
+    dt: float,
+    joint_names: tuple[str, ...],
+    field: str = "path",
+) -> int:
     """Sample ``motion`` every ``dt`` s and write ``path`` (.csv, .json or .npz).
 
-    CSV and JSON stream (see :func:`samples_content`).
+    ``field`` names ``path`` in error messages. CSV and JSON stream (see
+    :func:`samples_content`).
 
     Returns
     -------
     int
         The number of samples written.
     """
-    suffix = check_output_path(path, SAMPLE_SUFFIXES, "--samples")
-    write_file(path, samples_content(motion, dt, joint_names, suffix), "--samples")
-    return sample_count(motion.duration, dt)
-
-
-def write_samples_csv(
-    path: str | Path, motion: Motion, dt: float, joint_names: tuple[str, ...]
-) -> int:
-    """Sample ``motion`` every ``dt`` s and write the CSV layout; returns the row count."""
-    write_file(path, samples_content(motion, dt, joint_names, ".csv"), "--samples")
+    suffix = check_output_path(path, SAMPLE_SUFFIXES, field)
+    write_file(path, samples_content(motion, dt, joint_names, suffix, field), field)
     return sample_count(motion.duration, dt)
 
 
