@@ -430,6 +430,12 @@ class TimeScaled(WrappedMotion):
         c = self.factor
         return q, qd * c, qdd * c * c, qddd * c**3
 
+    def rates_unchecked(self, t: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """qd, qdd, qddd at trusted times ``t`` (:meth:`Motion.rates_unchecked`)."""
+        qd, qdd, qddd = self.inner.rates_unchecked(t * self.factor)
+        c = self.factor
+        return qd * c, qdd * c * c, qddd * c**3
+
 
 #: Profile names, in the order tables list them.
 BASELINE_NAMES = ("scurve", "sine-jerk", "quintic", "septic", "trapezoid")

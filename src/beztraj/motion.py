@@ -307,6 +307,16 @@ class Motion(abc.ABC):
             Each of shape ``t.shape + (n_dof,)``.
         """
 
+    def rates_unchecked(self, t: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """qd, qdd, qddd at trusted times ``t``: :meth:`evaluate_unchecked` without q.
+
+        For callers that need no positions (peak searches, vibration): a motion may
+        skip its position evaluation here (the Bezier motion's correctly rounded
+        positions are its costliest part).
+        """
+        _, qd, qdd, qddd = self.evaluate_unchecked(t)
+        return qd, qdd, qddd
+
     def at_time(self, t: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
         """Position, velocity, acceleration and jerk at time ``t``.
 

@@ -182,7 +182,7 @@ def certified_suprema(motion: Motion, cuts: FloatArray) -> FloatArray:
     t = lo_edge[:, None] + (hi_edge - lo_edge)[:, None] * u[None, :]
     t[:, 0] = np.nextafter(lo_edge, np.inf)
     t[:, -1] = np.nextafter(hi_edge, -np.inf)
-    _, qd, qdd, qddd = motion.evaluate_unchecked(t)
+    qd, qdd, qddd = motion.rates_unchecked(t)
     values = np.abs(np.stack([qd, qdd, qddd]))  # (3, pieces, samples, n_dof)
     best = values.max(axis=(1, 2))
     mid = values[:, :, 1:-1, :]
@@ -193,8 +193,7 @@ def certified_suprema(motion: Motion, cuts: FloatArray) -> FloatArray:
         hi = t[piece, sample + 2]
 
         def abs_derivative(x: FloatArray) -> FloatArray:
-            q = motion.evaluate_unchecked(x)
-            rows = np.stack(q[1:])  # (3, m, n_dof)
+            rows = np.stack(motion.rates_unchecked(x))  # (3, m, n_dof)
             out: FloatArray = np.abs(rows[order, np.arange(order.size), joint])
             return out
 

@@ -41,7 +41,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from beztraj import bezier_profile
-from beztraj._types import FloatArray
+from beztraj._types import BoolArray, FloatArray
 from beztraj.errors import InputError
 from beztraj.motion import Motion, WrappedMotion, frozen_array
 from beztraj.planner import plan_validated
@@ -202,28 +202,46 @@ class ShapedTrajectory(WrappedMotion):
         self, t: FloatArray
     ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
         """q, qd, qdd, qddd at trusted times ``t`` (:meth:`Motion.evaluate_unchecked`)."""
-        out = None
-        for amp, shift in zip(self.shaper.amplitudes, self.shaper.times, strict=True):
-            parts = self.inner.evaluate_unchecked(t - shift)
-            out = (
-                [amp * p for p in parts]
-                if out is None
-                else [o + amp * p for o, p in zip(out, parts, strict=True)]
-            )
-        assert out is not None  # a shaper has at least one impulse
-        q, qd, qdd, qddd = out
-        # Exact rest values at and beyond the ends (the sum of amplitudes is 1 only
-        # to rounding).
+        q, *rates = self._sum(t, self.inner.evaluate_unchecked)
+        lo, hi = self.position_extremes
         start, _, _, _ = self.inner.evaluate_unchecked(np.zeros(1))
         goal, _, _, _ = self.inner.evaluate_unchecked(np.full(1, self.inner.duration + 1.0))
-        before = (t <= 0.0)[..., None]
-        after = (t >= self.duration)[..., None]
-        q = np.where(before, start[0], np.where(after, goal[0], q))
-        # The sum of positive multiples of positions between start and goal is
-        # between them in exact arithmetic; clipping removes the rounding.
-        q = np.clip(q, np.minimum(start[0], goal[0]), np.maximum(start[0], goal[0]))
-        zero = before | after
-        return q, np.where(zero, 0.0, qd), np.where(zero, 0.0, qdd), np.where(zero, 0.0, qddd)
+        # Exact rest values at and beyond the ends (the sum of amplitudes is 1 only
+        # to rounding); the sum of positive multiples of positions between start and
+        # goal is between them in exact arithmetic, and clipping removes the rounding.
+        q = np.where((t <= 0.0)[..., None], start[0], np.where(self._after(t), goal[0], q))
+        qd, qdd, qddd = self._at_rest(t, rates)
+        return np.clip(q, lo, hi), qd, qdd, qddd
+
+    def rates_unchecked(self, t: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """qd, qdd, qddd at trusted times ``t`` (:meth:`Motion.rates_unchecked`)."""
+        return self._at_rest(t, self._sum(t, self.inner.rates_unchecked))
+
+    def _at_rest(
+        self, t: FloatArray, rates: list[FloatArray]
+    ) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """Exact zeros at and beyond both ends."""
+        zero = (t <= 0.0)[..., None] | self._after(t)
+        qd, qdd, qddd = (np.where(zero, 0.0, x) for x in rates)
+        return qd, qdd, qddd
+
+    def _after(self, t: FloatArray) -> BoolArray:
+        out: BoolArray = (t >= self.duration)[..., None]
+        return out
+
+    def _sum(
+        self, t: FloatArray, parts_at: Callable[[FloatArray], tuple[FloatArray, ...]]
+    ) -> list[FloatArray]:
+        """``sum_i A_i f(t - t_i)`` of every array ``parts_at`` gives, in impulse order."""
+        out: list[FloatArray] = []
+        for amp, shift in zip(self.shaper.amplitudes, self.shaper.times, strict=True):
+            parts = parts_at(t - shift)
+            out = (
+                [amp * p for p in parts]
+                if not out
+                else [o + amp * p for o, p in zip(out, parts, strict=True)]
+            )
+        return out
 
 
 # ----------------------------------------------------------------- re-optimization

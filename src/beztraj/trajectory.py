@@ -114,24 +114,28 @@ class BezierMotion(Immutable, Motion):
         self, t: FloatArray
     ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
         """q, qd, qdd, qddd at trusted times ``t`` (:meth:`Motion.evaluate_unchecked`)."""
-        start = self.start
-        goal = self.goal
-        dist = goal - start
-        shape = t.shape + (self.n_dof,)
+        qd, qdd, qddd = self.rates_unchecked(t)
         if self.duration <= 0.0:
-            zeros = np.zeros(shape)
-            return np.broadcast_to(start, shape).copy(), zeros, zeros.copy(), zeros.copy()
-        t_r = np.clip(t / self.duration, 0.0, 1.0)[..., None]
-        d = bezier_profile.shape_derivatives(self.m_t, self.m_p, t_r, max_order=3)
+            return np.broadcast_to(self.start, qd.shape).copy(), qd, qdd, qddd
         # The float nearest to the exact position: monotone and within
         # [min(start, goal), max(start, goal)] to the bit (beztraj.position).
-        q = correctly_rounded_positions(start, goal, self.m_t, self.m_p, self.duration, t)
+        q = correctly_rounded_positions(self.start, self.goal, self.m_t, self.m_p, self.duration, t)
+        return q, qd, qdd, qddd
+
+    def rates_unchecked(self, t: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """qd, qdd, qddd at trusted times ``t`` (eq 11), without positions."""
+        dist = self.goal - self.start
+        if self.duration <= 0.0:
+            zeros = np.zeros(t.shape + (self.n_dof,))
+            return zeros, zeros.copy(), zeros.copy()
+        t_r = np.clip(t / self.duration, 0.0, 1.0)[..., None]
+        d = bezier_profile.shape_derivatives(self.m_t, self.m_p, t_r, max_order=3)
         # The derivatives vanish exactly at t_r = 0 and 1 (eq 12), so clipping keeps
         # the motion at rest outside [0, T]; "+ 0.0" turns -0.0 into 0.0.
         qd = dist * d[1] / self.duration + 0.0
         qdd = dist * d[2] / self.duration**2 + 0.0
         qddd = dist * d[3] / self.duration**3 + 0.0
-        return q, qd, qdd, qddd
+        return qd, qdd, qddd
 
 
 class Trajectory(BezierMotion):

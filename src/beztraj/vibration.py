@@ -333,7 +333,7 @@ def _acceleration_on_grid(motion: Motion, joint: int, t: FloatArray) -> FloatArr
     query = t.copy()
     query[repeated_first] = np.nextafter(t[repeated_first], -np.inf)
     query[repeated_second] = np.nextafter(t[repeated_second], np.inf)
-    acc: FloatArray = motion.evaluate_unchecked(query)[2][:, joint]
+    acc: FloatArray = motion.rates_unchecked(query)[1][:, joint]
     return acc
 
 
@@ -439,7 +439,7 @@ def _end_states(motion: Motion, joint: int, mass_ratio: float, poles: ComplexArr
     tau, w = _quadrature_nodes(motion, shortest)
     if tau.size == 0:
         return np.zeros(poles.shape, dtype=np.complex128)
-    force = mass_ratio * motion.evaluate_unchecked(tau)[2][:, joint]
+    force = mass_ratio * motion.rates_unchecked(tau)[1][:, joint]
     kernel = np.exp(poles[:, None] * (motion.duration - tau)[None, :])
     out: ComplexArray = (kernel @ (w * force)).astype(np.complex128)
     return out
