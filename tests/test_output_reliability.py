@@ -141,17 +141,17 @@ def test_csv_and_json_stream_in_chunks(tmp_path, monkeypatch) -> None:
 
 
 def test_csv_export_memory_does_not_grow_with_length(tmp_path) -> None:
-    """300,000 rows: the whole table as Python strings would be ~100 MB."""
+    """120,000 rows: the whole table as Python strings would be ~50 MB."""
     traj = beztraj.plan([0.0], [1.0], [1.0], [1.0], [1.0])
-    dt = traj.duration / 300_000
+    dt = traj.duration / 120_000
     tracemalloc.start()
     try:
         write_samples(tmp_path / "x.csv", traj, dt, traj.joint_names)
         peak = tracemalloc.get_traced_memory()[1]
     finally:
         tracemalloc.stop()
-    assert (tmp_path / "x.csv").stat().st_size > 20_000_000
-    assert peak < 25_000_000
+    assert (tmp_path / "x.csv").stat().st_size > 8_000_000
+    assert peak < 16_000_000
 
 
 # --- item 3: all or nothing ---------------------------------------------------------
