@@ -13,7 +13,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from beztraj.errors import InputError
-from beztraj.planner import DEFAULT_SOLVER, plan_problem
+from beztraj.planner import DEFAULT_SOLVER, plan_problem, plan_validated
 from beztraj.problem import make_problem
 from beztraj.shaping import ShapedTrajectory, plan_shaped
 from beztraj.solvers import APSOSettings
@@ -73,7 +73,7 @@ def plan(
     natural_frequency : float, optional
         The mode's undamped natural frequency, rad/s; required with ``shaper``.
     damping_ratio : float
-        The mode's damping ratio, ``0 <= xi < 1``.
+        The mode's damping ratio, ``0 <= xi <= 0.99``.
 
     Returns
     -------
@@ -110,4 +110,4 @@ def plan(
             damping_ratio=damping_ratio,
         )
     problem = make_problem(start, goal, max_velocity, max_acceleration, max_jerk, joint_names)
-    return plan_problem(problem, solver=solver, seed=seed, rng=rng, apso=apso, sync=sync)
+    return plan_validated(problem, solver=solver, seed=seed, rng=rng, apso=apso, sync=sync)

@@ -64,7 +64,7 @@ def register(sub: Any) -> None:
         "--damping",
         type=float,
         default=TABLE4["damping_ratio"],
-        help="base damping ratio xi, 0 <= xi < 1 (default 0.03)",
+        help="base damping ratio xi, 0 <= xi <= 0.99 (default 0.03)",
     )
     p.add_argument(
         "--mass-ratio",
@@ -110,18 +110,7 @@ def _build(args: argparse.Namespace) -> tuple[FlexibleBase, list[Motion], list[M
     _positive("--window", args.window)
     if args.window > 1e3:
         raise InputError(f"--window: must be <= 1000 s, got {args.window!r}")
-    try:
-        base = FlexibleBase(args.mass_ratio, args.natural_frequency, args.damping)
-    except InputError as err:
-        flag = {
-            "mass_ratio": "--mass-ratio",
-            "natural_frequency": "--natural-frequency",
-            "damping_ratio": "--damping",
-        }
-        message = str(err)
-        for field, option in flag.items():
-            message = message.replace(f"{field}:", f"{option}:", 1)
-        raise InputError(message) from None
+    base = FlexibleBase(args.mass_ratio, args.natural_frequency, args.damping)
     own, common = comparison_motions(distance, v, a, j, base)
     return base, own, common
 
@@ -162,8 +151,28 @@ def _table(rows: list[ResidualRow], limits: tuple[float, float, float], title: s
     return out
 
 
+#: Python field names in error messages and the options that set them.
+_OPTIONS = {
+    "mass_ratio": "--mass-ratio",
+    "natural_frequency": "--natural-frequency",
+    "damping_ratio": "--damping",
+    "window": "--window",
+}
+
+
 def run(args: argparse.Namespace) -> int:
-    """Run ``beztraj vibration``."""
+    """Run ``beztraj vibration``; an error names the option, not the Python field."""
+    try:
+        return _run(args)
+    except InputError as err:
+        message = str(err)
+        field = message.split(":", 1)[0]
+        if field in _OPTIONS:
+            message = _OPTIONS[field] + message[len(field) :]
+        raise InputError(message) from None
+
+
+def _run(args: argparse.Namespace) -> int:
     base, own, common = _build(args)
     own_rows = residual_rows(own, base, args.window)
     if args.json:
