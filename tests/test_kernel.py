@@ -143,7 +143,7 @@ def test_round_up_is_one_constant():
 
 
 def test_shaped_peaks_agree_with_the_numpy_formula():
-    from beztraj.shaping import make_shaper, shaped_peaks
+    from beztraj.shapers import make_shaper, shaped_peaks
 
     for name in ("zv", "zvd"):
         shaper = make_shaper(name, 150.8, 0.03)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from fractions import Fraction
 
 import numpy as np
 import pytest
@@ -64,7 +65,11 @@ def test_shaped_keeps_limits_and_rest(
     ]
     shaper = make_shaper(name, 150.8, 0.03)
     m = ShapedTrajectory(inner, shaper)
-    assert m.duration == inner.duration + (0.5 if name == "zv" else 1.0) * BASE.damped_period
+    delay = (0.5 if name == "zv" else 1.0) * BASE.damped_period
+    # The sum, rounded up when it rounds below the exact sum (the last copy ends then).
+    total = inner.duration + delay
+    assert m.duration in (total, math.nextafter(total, math.inf))
+    assert Fraction(m.duration) >= Fraction(inner.duration) + Fraction(m.shaper.delay)
     certified = np.stack([m.peak_velocity, m.peak_acceleration, m.peak_jerk])
     unshaped = np.stack([inner.peak_velocity, inner.peak_acceleration, inner.peak_jerk])
     dense = _dense_peaks(m)
