@@ -47,6 +47,11 @@ def test_plan_json_matches_python_api(capsys):
             "peak_velocity",
             "peak_acceleration",
             "peak_jerk",
+            "max_velocity",
+            "max_acceleration",
+            "max_jerk",
+            "min_position",
+            "max_position",
         }
 
 

@@ -137,7 +137,7 @@ def _check_internal(stderr: str, debug: bool):
 
 
 @pytest.mark.parametrize("debug", [False, True])
-@pytest.mark.parametrize("where", ["plan_problem", "joint_trajectory_from_samples"])
+@pytest.mark.parametrize("where", ["plan", "joint_trajectory_from_samples"])
 def test_internal_error_in_process(tmp_path, capsys, monkeypatch, debug, where):
     # "joint_trajectory_from_samples" fails after the samples are encoded: the
     # all-or-nothing write must not leave s.csv behind either.
@@ -196,7 +196,7 @@ _SIMULATE = textwrap.dedent(
     def boom(*args, **kwargs):
         raise RuntimeError("simulated internal failure")
 
-    plan_cli.plan_problem = boom
+    plan_cli.plan = boom
     sys.exit(main(sys.argv[1:]))
     """
 )

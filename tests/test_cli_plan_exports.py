@@ -87,7 +87,7 @@ def test_bad_outputs_fail_before_planning(tmp_path, capsys, monkeypatch, argv, m
     def no_planning(*args, **kwargs):
         raise AssertionError("planned before validating the outputs")
 
-    monkeypatch.setattr("beztraj.cli.plan.plan_problem", no_planning)
+    monkeypatch.setattr("beztraj.cli.plan.plan", no_planning)
     code, out, err = run(capsys, "plan", PAPER_TOML, *[a.format(d=tmp_path) for a in argv])
     assert code == 2, err
     assert message in err and err.count("\n") == 1

@@ -214,7 +214,10 @@ HOSTILE = {
     '"max_acceleration": [1], "max_jerk": [1]}',
     "nan.toml": "start = [nan]\ngoal = [1.0]\nmax_velocity = [1]\n"
     "max_acceleration = [1]\nmax_jerk = [1]\n",
+    # inf is "no limit" (issue 10), but a joint needs one finite limit:
     "inf.toml": "start = [0]\ngoal = [1]\nmax_velocity = [inf]\n"
+    "max_acceleration = [inf]\nmax_jerk = [inf]\n",
+    "minus_inf.toml": "start = [0]\ngoal = [1]\nmax_velocity = [-inf]\n"
     "max_acceleration = [1]\nmax_jerk = [1]\n",
     "many_joints.json": json.dumps({k: [1.0] * 20_000 for k in VALID}),
     "long_string.toml": 'solver = "' + "x" * (MAX_FILE_BYTES - 20) + '"\n',

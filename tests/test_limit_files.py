@@ -44,7 +44,15 @@ def test_example_urdf_has_velocity_only():
 
 
 def test_problem_from_yaml():
+    # the example names its joints, so the YAML is read by name
     _assert_table1(load_problem_with_limits(START_GOAL, joint_limits=YAML).problem)
+
+
+def test_yaml_alone_without_joint_names_is_refused(tmp_path):
+    prob = tmp_path / "p.toml"
+    prob.write_text("start = [0, 0, 0, 0, 0, 0]\ngoal = [1, 1, 1, 1, 1, 1]\n")
+    with pytest.raises(InputError, match=r"^joint_names: required with --joint-limits alone"):
+        load_problem_with_limits(prob, joint_limits=YAML)
 
 
 def test_problem_from_urdf_and_yaml():
@@ -66,8 +74,9 @@ def test_urdf_with_limits_in_problem_file(tmp_path):
         START_GOAL.read_text() + "max_acceleration = [10, 12, 12, 8, 8, 8]\n"
         "max_jerk = [30, 40, 40, 20, 20, 20]\nmax_velocity = [1, 1, 1, 1, 1, 1]\n"
     )
-    # the URDF's velocity limits win over the problem file's
-    _assert_table1(load_problem_with_limits(path, urdf=URDF).problem)
+    # the tightest limit wins: the problem file's 1 rad/s over the URDF's
+    p = load_problem_with_limits(path, urdf=URDF).problem
+    assert p.max_velocity.tolist() == [1.0] * 6
 
 
 def test_yaml_flags_off_fall_back_to_problem_file(tmp_path):
@@ -86,22 +95,22 @@ def test_yaml_flags_off_fall_back_to_problem_file(tmp_path):
     )
     p = load_problem_with_limits(prob, joint_limits=limits).problem
     assert p.joint_names == ("a", "b")  # the problem's names pick the joints, by name
-    assert p.max_velocity.tolist() == [1.0, 2.0]
+    assert p.max_velocity.tolist() == [1.0, 2.0]  # the problem file gives none
     assert p.max_acceleration.tolist() == [3.0, 6.0]
-    assert p.max_jerk.tolist() == [9.0, 8.0]
+    assert p.max_jerk.tolist() == [7.0, 8.0]  # the tighter problem limit beats the YAML's 9
 
 
 def test_joint_count_mismatch(tmp_path):
     prob = tmp_path / "p.json"
     prob.write_text('{"start": [0, 0], "goal": [1, 1]}')
-    with pytest.raises(InputError, match=r"lists 6 joints but start has 2 entries"):
-        load_problem_with_limits(prob, joint_limits=YAML)
+    with pytest.raises(InputError, match=r"lists 6 joints but the positions have 2 entries"):
+        load_problem_with_limits(prob, joint_limits=YAML, urdf=URDF)
 
 
 def test_named_joint_missing_from_files(tmp_path):
     prob = tmp_path / "p.json"
     prob.write_text('{"joint_names": ["joint1", "elbow"], "start": [0, 0], "goal": [1, 1]}')
-    with pytest.raises(InputError, match=r"^max_velocity: no velocity limit for joint 'elbow'"):
+    with pytest.raises(InputError, match=r"^joint_names\[1\]: 'elbow' is not a joint of"):
         load_problem_with_limits(prob, joint_limits=YAML)
 
 
@@ -126,7 +135,7 @@ def test_named_joint_missing_from_files(tmp_path):
         ),
         (
             "joint_limits:\n  a: {has_jerk_limits: true, max_jerk: .nan}\n",
-            "joint_limits.a.max_jerk: must be a finite number > 0",
+            "joint_limits.a.max_jerk: must be a finite number",
         ),
         (
             "joint_limits:\n  a: {has_jerk_limits: true, max_jerk: '5'}\n",
@@ -169,8 +178,21 @@ EXTERNAL = """<?xml version="1.0"?>
         ),
         ("<robot><joint name='a' type='fixed'/></robot>", "no revolute, prismatic or continuous"),
         (
-            "<robot><joint name='a' type='revolute'/><joint name='a' type='prismatic'/></robot>",
+            "<robot><joint name='a' type='revolute'><limit velocity='1'/></joint>"
+            "<joint name='a' type='prismatic'/></robot>",
             "joint 'a' appears twice",
+        ),
+        (
+            "<robot><joint name='a' type='revolute'/></robot>",
+            "joint 'a': a revolute joint needs a <limit>",
+        ),
+        (
+            "<robot><joint name='a' type='revolute'><limit lower='1' upper='-1'/></joint></robot>",
+            "joint 'a': <limit lower> 1.0 is above upper -1.0",
+        ),
+        (
+            "<robot><joint name='a' type='revolute'><limit upper='x'/></joint></robot>",
+            "joint 'a': <limit upper> must be a number, got 'x'",
         ),
     ],
 )

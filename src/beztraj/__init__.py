@@ -22,6 +22,7 @@ from beztraj.planner import plan, plan_problem
 from beztraj.problem import Problem, make_problem
 from beztraj.solvers import APSOSettings
 from beztraj.trajectory import Trajectory
+from beztraj.waypoints import WaypointMotion, plan_waypoints
 
 __all__ = [
     "APSOSettings",
@@ -30,9 +31,11 @@ __all__ = [
     "Motion",
     "Problem",
     "Trajectory",
+    "WaypointMotion",
     "__version__",
     "make_problem",
     "plan",
     "plan_batch",
     "plan_problem",
+    "plan_waypoints",
 ]

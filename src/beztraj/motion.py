@@ -53,7 +53,7 @@ def frozen_array(array: ArrayLike) -> FloatArray:
     return out
 
 
-def sample_times(duration: float, dt: float) -> FloatArray:
+def sample_times(duration: float, dt: float, uniform: bool = False) -> FloatArray:
     """Return the controller clock ``0, dt, 2 dt, ...`` closed by exactly ``duration``.
 
     Parameters
@@ -62,12 +62,19 @@ def sample_times(duration: float, dt: float) -> FloatArray:
         Motion duration, s, ``>= 0``.
     dt : float
         Sample period, s, ``> 0`` and finite.
+    uniform : bool
+        ``False`` (default): the last sample is exactly ``duration`` (the last
+        interval may be shorter). ``True``: every interval is ``dt``, for
+        fixed-rate streamers (libfranka at 1 kHz, ros2_control); the last sample
+        is ``ceil(duration / dt) * dt >= duration``, where a motion rests at its
+        goal.
 
     Returns
     -------
     t : ndarray, shape (n,)
         Times in s. ``t[0] == 0`` and ``t[-1] == duration`` exactly; a last sample
-        is appended when ``duration`` is not a multiple of ``dt``.
+        is appended when ``duration`` is not a multiple of ``dt`` (with
+        ``uniform``, ``t[i] == i * dt``).
 
     Raises
     ------
@@ -82,7 +89,11 @@ def sample_times(duration: float, dt: float) -> FloatArray:
     [0.0, 0.25, 0.5, 0.75, 1.0]
     >>> sample_times(0.0, 0.001).tolist()
     [0.0]
+    >>> sample_times(1.0, 0.375, uniform=True).tolist()
+    [0.0, 0.375, 0.75, 1.125]
     """
+    if not isinstance(uniform, (bool, np.bool_)):
+        raise InputError(f"uniform: must be True or False, got {uniform!r}")
     if isinstance(dt, bool) or not isinstance(dt, (int, float, np.floating, np.integer)):
         raise InputError(f"dt: must be a number, got {type(dt).__name__}")
     dt = float(dt)
@@ -92,6 +103,12 @@ def sample_times(duration: float, dt: float) -> FloatArray:
     if n_full > 50_000_000:
         raise InputError(f"dt: {dt!r} s gives more than 50,000,000 samples over {duration} s")
     t = np.arange(n_full + 1, dtype=np.float64) * dt
+    if uniform:
+        # The last sample must not come before the end (the goal at rest), so one
+        # more step unless n_full * dt already reaches it.
+        if n_full * dt < duration:
+            t = np.append(t, (n_full + 1) * dt)
+        return t
     t = t[t < duration * (1.0 - _GRID_RTOL)] if duration > 0 else t[:1]
     return np.append(t, duration) if duration > 0 else t
 
@@ -172,18 +189,27 @@ class Motion(abc.ABC):
         return self._evaluate(check_times(t))
 
     def sample(
-        self, dt: float
+        self, dt: float, uniform: bool = False
     ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
         """Sample on a controller clock of period ``dt`` s (see :func:`sample_times`).
+
+        Parameters
+        ----------
+        dt : float
+            Sample period, s.
+        uniform : bool
+            ``True``: equal intervals, the last sample at ``ceil(T / dt) * dt``
+            holding the goal at rest (for fixed-rate streamers).
 
         Returns
         -------
         t : ndarray, shape (n,)
-            Times, s; first exactly 0, last exactly ``duration``.
+            Times, s; first exactly 0, last exactly ``duration`` (with ``uniform``,
+            ``ceil(duration / dt) * dt``).
         q, qd, qdd, qddd : ndarray, shape (n, n_dof)
             Position, velocity, acceleration, jerk.
         """
-        t = sample_times(self.duration, dt)
+        t = sample_times(self.duration, dt, uniform)
         q, qd, qdd, qddd = self._evaluate(t)
         return t, q, qd, qdd, qddd
 

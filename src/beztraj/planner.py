@@ -10,7 +10,8 @@ from numpy.typing import ArrayLike
 
 from beztraj import profile
 from beztraj.errors import InputError
-from beztraj.problem import Problem, as_seed, make_problem
+from beztraj.limits import finite_equivalent_limits, robot_problem
+from beztraj.problem import Problem, as_seed
 from beztraj.solvers import (
     SOLVERS,
     APSOSettings,
@@ -46,7 +47,11 @@ def plan(
     sync: str = "time",
     shaper: str | None = None,
     natural_frequency: float | None = None,
-    damping_ratio: float = 0.0,
+    damping_ratio: float | None = None,
+    min_position: ArrayLike | None = None,
+    max_position: ArrayLike | None = None,
+    velocity_scaling: float = 1.0,
+    acceleration_scaling: float = 1.0,
 ) -> Trajectory | ShapedTrajectory:
     """Plan a smooth, time-optimal, time-synchronized rest-to-rest trajectory.
 
@@ -54,8 +59,9 @@ def plan(
     ----------
     start, goal : array_like, shape (n_dof,)
         Joint positions (rad, m, ...).
-    max_velocity, max_acceleration, max_jerk : array_like, shape (n_dof,)
-        Limits > 0 (units/s, units/s², units/s³).
+    max_velocity, max_acceleration, max_jerk : array_like, shape (n_dof,), or float
+        Limits > 0 (units/s, units/s², units/s³); a scalar applies to every joint.
+        ``inf`` means no limit, as long as each joint keeps one finite limit.
     solver : {"exact", "apso"}
         Shape solver: ``"exact"`` (default) is the deterministic global optimum of
         eq 14 (:mod:`beztraj.solvers.exact`); ``"apso"`` is the paper's
@@ -81,8 +87,16 @@ def plan(
         (see :func:`beztraj.shaping.plan_shaped`).
     natural_frequency : float, optional
         The mode's undamped natural frequency, rad/s; required with ``shaper``.
-    damping_ratio : float
-        The mode's damping ratio, ``0 <= xi < 1``.
+    damping_ratio : float, optional
+        The mode's damping ratio, ``0 <= xi < 1``; default 0, only with ``shaper``.
+    min_position, max_position : array_like, shape (n_dof,), or float, optional
+        Position bounds (``-inf``/``inf`` or ``None`` for none): a start or goal
+        outside them is an error naming the joint. Every motion of the Bezier
+        family is monotone in each joint between its two rest points, so the whole
+        motion then stays inside (see :mod:`beztraj.limits`).
+    velocity_scaling, acceleration_scaling : float
+        MoveIt-style factors in ``(0, 1]`` of the velocity and acceleration limits
+        (jerk is not scaled).
 
     Returns
     -------
@@ -105,24 +119,41 @@ def plan(
     >>> q.tolist(), qd.tolist()
     ([1.0], [0.0])
     """
-    if shaper is not None:
-        # Imported here: shaping needs scipy.optimize, which plain plans do not.
-        from beztraj.shaping import plan_shaped
+    problem = robot_problem(
+        start,
+        goal,
+        max_velocity,
+        max_acceleration,
+        max_jerk,
+        joint_names,
+        min_position=min_position,
+        max_position=max_position,
+        velocity_scaling=velocity_scaling,
+        acceleration_scaling=acceleration_scaling,
+    ).problem
+    if shaper is None:
+        for name, value in (
+            ("natural_frequency", natural_frequency),
+            ("damping_ratio", damping_ratio),
+        ):
+            if value is not None:
+                raise InputError(f"{name}: only used with shaper; give shaper='zv' or 'zvd'")
+        return plan_problem(problem, solver=solver, seed=seed, rng=rng, apso=apso, sync=sync)
+    # Imported here: shaping needs scipy.optimize, which plain plans do not.
+    from beztraj.shaping import plan_shaped
 
-        if natural_frequency is None:
-            raise InputError("natural_frequency: required with shaper (rad/s)")
-        return plan_shaped(
-            start,
-            goal,
-            max_velocity,
-            max_acceleration,
-            max_jerk,
-            shaper=shaper,
-            natural_frequency=natural_frequency,
-            damping_ratio=damping_ratio,
-        )
-    problem = make_problem(start, goal, max_velocity, max_acceleration, max_jerk, joint_names)
-    return plan_problem(problem, solver=solver, seed=seed, rng=rng, apso=apso, sync=sync)
+    if natural_frequency is None:
+        raise InputError("natural_frequency: required with shaper (rad/s)")
+    return plan_shaped(
+        problem.start,
+        problem.goal,
+        problem.max_velocity,
+        problem.max_acceleration,
+        problem.max_jerk,
+        shaper=shaper,
+        natural_frequency=natural_frequency,
+        damping_ratio=0.0 if damping_ratio is None else damping_ratio,
+    )
 
 
 def plan_problem(
@@ -142,12 +173,13 @@ def plan_problem(
     if rng is not None and not isinstance(rng, np.random.Generator):
         raise InputError(f"rng: must be a numpy.random.Generator, got {type(rng).__name__}")
     seed = as_seed(seed)
-    limits = JointLimits(
-        distance=np.abs(problem.displacement),
-        max_velocity=problem.max_velocity,
-        max_acceleration=problem.max_acceleration,
-        max_jerk=problem.max_jerk,
-    )
+    distance = np.abs(problem.displacement)
+    velocity, acceleration, jerk = problem.max_velocity, problem.max_acceleration, problem.max_jerk
+    if problem.has_infinite_limit:  # "no limit": a finite stand-in that never binds
+        velocity, acceleration, jerk = finite_equivalent_limits(
+            distance, velocity, acceleration, jerk
+        )
+    limits = JointLimits(distance, velocity, acceleration, jerk)
 
     def solve(joints: JointLimits) -> ShapeSolution:
         if solver == "exact":

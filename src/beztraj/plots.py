@@ -152,6 +152,8 @@ def plot_trajectory(
     unit: str = "rad",
     joint_names: Sequence[str] | None = None,
     limits: bool = True,
+    limit_values: Any = None,
+    normalized: bool = False,
     dt: float | None = None,
     title: str | None = None,
 ) -> Figure:
@@ -160,8 +162,8 @@ def plot_trajectory(
     Parameters
     ----------
     traj : Motion
-        A :class:`~beztraj.trajectory.Trajectory` (its problem supplies names and
-        limits) or any other motion.
+        A :class:`~beztraj.trajectory.Trajectory`, a waypoint motion (their
+        ``limits`` are drawn) or any other motion.
     path : str or Path, optional
         Also save the figure here (.png, .svg, .pdf).
     unit : str
@@ -169,7 +171,16 @@ def plot_trajectory(
     joint_names : sequence of str, optional
         Legend names; default the trajectory's, else ``j1 .. jN``.
     limits : bool
-        Draw ``±limit`` of each joint as a dashed line in the joint's colour.
+        Draw ``±limit`` of each joint as a dashed line in the joint's colour;
+        joints that share a limit value share one line whose dashes alternate
+        their colours, so every joint's limit stays visible.
+    limit_values : array_like, shape (3, n_dof), optional
+        Velocity, acceleration, jerk limits (``inf``: none); default
+        ``traj.limits`` when the motion has them.
+    normalized : bool
+        Draw velocity, acceleration and jerk as fractions of each joint's limit
+        (the limit is then ``±1`` for every joint): what matters when some limits
+        are loose, where raw curves of the tight joints look flat.
     dt : float, optional
         Sample period, s; default ``duration / 2000``.
     title : str, optional
@@ -181,40 +192,68 @@ def plot_trajectory(
     """
     if not isinstance(traj, Motion):
         raise InputError(f"traj: must be a beztraj Motion, got {type(traj).__name__}")
-    problem = getattr(traj, "problem", None)
     names = list(joint_names or getattr(traj, "joint_names", None) or [])
     names = names or [f"j{k + 1}" for k in range(traj.n_dof)]
     if len(names) != traj.n_dof:
         raise InputError(f"joint_names: has {len(names)} entries, expected {traj.n_dof}")
+    if limit_values is None:
+        limit_values = getattr(traj, "limits", None)
+    bounds = None if limit_values is None else np.asarray(limit_values, dtype=np.float64)
+    if bounds is not None and bounds.shape != (3, traj.n_dof):
+        raise InputError(f"limit_values: must have shape (3, {traj.n_dof}), got {bounds.shape}")
+    if normalized and bounds is None:
+        raise InputError("normalized: needs the limits (limit_values or a planned trajectory)")
     step = dt if dt is not None else max(traj.duration, 1e-9) / 2000
     t, *values = traj.sample(step)
-    bounds = (
-        [None, problem.max_velocity, problem.max_acceleration, problem.max_jerk]
-        if limits and problem is not None
-        else [None] * 4
-    )
+    if normalized and bounds is not None:
+        # inf (no limit) gives 0: such a joint is drawn flat at 0 in that panel.
+        values = [values[0]] + [values[r] / bounds[r - 1] for r in (1, 2, 3)]
     with _style():
-        fig = _new_figure(10.0, 8.0)
+        fig = _new_figure(11.0, 8.0)
         axes = fig.subplots(4, 1, sharex=True)
         colors = _colors(traj.n_dof)
-        for row, (ax, (quantity, per), data, bound) in enumerate(
-            zip(axes, _QUANTITIES, values, bounds, strict=True)
+        for row, (ax, (quantity, per), data) in enumerate(
+            zip(axes, _QUANTITIES, values, strict=True)
         ):
             for k in range(traj.n_dof):
                 ax.plot(t, data[:, k], color=colors[k], label=names[k])
-                if bound is not None:
-                    for sign in (1.0, -1.0):
-                        ax.axhline(sign * bound[k], color=colors[k], ls="--", lw=0.9, alpha=0.8)
-            ax.set_ylabel(f"{quantity}\n[{unit}{per}]")
-            if row == 0:
-                ax.legend(ncol=min(traj.n_dof, 6), loc="upper left", fontsize=8)
-        if bounds[1] is not None:
+            if row == 0 or not limits or bounds is None:
+                ax.set_ylabel(f"{quantity}\n[{unit}{per}]")
+                continue
+            if normalized:
+                for sign in (1.0, -1.0):
+                    ax.axhline(sign, color="0.2", ls="--", lw=0.9)
+                ax.set_ylabel(f"{quantity}\n/ limit")
+            else:
+                _limit_lines(ax, bounds[row - 1], colors)
+                ax.set_ylabel(f"{quantity}\n[{unit}{per}]")
+        handles, labels = axes[0].get_legend_handles_labels()
+        if limits and bounds is not None:
             (handle,) = axes[1].plot([], [], color="0.3", ls="--", lw=0.9)
-            axes[1].legend([handle], ["±limit (joint colour)"], loc="upper right", fontsize=8)
+            handles.append(handle)
+            labels.append("±1 = limit" if normalized else "±limit (joint colours)")
+        fig.legend(handles, labels, loc="outside right upper", fontsize=8)
         axes[-1].set_xlabel("time t [s]")
         axes[-1].set_xlim(0.0, max(traj.duration, 1e-9))
         fig.suptitle(title or f"Synchronized trajectory, duration T = {traj.duration:.4f} s")
     return _finish(fig, path)
+
+
+#: Dash length of a limit line, points; joints sharing a limit take turns.
+_DASH = 4.0
+
+
+def _limit_lines(ax: Any, bound: FloatArray, colors: list[Any]) -> None:
+    """Draw ``±bound[k]`` per joint; joints with one value share a multi-colour dashed line."""
+    finite = np.isfinite(bound)
+    for value in np.unique(bound[finite]):
+        group = np.flatnonzero(bound == value)
+        m = group.size
+        for i, k in enumerate(group):
+            # Joint i of m draws dash i of every m: the colours alternate along the line.
+            style = (i * _DASH, (_DASH, _DASH if m == 1 else (m - 1) * _DASH))
+            for sign in (1.0, -1.0):
+                ax.axhline(sign * value, color=colors[k], ls=style, lw=1.0, alpha=0.9)
 
 
 # --------------------------------------------------------------------------- Fig 1

@@ -38,6 +38,7 @@ import functools
 import itertools
 import math
 import numbers
+import unicodedata
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -106,9 +107,12 @@ class Problem:
     start, goal : ndarray, shape (n_dof,)
         Positions (rad, m or any unit).
     max_velocity, max_acceleration, max_jerk : ndarray, shape (n_dof,)
-        Limits > 0, in units/s, units/s², units/s³.
+        Limits > 0, in units/s, units/s², units/s³ (``inf``: no limit).
     joint_names : tuple of str, length n_dof
         Names used in tables and files; default ``j1 .. jN``.
+    has_infinite_limit : bool
+        Whether some limit is ``inf`` (no limit), so that the planner knows without
+        a scan of the arrays.
     """
 
     start: FloatArray
@@ -117,6 +121,7 @@ class Problem:
     max_acceleration: FloatArray
     max_jerk: FloatArray
     joint_names: tuple[str, ...]
+    has_infinite_limit: bool = False
 
     @property
     def n_dof(self) -> int:
@@ -159,7 +164,9 @@ def _fast_vector(value: Any, n: int | None) -> FloatArray | None:
     return out
 
 
-def as_vector(name: str, value: ArrayLike, n: int | None = None) -> FloatArray:
+def as_vector(
+    name: str, value: ArrayLike, n: int | None = None, *, allow_infinite: bool = False
+) -> FloatArray:
     """Validate a 1-D vector of finite real numbers (booleans and strings refused).
 
     Parameters
@@ -170,6 +177,8 @@ def as_vector(name: str, value: ArrayLike, n: int | None = None) -> FloatArray:
         A sequence of numbers or a 1-D numeric array.
     n : int, optional
         Required length.
+    allow_infinite : bool
+        Also accept ``inf`` and ``-inf`` (never NaN): "no limit" / "unbounded".
 
     Returns
     -------
@@ -216,7 +225,7 @@ def as_vector(name: str, value: ArrayLike, n: int | None = None) -> FloatArray:
             raise InputError(
                 f"{name}[{i}]: must be finite, got an integer too large for a float"
             ) from None
-        if not math.isfinite(as_float):
+        if not math.isfinite(as_float) and not (allow_infinite and math.isinf(as_float)):
             raise InputError(f"{name}[{i}]: must be finite, got {as_float!r}")
     if n is not None and len(items) != n:
         raise InputError(f"{name}: has {len(items)} entries, expected {n} (one per joint)")
@@ -226,7 +235,7 @@ def as_vector(name: str, value: ArrayLike, n: int | None = None) -> FloatArray:
 
 
 def as_limit(name: str, value: ArrayLike, n: int) -> FloatArray:
-    """Validate a limit vector: ``n`` finite numbers, each ``> 0``.
+    """Validate a limit vector: ``n`` numbers, each ``> 0``; ``inf`` means no limit.
 
     Examples
     --------
@@ -235,7 +244,7 @@ def as_limit(name: str, value: ArrayLike, n: int) -> FloatArray:
     ...
     beztraj.errors.InputError: max_jerk[1]: must be > 0, got 0.0
     """
-    vec = as_vector(name, value, n)
+    vec = as_vector(name, value, n, allow_infinite=True)
     if not (vec > 0.0).all():
         bad = np.flatnonzero(vec <= 0.0)
         raise InputError(f"{name}[{bad[0]}]: must be > 0, got {float(vec[bad[0]])!r}")
@@ -274,7 +283,8 @@ def make_problem(
     start, goal : array_like, shape (n_dof,)
         Positions; any finite numbers, ``start == goal`` allowed per joint.
     max_velocity, max_acceleration, max_jerk : array_like, shape (n_dof,)
-        Limits, finite and > 0 (units/s, units/s², units/s³).
+        Limits > 0 (units/s, units/s², units/s³); ``inf`` means no limit, but each
+        joint needs at least one finite limit.
     joint_names : sequence of str, optional
         Unique, non-empty names; default ``j1 .. jN``.
 
@@ -306,9 +316,17 @@ def make_problem(
         ("max_jerk", max_jerk),
     ):
         limits.append(as_limit(name, value, n))
+    infinite = np.isinf(np.stack(limits))
+    unlimited = np.flatnonzero(infinite.all(axis=0))
+    if unlimited.size:
+        k = int(unlimited[0])
+        raise InputError(
+            f"max_jerk[{k}]: max_velocity, max_acceleration and max_jerk of joint {k} are "
+            "all inf; give at least one finite limit"
+        )
     _check_range(start_v, goal_v, limits)
     names = _joint_names(joint_names, n)
-    return Problem(start_v, goal_v, limits[0], limits[1], limits[2], names)
+    return Problem(start_v, goal_v, limits[0], limits[1], limits[2], names, bool(infinite.any()))
 
 
 def _small_problem(vectors: tuple[Any, ...], joint_names: Sequence[str] | None) -> Problem | None:
@@ -379,7 +397,7 @@ def _in_range(start: FloatArray, goal: FloatArray, limits: list[FloatArray]) -> 
     lo, hi = LIMIT_RANGE
     t_lo, t_hi = TIME_SCALE_RANGE
     stacked = np.stack(limits)
-    if not ((stacked >= lo).all() and (stacked <= hi).all()):
+    if not ((stacked >= lo).all() and ((stacked <= hi) | (stacked == np.inf)).all()):
         return False
     if max(np.abs(start).max(), np.abs(goal).max()) > POSITION_MAX:
         return False
@@ -437,7 +455,7 @@ def _check_range(start: FloatArray, goal: FloatArray, limits: list[FloatArray]) 
             )
     lo, hi = LIMIT_RANGE
     for name, vec in zip(_LIMIT_NAMES, limits, strict=True):
-        bad = np.flatnonzero((vec < lo) | (vec > hi))
+        bad = np.flatnonzero((vec < lo) | ((vec > hi) & (vec < np.inf)))  # inf: no limit
         if bad.size:
             raise InputError(
                 f"{name}[{bad[0]}]: must be in [{lo:g}, {hi:g}] "
@@ -488,6 +506,8 @@ def _joint_names(joint_names: Sequence[str] | None, n: int) -> tuple[str, ...]:
             raise InputError(f"joint_names[{i}]: must be a non-empty string")
         if any(c in name for c in ',"\n\r'):
             raise InputError(f"joint_names[{i}]: must not contain commas, quotes or newlines")
+        if any(unicodedata.category(c) == "Cc" for c in name):
+            raise InputError(f"joint_names[{i}]: must not contain control characters")
     if len(set(joint_names)) != n:
         raise InputError("joint_names: names must be unique")
     return tuple(joint_names)

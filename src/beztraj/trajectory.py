@@ -206,6 +206,15 @@ class Trajectory(BezierMotion):
         return self.problem.joint_names
 
     @property
+    def limits(self) -> FloatArray:
+        """The limits the plan kept, shape (3, n_dof): velocity, acceleration, jerk.
+
+        ``inf`` where a joint has no limit of that order.
+        """
+        p = self.problem
+        return frozen_array([p.max_velocity, p.max_acceleration, p.max_jerk])
+
+    @property
     def unsynchronized_peaks(self) -> FloatArray:
         """Peaks of each joint moving alone in its own minimal time, shape (3, n_dof).
 

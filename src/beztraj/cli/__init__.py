@@ -55,7 +55,11 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the process exit code."""
     parser = build_parser()
-    args = parser.parse_args(argv)
+    arguments = sys.argv[1:] if argv is None else list(argv)
+    if not arguments:  # no command: the usage and the list of commands, as a usage error
+        sys.stderr.write(parser.format_help())
+        return EXIT_INPUT
+    args = parser.parse_args(arguments)
     try:
         code: int = args.run(args)
     except InputError as err:

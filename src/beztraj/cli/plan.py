@@ -2,9 +2,14 @@
 
 Outputs: ``--samples FILE.csv|.json|.npz`` (see :mod:`beztraj.io.export`) and
 ``--ros FILE.yaml|.json`` (see :mod:`beztraj.io.ros`), both sampled every ``--dt``
-s. Limits and joint names may come from ``--joint-limits joint_limits.yaml``
-(MoveIt) and ``--urdf robot.urdf`` (velocity only); those override the problem
-file, ``--joint-limits`` before ``--urdf``. Everything is validated before
+s (``--uniform``: equal intervals, for fixed-rate streamers). Limits, position
+bounds and joint names may also come from ``--joint-limits joint_limits.yaml``
+(MoveIt) and ``--urdf robot.urdf``: for each joint and quantity the tightest of
+the problem file and the robot files wins. The joint order is the problem's
+``joint_names``, else the URDF's; a YAML mapping's key order is never one.
+``--velocity-scaling`` / ``--acceleration-scaling`` scale the limits as MoveIt
+does (default: the YAML's ``default_*_scaling_factor``). A problem file with
+``waypoints`` plans a motion that stops at each. Everything is validated before
 planning, and the files are written only once every output is ready, each
 atomically, so a failure leaves no file, complete or partial.
 """
@@ -12,15 +17,21 @@ atomically, so a failure leaves no file, complete or partial.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
+import math
 import sys
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
 
 from beztraj.errors import InputError
 from beztraj.io.atomic import write_files
 from beztraj.io.export import SAMPLE_SUFFIXES, check_output_path, encode_samples, sample_motion
-from beztraj.io.moveit import LimitsFile, load_joint_limits, merge_limits
+from beztraj.io.moveit import LimitsFile, load_joint_limits, merge_limits, scaling_defaults
 from beztraj.io.problem_file import (
     ProblemFile,
     load_problem_file,
@@ -29,20 +40,28 @@ from beztraj.io.problem_file import (
 )
 from beztraj.io.ros import ROS_SUFFIXES, encode_joint_trajectory, joint_trajectory_from_samples
 from beztraj.io.urdf import load_urdf_limits
-from beztraj.motion import sample_times
-from beztraj.planner import DEFAULT_SOLVER, plan_problem
+from beztraj.limits import check_scaling, robot_problem
+from beztraj.motion import Motion, sample_times
+from beztraj.planner import DEFAULT_SOLVER, plan
 from beztraj.problem import as_seed
 from beztraj.solvers import SOLVERS
+from beztraj.sync import SYNC_MODES
 from beztraj.trajectory import Trajectory
+from beztraj.waypoints import WaypointMotion, plan_waypoints
 
 __all__ = [
+    "CliPlan",
     "add_problem_arguments",
     "format_table",
     "load_problem_with_limits",
+    "motion_summary",
     "plan_from_args",
     "register",
     "trajectory_summary",
 ]
+
+#: Input shapers the command line offers (:mod:`beztraj.shaping`).
+_SHAPERS = ("zv", "zvd")
 
 
 def _seed(text: str) -> int:
@@ -55,34 +74,87 @@ def _seed(text: str) -> int:
     return value
 
 
-def _positive_float(text: str) -> float:
+def _float(text: str) -> float:
     try:
-        value = float(text)
+        return float(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"must be a number, got {text!r}") from None
+
+
+def _positive_float(text: str) -> float:
+    value = _float(text)
     if not value > 0.0 or value == float("inf"):
         raise argparse.ArgumentTypeError(f"must be a finite number > 0, got {text!r}")
     return value
 
 
-def add_problem_arguments(p: argparse.ArgumentParser) -> None:
-    """Add PROBLEM, ``--solver``, ``--seed``, ``--joint-limits`` and ``--urdf`` to ``p``.
+def _scaling(text: str) -> float:
+    try:
+        return check_scaling("value", _float(text))
+    except InputError:
+        raise argparse.ArgumentTypeError(f"must be in (0, 1], got {text!r}") from None
 
-    These are the inputs :func:`plan_from_args` reads; ``plan`` and ``plot`` share them.
+
+def add_problem_arguments(p: argparse.ArgumentParser) -> None:
+    """Add PROBLEM and the planning options that ``plan`` and ``plot`` share to ``p``.
+
+    These are the inputs :func:`plan_from_args` reads: ``--solver``, ``--seed``,
+    ``--sync``, ``--shaper``, ``--natural-frequency``, ``--damping-ratio``,
+    ``--joint-limits``, ``--urdf``, ``--velocity-scaling`` and
+    ``--acceleration-scaling``.
     """
     p.add_argument("problem", metavar="PROBLEM", help="problem file, .toml or .json")
     p.add_argument("--solver", choices=SOLVERS, help="shape solver (overrides the file)")
     p.add_argument("--seed", type=_seed, help="random seed (overrides the file)")
     p.add_argument(
+        "--sync",
+        choices=SYNC_MODES,
+        default="time",
+        help="time: each joint its own shape (the paper's); phase: one shared shape, "
+        "a straight line in joint space (default time)",
+    )
+    p.add_argument(
+        "--shaper",
+        choices=_SHAPERS,
+        help="input shaper for one vibration mode (needs --natural-frequency)",
+    )
+    p.add_argument(
+        "--natural-frequency",
+        type=_positive_float,
+        metavar="W",
+        help="the mode's undamped natural frequency, rad/s (with --shaper)",
+    )
+    p.add_argument(
+        "--damping-ratio",
+        type=_float,
+        metavar="Z",
+        help="the mode's damping ratio, 0 <= Z < 1 (with --shaper; default 0)",
+    )
+    p.add_argument(
         "--joint-limits",
         metavar="YAML",
-        help="MoveIt joint_limits.yaml: limits and joint names (override PROBLEM)",
+        help="MoveIt joint_limits.yaml: limits and position bounds by joint name "
+        "(the tightest of it, --urdf and PROBLEM wins)",
     )
     p.add_argument(
         "--urdf",
         metavar="URDF",
-        help="URDF: velocity limits and joint names (acceleration and jerk from "
-        "PROBLEM or --joint-limits)",
+        help="URDF: velocity limits, position bounds and the joint order "
+        "(acceleration and jerk from PROBLEM or --joint-limits)",
+    )
+    p.add_argument(
+        "--velocity-scaling",
+        type=_scaling,
+        metavar="F",
+        help="scale the velocity limits by F in (0, 1] "
+        "(default: the YAML's default_velocity_scaling_factor, else 1)",
+    )
+    p.add_argument(
+        "--acceleration-scaling",
+        type=_scaling,
+        metavar="F",
+        help="scale the acceleration limits by F in (0, 1] "
+        "(default: the YAML's default_acceleration_scaling_factor, else 1)",
     )
 
 
@@ -108,49 +180,157 @@ def register(sub: Any) -> None:
     p.add_argument(
         "--dt",
         type=_positive_float,
-        default=0.001,
         help="sample period of --samples and --ros, s (default 0.001)",
+    )
+    p.add_argument(
+        "--uniform",
+        action="store_true",
+        help="equal sample intervals for --samples and --ros: the last sample at "
+        "ceil(T/dt)*dt holds the goal at rest (for fixed-rate streamers)",
     )
     p.set_defaults(run=run)
 
 
-def trajectory_summary(traj: Trajectory) -> dict[str, Any]:
-    """The ``--json`` document: duration, solver and one entry per joint (SI units)."""
+@dataclass(frozen=True, eq=False)
+class CliPlan:
+    """A planned motion with the limits it was planned under, for tables and files.
+
+    Attributes
+    ----------
+    motion : Motion
+        A :class:`~beztraj.trajectory.Trajectory`, a shaped one, or a
+        :class:`~beztraj.waypoints.WaypointMotion`.
+    joint_names : tuple of str
+    limits : ndarray, shape (3, n_dof)
+        Velocity, acceleration, jerk limits used (after scaling; ``inf``: none).
+    min_position, max_position : ndarray, shape (n_dof,)
+        Position bounds checked (``-inf``/``inf``: none).
+    solver, sync : str
+    shaper : str or None
+    velocity_scaling, acceleration_scaling : float
+    """
+
+    motion: Motion
+    joint_names: tuple[str, ...]
+    limits: NDArray[np.float64]
+    min_position: NDArray[np.float64]
+    max_position: NDArray[np.float64]
+    solver: str
+    sync: str
+    shaper: str | None
+    velocity_scaling: float
+    acceleration_scaling: float
+
+
+def _number_or_none(value: float) -> float | None:
+    """JSON has no inf: ``None`` (null) stands for "no limit"."""
+    return float(value) if math.isfinite(value) else None
+
+
+def motion_summary(result: CliPlan) -> dict[str, Any]:
+    """The ``--json`` document: duration, options, one entry per joint, legs (SI units).
+
+    Each joint lists its certified peaks and the limits used (``null``: none);
+    a single time-synchronized plan adds each joint's own duration, shape and
+    synchronization factor; a waypoint motion adds ``segments``.
+    """
+    motion = result.motion
+    legs = motion.segments if isinstance(motion, WaypointMotion) else (motion,)
+    single = legs[0] if len(legs) == 1 else None
+    inner: Any = getattr(single, "inner", single)
     joints = []
-    for k, name in enumerate(traj.joint_names):
-        joints.append(
-            {
-                "name": name,
-                "duration": float(traj.joint_durations[k]),
-                "m_t": float(traj.m_t[k]),
-                "m_p": float(traj.m_p[k]),
-                "sync_factor": float(traj.sync_factors[k]),
-                "peak_velocity": float(traj.peak_velocity[k]),
-                "peak_acceleration": float(traj.peak_acceleration[k]),
-                "peak_jerk": float(traj.peak_jerk[k]),
-            }
-        )
-    return {"duration": traj.duration, "solver": traj.solver, "joints": joints}
+    for k, name in enumerate(result.joint_names):
+        entry: dict[str, Any] = {"name": name}
+        if isinstance(single, Trajectory):
+            entry["duration"] = float(single.joint_durations[k])
+            entry["sync_factor"] = float(single.sync_factors[k])
+        if inner is not None and hasattr(inner, "m_t"):
+            entry["m_t"] = float(inner.m_t[k])
+            entry["m_p"] = float(inner.m_p[k])
+        entry["peak_velocity"] = float(motion.peak_velocity[k])
+        entry["peak_acceleration"] = float(motion.peak_acceleration[k])
+        entry["peak_jerk"] = float(motion.peak_jerk[k])
+        for i, key in enumerate(("max_velocity", "max_acceleration", "max_jerk")):
+            entry[key] = _number_or_none(result.limits[i, k])
+        entry["min_position"] = _number_or_none(result.min_position[k])
+        entry["max_position"] = _number_or_none(result.max_position[k])
+        joints.append(entry)
+    doc: dict[str, Any] = {
+        "duration": motion.duration,
+        "solver": result.solver,
+        "sync": result.sync,
+        "shaper": result.shaper,
+        "velocity_scaling": result.velocity_scaling,
+        "acceleration_scaling": result.acceleration_scaling,
+        "joints": joints,
+    }
+    if isinstance(motion, WaypointMotion):
+        doc["segments"] = [
+            {"start_time": float(t0), "duration": leg.duration}
+            for t0, leg in zip(motion.start_times, motion.segments, strict=True)
+        ]
+    return doc
 
 
-def format_table(traj: Trajectory) -> str:
-    """A readable per-joint table of the plan."""
-    p = traj.problem
-    width = max(5, *(len(n) for n in traj.joint_names))
-    lines = [
-        f"duration {traj.duration:.6f} s  ({traj.n_dof} joints, solver {traj.solver})",
-        "",
-        f"{'joint':<{width}}  {'T_k [s]':>9}  {'c_k':>6}  {'m_t':>7}  {'m_p':>7}"
-        f"  {'|v|max / limit':>19}  {'|a|max / limit':>19}  {'|j|max / limit':>19}",
-    ]
-    for k, name in enumerate(traj.joint_names):
-        lines.append(
-            f"{name:<{width}}  {traj.joint_durations[k]:9.6f}  {traj.sync_factors[k]:6.4f}"
-            f"  {traj.m_t[k]:7.4f}  {traj.m_p[k]:7.4f}"
-            f"  {traj.peak_velocity[k]:9.4f} / {p.max_velocity[k]:<7.4g}"
-            f"  {traj.peak_acceleration[k]:9.4f} / {p.max_acceleration[k]:<7.4g}"
-            f"  {traj.peak_jerk[k]:9.4f} / {p.max_jerk[k]:<7.4g}"
+def trajectory_summary(traj: Trajectory) -> dict[str, Any]:
+    """:func:`motion_summary` of a plain :class:`~beztraj.trajectory.Trajectory`."""
+    n = traj.n_dof
+    return motion_summary(
+        CliPlan(
+            traj,
+            traj.joint_names,
+            traj.limits,
+            np.full(n, -np.inf),
+            np.full(n, np.inf),
+            traj.solver,
+            traj.sync,
+            None,
+            1.0,
+            1.0,
         )
+    )
+
+
+def format_table(result: CliPlan) -> str:
+    """A readable per-joint table of the plan (from :func:`motion_summary`)."""
+    doc = motion_summary(result)
+    names = result.joint_names
+    width = max(5, *(len(n) for n in names))
+    what = f"{len(names)} joints, solver {doc['solver']}, sync {doc['sync']}"
+    if doc["shaper"]:
+        what += f", shaper {doc['shaper']}"
+    scaling = (doc["velocity_scaling"], doc["acceleration_scaling"])
+    if scaling != (1.0, 1.0):
+        what += f", scaling v {scaling[0]:g} a {scaling[1]:g}"
+    lines = [f"duration {doc['duration']:.6f} s  ({what})"]
+    for i, leg in enumerate(doc.get("segments", [])):
+        lines.append(f"  segment {i + 1}: from {leg['start_time']:.6f} s, {leg['duration']:.6f} s")
+    lines.append("")
+    joints = doc["joints"]
+    per_joint = "duration" in joints[0]
+    head = f"{'joint':<{width}}"
+    if per_joint:
+        head += f"  {'T_k [s]':>9}  {'c_k':>6}  {'m_t':>7}  {'m_p':>7}"
+    head += f"  {'|v|max / limit':>19}  {'|a|max / limit':>19}  {'|j|max / limit':>19}"
+    lines.append(head)
+
+    def limit(value: float | None) -> str:
+        return "none" if value is None else f"{value:.4g}"
+
+    for entry in joints:
+        row = f"{entry['name']:<{width}}"
+        if per_joint:
+            row += (
+                f"  {entry['duration']:9.6f}  {entry['sync_factor']:6.4f}"
+                f"  {entry['m_t']:7.4f}  {entry['m_p']:7.4f}"
+            )
+        for peak, key in (
+            ("peak_velocity", "max_velocity"),
+            ("peak_acceleration", "max_acceleration"),
+            ("peak_jerk", "max_jerk"),
+        ):
+            row += f"  {entry[peak]:9.4f} / {limit(entry[key]):<7}"
+        lines.append(row)
     lines.append("")
     lines.append("peaks are certified suprema of the synchronized motion (units/s, /s², /s³)")
     return "\n".join(lines)
@@ -161,7 +341,7 @@ def load_problem_with_limits(
     joint_limits: str | Path | None = None,
     urdf: str | Path | None = None,
 ) -> ProblemFile:
-    """Load a problem file whose limits and joint names may come from limit files.
+    """Load a problem file whose limits, bounds and joint names may come from robot files.
 
     Parameters
     ----------
@@ -169,9 +349,17 @@ def load_problem_with_limits(
         Problem file (.toml or .json); with limit files, its ``max_*`` keys may be
         absent for the joints and limits the files cover.
     joint_limits : str or Path, optional
-        MoveIt ``joint_limits.yaml``; wins over ``urdf`` and the problem file.
+        MoveIt ``joint_limits.yaml`` (joints by name; never a joint order).
     urdf : str or Path, optional
-        URDF; gives velocity limits only.
+        URDF: velocity limits, position bounds, and the joint order when the
+        problem has no ``joint_names``.
+
+    Returns
+    -------
+    ProblemFile
+        For each joint and quantity the tightest of the problem file and the robot
+        files; the YAML's scaling defaults in ``velocity_scaling`` and
+        ``acceleration_scaling``.
 
     Raises
     ------
@@ -188,7 +376,9 @@ def load_problem_with_limits(
     document = read_problem_document(path)
     if not isinstance(document, dict):
         raise InputError("PROBLEM: top level must be a table/object of keys")
-    return problem_from_mapping(merge_limits(document, files))
+    loaded = problem_from_mapping(merge_limits(document, files))
+    velocity, acceleration = scaling_defaults(files)
+    return dataclasses.replace(loaded, velocity_scaling=velocity, acceleration_scaling=acceleration)
 
 
 def _check_outputs(args: argparse.Namespace) -> dict[str, str]:
@@ -203,10 +393,16 @@ def _check_outputs(args: argparse.Namespace) -> dict[str, str]:
     if args.samples is not None and args.ros is not None:
         if Path(args.samples).resolve() == Path(args.ros).resolve():
             raise InputError("--ros: same file as --samples")
-    if suffixes:
-        sample_times(0.0, args.dt)
-        if args.dt < 1e-9 and "--ros" in suffixes:
-            raise InputError(f"--dt: {args.dt!r} s is below the 1 ns resolution of ROS time")
+    if not suffixes:
+        for option, given in (("--dt", args.dt is not None), ("--uniform", args.uniform)):
+            if given:
+                raise InputError(f"{option}: only used with --samples or --ros")
+        return suffixes
+    if args.dt is None:
+        args.dt = 0.001
+    sample_times(0.0, args.dt)
+    if args.dt < 1e-9 and "--ros" in suffixes:
+        raise InputError(f"--dt: {args.dt!r} s is below the 1 ns resolution of ROS time")
     return suffixes
 
 
@@ -224,23 +420,84 @@ def _write_all(outputs: dict[str, tuple[str, bytes]]) -> None:
         raise InputError(f"{fields}: cannot write {names}: {err.strerror or err}") from None
 
 
-def plan_from_args(args: argparse.Namespace) -> Trajectory:
-    """Load ``args.problem`` (with any limit files) and plan it.
+def _check_shaper_options(args: argparse.Namespace) -> None:
+    if args.shaper is None:
+        for option, value in (
+            ("--natural-frequency", args.natural_frequency),
+            ("--damping-ratio", args.damping_ratio),
+        ):
+            if value is not None:
+                raise InputError(f"{option}: only used with --shaper")
+    elif args.natural_frequency is None:
+        raise InputError("--natural-frequency: required with --shaper (rad/s)")
 
-    ``--solver`` and ``--seed`` override the file's ``solver`` and ``seed``.
+
+def plan_from_args(args: argparse.Namespace) -> CliPlan:
+    """Load ``args.problem`` (with any robot files) and plan it, as :func:`beztraj.plan` does.
+
+    ``--solver`` and ``--seed`` override the file's ``solver`` and ``seed``;
+    ``--velocity-scaling`` / ``--acceleration-scaling`` override the YAML's
+    defaults. A file with ``waypoints`` goes to :func:`beztraj.plan_waypoints`.
     """
+    _check_shaper_options(args)
     loaded = load_problem_with_limits(args.problem, args.joint_limits, args.urdf)
+    problem = loaded.problem
     solver = args.solver or loaded.solver or DEFAULT_SOLVER
     seed = as_seed(args.seed if args.seed is not None else loaded.seed)
-    return plan_problem(loaded.problem, solver=solver, seed=0 if seed is None else seed)
+    velocity_scaling = args.velocity_scaling or loaded.velocity_scaling or 1.0
+    acceleration_scaling = args.acceleration_scaling or loaded.acceleration_scaling or 1.0
+    options: dict[str, Any] = {
+        "solver": solver,
+        "seed": 0 if seed is None else seed,
+        "joint_names": problem.joint_names,
+        "sync": args.sync,
+        "shaper": args.shaper,
+        "natural_frequency": args.natural_frequency,
+        "damping_ratio": args.damping_ratio,
+        "min_position": loaded.min_position,
+        "max_position": loaded.max_position,
+        "velocity_scaling": velocity_scaling,
+        "acceleration_scaling": acceleration_scaling,
+    }
+    limits = (problem.max_velocity, problem.max_acceleration, problem.max_jerk)
+    motion: Motion
+    if loaded.waypoints is None:
+        motion = plan(problem.start, problem.goal, *limits, **options)
+    else:
+        motion = plan_waypoints(loaded.waypoints, *limits, **options)
+    # The limits and bounds the planner applied (the same function plan() calls).
+    used = robot_problem(
+        problem.start,
+        problem.goal,
+        *limits,
+        problem.joint_names,
+        min_position=loaded.min_position,
+        max_position=loaded.max_position,
+        velocity_scaling=velocity_scaling,
+        acceleration_scaling=acceleration_scaling,
+    )
+    n = problem.n_dof
+    scaled = used.problem
+    return CliPlan(
+        motion,
+        problem.joint_names,
+        np.stack([scaled.max_velocity, scaled.max_acceleration, scaled.max_jerk]),
+        used.min_position if used.min_position is not None else np.full(n, -np.inf),
+        used.max_position if used.max_position is not None else np.full(n, np.inf),
+        solver,
+        args.sync,
+        args.shaper,
+        velocity_scaling,
+        acceleration_scaling,
+    )
 
 
 def run(args: argparse.Namespace) -> int:
     """Run ``beztraj plan``."""
     suffixes = _check_outputs(args)
-    traj = plan_from_args(args)
+    result = plan_from_args(args)
     if suffixes:
-        samples = sample_motion(traj, args.dt, traj.joint_names)
+        samples = sample_motion(result.motion, args.dt, result.joint_names, args.uniform)
         outputs: dict[str, tuple[str, bytes]] = {}
         if "--samples" in suffixes:
             outputs["--samples"] = (args.samples, encode_samples(samples, suffixes["--samples"]))
@@ -249,7 +506,7 @@ def run(args: argparse.Namespace) -> int:
             outputs["--ros"] = (args.ros, encode_joint_trajectory(doc, suffixes["--ros"]))
         _write_all(outputs)
     if args.json:
-        sys.stdout.write(json.dumps(trajectory_summary(traj), allow_nan=False) + "\n")
+        sys.stdout.write(json.dumps(motion_summary(result), allow_nan=False) + "\n")
     else:
-        sys.stdout.write(format_table(traj) + "\n")
+        sys.stdout.write(format_table(result) + "\n")
     return 0

@@ -2,12 +2,15 @@
 
 Position, velocity, acceleration and jerk of every joint with the limits drawn,
 as ``.png``, ``.svg`` or ``.pdf`` (by extension); needs the ``plot`` extra.
-Limits may come from ``--joint-limits`` and ``--urdf`` as for ``beztraj plan``.
+It takes the planning options of ``beztraj plan`` (robot files, scaling, sync,
+shaping, waypoints) and prints the path it wrote. ``--normalized`` draws each
+derivative as a fraction of its joint's limit.
 """
 
 from __future__ import annotations
 
 import argparse
+import sys
 from typing import Any
 
 from beztraj.cli.plan import add_problem_arguments, plan_from_args
@@ -30,6 +33,11 @@ def register(sub: Any) -> None:
         "-o", "--output", required=True, metavar="FILE", help="figure file: .png, .svg or .pdf"
     )
     p.add_argument("--unit", default="rad", help="position unit for the labels (default rad)")
+    p.add_argument(
+        "--normalized",
+        action="store_true",
+        help="draw velocity, acceleration and jerk as fractions of each joint's limit",
+    )
     p.set_defaults(run=run)
 
 
@@ -42,7 +50,14 @@ def run(args: argparse.Namespace) -> int:
         plots._mpl()
     except ImportError as err:
         raise InputError(f"--output: {err}") from None
-    traj = plan_from_args(args)
-    fig = plots.plot_trajectory(traj, unit=args.unit)
-    plots.save_figure(fig, args.output)
+    result = plan_from_args(args)
+    fig = plots.plot_trajectory(
+        result.motion,
+        unit=args.unit,
+        joint_names=result.joint_names,
+        limit_values=result.limits,
+        normalized=args.normalized,
+    )
+    written = plots.save_figure(fig, args.output)
+    sys.stdout.write(f"wrote {written}\n")
     return 0

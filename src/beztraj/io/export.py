@@ -90,17 +90,22 @@ class Samples:
         return float(self.t[-1])
 
 
-def sample_motion(motion: Motion, dt: float, joint_names: tuple[str, ...]) -> Samples:
+def sample_motion(
+    motion: Motion, dt: float, joint_names: tuple[str, ...], uniform: bool = False
+) -> Samples:
     """Sample ``motion`` every ``dt`` s (see :func:`beztraj.motion.sample_times`).
 
     Parameters
     ----------
     motion : Motion
-        Any rest-to-rest motion of ``n_dof`` joints.
+        Any rest-to-rest motion of ``n_dof`` joints (one plan, a shaped plan or a
+        waypoint sequence).
     dt : float
         Sample period, s, > 0.
     joint_names : tuple of str, length n_dof
         Names written to the file.
+    uniform : bool
+        Equal intervals, the last sample at ``ceil(T / dt) * dt`` at rest.
 
     Returns
     -------
@@ -114,7 +119,7 @@ def sample_motion(motion: Motion, dt: float, joint_names: tuple[str, ...]) -> Sa
     """
     if len(joint_names) != motion.n_dof:
         raise InputError(f"joint_names: has {len(joint_names)} entries, expected {motion.n_dof}")
-    t, q, qd, qdd, qddd = motion.sample(dt)
+    t, q, qd, qdd, qddd = motion.sample(dt, uniform)
     return Samples(t, q, qd, qdd, qddd, tuple(joint_names), float(dt))
 
 

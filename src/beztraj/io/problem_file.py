@@ -1,8 +1,13 @@
 """Read a planning problem from a TOML or JSON file.
 
 Keys: ``start``, ``goal``, ``max_velocity``, ``max_acceleration``, ``max_jerk``
-(equal-length lists of numbers), optional ``joint_names``, ``solver``, ``seed``.
-Unknown keys are an error, so a typo is never ignored silently.
+(equal-length lists of numbers), optional ``joint_names``, ``solver``, ``seed``,
+``min_position`` and ``max_position`` (position bounds per joint). Instead of
+``start`` and ``goal`` a file may hold ``waypoints``, a list of two or more
+position rows (the first is the start, the last the goal; the motion rests at
+each). A limit may be ``inf`` in TOML (no limit), as long as each joint keeps a
+finite one. Unknown keys are an error, so a typo is never ignored silently, and
+so is a JSON key given twice (as TOML refuses it).
 """
 
 from __future__ import annotations
@@ -14,8 +19,12 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+from numpy.typing import NDArray
+
 from beztraj.errors import InputError
-from beztraj.problem import Problem, as_seed, make_problem
+from beztraj.problem import Problem, as_seed, as_vector, make_problem
+from beztraj.waypoints import as_waypoints
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -35,16 +44,36 @@ __all__ = [
 MAX_FILE_BYTES = 1 << 20
 
 _REQUIRED = ("start", "goal", "max_velocity", "max_acceleration", "max_jerk")
-_OPTIONAL = ("joint_names", "solver", "seed")
+_OPTIONAL = ("joint_names", "solver", "seed", "min_position", "max_position", "waypoints")
 
 
 @dataclass(frozen=True)
 class ProblemFile:
-    """A validated problem and the options the file set (``None`` when absent)."""
+    """A validated problem and the options the file set (``None`` when absent).
+
+    Attributes
+    ----------
+    problem : Problem
+        The move; for a waypoint file, from the first waypoint to the last.
+    solver : str or None
+    seed : int or None
+    waypoints : ndarray, shape (k, n_dof), or None
+        The waypoint rows (``k >= 2``) when the file gives ``waypoints``.
+    min_position, max_position : list of float, or None
+        Position bounds per joint (``-inf``/``inf`` where none).
+    velocity_scaling, acceleration_scaling : float or None
+        Scaling defaults from a MoveIt ``joint_limits.yaml`` (set by the command
+        line's loader; a problem file has none).
+    """
 
     problem: Problem
     solver: str | None
     seed: int | None
+    waypoints: NDArray[np.float64] | None = None
+    min_position: list[float] | None = None
+    max_position: list[float] | None = None
+    velocity_scaling: float | None = None
+    acceleration_scaling: float | None = None
 
 
 def read_text_bounded(path: str | Path, field: str = "PROBLEM") -> str:
@@ -71,6 +100,16 @@ def _reject_constant(name: str) -> Any:
     raise InputError(f"PROBLEM: JSON constant {name} is not a finite number")
 
 
+def _unique_keys(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
+    """A JSON object's pairs as a dict; a key given twice is an error (TOML refuses it too)."""
+    out: dict[str, Any] = {}
+    for key, value in pairs:
+        if key in out:
+            raise InputError(f"{key}: key given twice in the JSON file")
+        out[key] = value
+    return out
+
+
 def read_problem_document(path: str | Path) -> Any:
     """Parse a ``.toml`` or ``.json`` problem file into its document, unvalidated.
 
@@ -86,13 +125,15 @@ def read_problem_document(path: str | Path) -> Any:
         if suffix == ".toml":
             return tomllib.loads(text)
         if suffix == ".json":
-            return json.loads(text, parse_constant=_reject_constant)
+            return json.loads(text, parse_constant=_reject_constant, object_pairs_hook=_unique_keys)
     except tomllib.TOMLDecodeError as err:
         raise InputError(f"PROBLEM: invalid TOML: {str(err).splitlines()[0]}") from None
     except json.JSONDecodeError as err:
         raise InputError(f"PROBLEM: invalid JSON: {err.msg} at line {err.lineno}") from None
     except RecursionError:
         raise InputError("PROBLEM: nested too deeply") from None
+    except InputError:
+        raise  # already one line naming the key (a duplicate, a NaN constant)
     except ValueError as err:  # e.g. an integer of more than 4300 digits
         raise InputError(f"PROBLEM: unreadable number: {str(err).splitlines()[0]}") from None
     raise InputError(f"PROBLEM: unknown file type {suffix!r}; use .toml or .json")
@@ -118,6 +159,13 @@ def problem_from_mapping(data: Any) -> ProblemFile:
     if unknown:
         allowed = ", ".join(_REQUIRED + _OPTIONAL)
         raise InputError(f"{unknown[0]}: unknown key (allowed: {allowed})")
+    waypoints = None
+    if "waypoints" in data:
+        both = [key for key in ("start", "goal") if key in data]
+        if both:
+            raise InputError(f"{both[0]}: give either waypoints or start and goal, not both")
+        waypoints = as_waypoints(data["waypoints"])
+        data = {**data, "start": list(waypoints[0]), "goal": list(waypoints[-1])}
     for key in _REQUIRED:
         if key not in data:
             raise InputError(f"{key}: missing required key")
@@ -136,4 +184,12 @@ def problem_from_mapping(data: Any) -> ProblemFile:
     solver = data.get("solver")
     if solver is not None and not isinstance(solver, str):
         raise InputError(f"solver: must be a string, got {type(solver).__name__}")
-    return ProblemFile(problem, solver, as_seed(data.get("seed")))
+    bounds = []
+    for key in ("min_position", "max_position"):
+        value = data.get(key)
+        bounds.append(
+            None
+            if value is None
+            else as_vector(key, value, problem.n_dof, allow_infinite=True).tolist()
+        )
+    return ProblemFile(problem, solver, as_seed(data.get("seed")), waypoints, bounds[0], bounds[1])

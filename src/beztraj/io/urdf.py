@@ -1,10 +1,13 @@
-"""Read joint velocity limits from a URDF file.
+"""Read joint velocity and position limits from a URDF file.
 
-URDF's ``<limit velocity="..."/>`` is the only kinematic limit it has: there are
-no acceleration or jerk limits, so those must come from the problem file or a
-MoveIt ``joint_limits.yaml``. Joints of type ``revolute``, ``prismatic`` and
-``continuous`` that do not ``<mimic>`` another are the robot's joints, in file
-order; ``fixed``, ``floating`` and ``planar`` joints are skipped.
+URDF's ``<limit lower="..." upper="..." velocity="..."/>`` holds the only
+kinematic limits it has: there are no acceleration or jerk limits, so those must
+come from the problem file or a MoveIt ``joint_limits.yaml``. Joints of type
+``revolute``, ``prismatic`` and ``continuous`` that do not ``<mimic>`` another are
+the robot's joints, in file order (the joint order used when the problem gives no
+``joint_names``); ``fixed``, ``floating`` and ``planar`` joints are skipped.
+Revolute and prismatic joints have position limits ``lower``/``upper`` (URDF's
+default for a missing attribute is 0); continuous joints have none.
 
 The file is parsed with the standard library after a size check, and refused if
 it declares a DOCTYPE or entities, so entity expansion ("billion laughs") and
@@ -31,22 +34,41 @@ _KNOWN = _MOVING + ("fixed", "floating", "planar")
 _DECLARATION = re.compile(r"<!\s*(DOCTYPE|ENTITY)", re.IGNORECASE)
 
 
+def _attribute(
+    limit: ET.Element, key: str, name: str, source: str, default: str | None
+) -> float | None:
+    """A ``<limit>`` attribute as a finite float (``default`` when it is absent)."""
+    raw = limit.get(key, default)
+    if raw is None:
+        return None
+    try:
+        value = float(raw)
+    except ValueError:
+        raise InputError(
+            f"{source}: joint {name!r}: <limit {key}> must be a number, got {raw!r}"
+        ) from None
+    if not math.isfinite(value):
+        raise InputError(f"{source}: joint {name!r}: <limit {key}> must be finite, got {raw!r}")
+    return value
+
+
 def parse_urdf_limits(text: str, source: str = _FIELD) -> LimitsFile:
-    """Parse URDF text; returns the velocity limits of its moving joints.
+    """Parse URDF text; returns the velocity and position limits of its moving joints.
 
     Raises
     ------
     InputError
         One line naming ``source``: a DOCTYPE/ENTITY declaration, malformed XML,
         a root other than ``<robot>``, a joint without name or type, a
-        non-positive or non-numeric ``velocity``.
+        non-positive or non-numeric ``velocity``, a non-numeric ``lower`` or
+        ``upper``, ``lower > upper``.
 
     Examples
     --------
     >>> lim = parse_urdf_limits('<robot name="r"><joint name="a" type="revolute">'
     ...     '<limit lower="-1" upper="1" effort="5" velocity="2.5"/></joint></robot>')
-    >>> lim.joint_names, lim.max_velocity, lim.max_acceleration
-    (('a',), {'a': 2.5}, {})
+    >>> lim.joint_names, lim.max_velocity, lim.max_acceleration, lim.max_position
+    (('a',), {'a': 2.5}, {}, {'a': 1.0})
     """
     if _DECLARATION.search(text):
         raise InputError(f"{source}: DOCTYPE and ENTITY declarations are not allowed")
@@ -58,6 +80,8 @@ def parse_urdf_limits(text: str, source: str = _FIELD) -> LimitsFile:
         raise InputError(f"{source}: root element must be <robot>, got <{root.tag}>")
     names: list[str] = []
     velocity: dict[str, float] = {}
+    lower: dict[str, float] = {}
+    upper: dict[str, float] = {}
     for joint in root.findall("joint"):
         name = joint.get("name")
         kind = joint.get("type")
@@ -71,21 +95,40 @@ def parse_urdf_limits(text: str, source: str = _FIELD) -> LimitsFile:
             raise InputError(f"{source}: joint {name!r} appears twice")
         names.append(name)
         limit = joint.find("limit")
-        raw = limit.get("velocity") if limit is not None else None
-        if raw is None:
+        if limit is None:
+            if kind != "continuous":  # URDF requires <limit> for revolute and prismatic
+                raise InputError(f"{source}: joint {name!r}: a {kind} joint needs a <limit>")
             continue  # continuous joints may have no <limit>
-        try:
-            value = float(raw)
-        except ValueError:
+        value = _attribute(limit, "velocity", name, source, None)
+        if value is not None:
+            if value <= 0.0:
+                raise InputError(
+                    f"{source}: joint {name!r}: <limit velocity> must be > 0, "
+                    f"got {limit.get('velocity')!r}"
+                )
+            velocity[name] = value
+        if kind == "continuous":
+            continue  # no position limits, whatever lower/upper say
+        # URDF's default for a missing lower or upper is 0.
+        low = _attribute(limit, "lower", name, source, "0") or 0.0
+        high = _attribute(limit, "upper", name, source, "0") or 0.0
+        if low > high:
             raise InputError(
-                f"{source}: joint {name!r}: <limit velocity> must be a number, got {raw!r}"
-            ) from None
-        if not math.isfinite(value) or value <= 0.0:
-            raise InputError(f"{source}: joint {name!r}: <limit velocity> must be > 0, got {raw!r}")
-        velocity[name] = value
+                f"{source}: joint {name!r}: <limit lower> {low!r} is above upper {high!r}"
+            )
+        lower[name], upper[name] = low, high
     if not names:
         raise InputError(f"{source}: no revolute, prismatic or continuous joints")
-    return LimitsFile(source, tuple(names), velocity, {}, {})
+    return LimitsFile(
+        source,
+        tuple(names),
+        velocity,
+        {},
+        {},
+        ordered=True,
+        min_position=lower,
+        max_position=upper,
+    )
 
 
 def load_urdf_limits(path: str | Path) -> LimitsFile:
