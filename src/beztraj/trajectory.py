@@ -118,7 +118,10 @@ class BezierMotion(Motion):
             return np.broadcast_to(start, shape).copy(), zeros, zeros.copy(), zeros.copy()
         t_r = np.clip(t / self.duration, 0.0, 1.0)[..., None]
         d = profile.shape_derivatives(self.m_t, self.m_p, t_r, max_order=3)
-        s = d[0]
+        # s is monotone from 0 to 1 (m_t, m_p inside their bounds); clipping the
+        # rounding keeps q between start and goal exactly, so that end points
+        # inside position limits keep every sample inside them.
+        s = np.clip(d[0], 0.0, 1.0)
         # Two branches so that q is exactly start at s = 0 and exactly goal at s = 1.
         q = np.where(s <= 0.5, start + dist * s, goal - dist * (1.0 - s))
         # The derivatives vanish exactly at t_r = 0 and 1 (eq 12), so clipping keeps
