@@ -269,3 +269,12 @@ def test_missing_limit_stays_an_error(tmp_path, capsys):
 def test_mode_without_shaper_is_an_error(field):
     with pytest.raises(InputError, match=f"^{field}: only used with shaper"):
         beztraj.plan([0.0], [1.0], 1.0, 2.0, 5.0, **{field: 0.1})
+
+
+@pytest.mark.parametrize("options", [{"sync": "phase"}, {"solver": "apso", "seed": 2}])
+def test_infinite_limit_with_every_route(options):
+    inf = math.inf
+    got = beztraj.plan([0.0, 0.0], [1.5, -0.4], [inf, 1.0], [2.0, inf], [5.0, 6.0], **options)
+    ref = beztraj.plan([0.0, 0.0], [1.5, -0.4], [1e12, 1.0], [2.0, 1e12], [5.0, 6.0], **options)
+    assert got.duration == pytest.approx(ref.duration, rel=1e-9)
+    np.testing.assert_allclose(got.m_t, ref.m_t, rtol=1e-6, atol=1e-9)
