@@ -139,3 +139,49 @@ def test_normalized_plot_is_a_fraction_of_each_limit():
     assert peak[0] == pytest.approx(traj.peak_jerk[0] / 5.0, rel=1e-3)
     assert peak[1] == pytest.approx(traj.peak_jerk[1] / 5000.0, rel=1e-3)
     assert {ln.get_ydata()[0] for ln in _limit_lines(jerk_axis)} == {1.0, -1.0}
+
+
+@pytest.mark.parametrize(
+    "options, needle",
+    [
+        ({"solver": "apso"}, r"^solver: 'apso' is not used with shaper"),
+        ({"rng": np.random.default_rng(1)}, r"^rng: only used with solver='apso'"),
+        ({"apso": beztraj.APSOSettings()}, r"^apso: only used with solver='apso'"),
+        ({"sync": "phase"}, r"^sync: 'phase' is not available with shaper"),
+        ({"seed": -1}, r"^seed: must be a non-negative integer"),
+    ],
+)
+def test_shaped_plan_refuses_what_it_cannot_honour(options, needle):
+    with pytest.raises(beztraj.InputError, match=needle):
+        beztraj.plan(*ARGS, shaper="zv", natural_frequency=150.8, **options)
+
+
+def test_shaped_plan_honours_names_scaling_and_bounds():
+    shaped = beztraj.plan(
+        *ARGS,
+        shaper="zv",
+        natural_frequency=150.8,
+        velocity_scaling=0.5,
+        min_position=[0.0, -0.2],
+        max_position=[0.8, 0.1],
+    )
+    ref = beztraj.plan(
+        ARGS[0],
+        ARGS[1],
+        [v * 0.5 for v in ARGS[2]],
+        ARGS[3],
+        ARGS[4],
+        shaper="zv",
+        natural_frequency=150.8,
+    )
+    assert shaped.duration == ref.duration
+    assert np.all(shaped.peak_velocity <= np.array(ARGS[2]) * 0.5)
+    with pytest.raises(beztraj.InputError, match=r"^goal\[1\]: joint 'j2' at -0\.2 is below"):
+        beztraj.plan(*ARGS, shaper="zv", natural_frequency=150.8, min_position=[0.0, -0.1])
+
+
+def test_cli_phase_with_shaper_is_refused(capsys):
+    code, _, err = run(
+        capsys, "plan", TWO_AXIS, "--sync", "phase", "--shaper", "zv", "--natural-frequency", "9"
+    )
+    assert code == 2 and "sync: 'phase' is not available with shaper" in err

@@ -142,6 +142,7 @@ def plan(
     # Imported here: shaping needs scipy.optimize, which plain plans do not.
     from beztraj.shaping import plan_shaped
 
+    _check_shaped_options(solver, seed, rng, apso, sync)
     if natural_frequency is None:
         raise InputError("natural_frequency: required with shaper (rad/s)")
     return plan_shaped(
@@ -154,6 +155,37 @@ def plan(
         natural_frequency=natural_frequency,
         damping_ratio=0.0 if damping_ratio is None else damping_ratio,
     )
+
+
+def _check_shaped_options(
+    solver: str,
+    seed: int | None,
+    rng: np.random.Generator | None,
+    apso: APSOSettings | None,
+    sync: str,
+) -> None:
+    """Refuse the options a shaped plan cannot honour (it never drops one silently).
+
+    The shaped planner re-optimizes every joint's shape for the shaped time itself
+    (Nelder-Mead on certified shaped peaks, from the exact solver's plan), so
+    ``solver="apso"``, ``rng`` and ``apso`` would have no effect, and the per-joint
+    shapes cannot be one shared shape (``sync="phase"``). ``seed`` is validated and,
+    as with ``solver="exact"``, unused.
+    """
+    as_seed(seed)
+    if solver != DEFAULT_SOLVER:
+        raise InputError(
+            f"solver: {solver!r} is not used with shaper (the shaped plan re-optimizes "
+            f"each joint's shape itself); use solver={DEFAULT_SOLVER!r}"
+        )
+    for name, value in (("rng", rng), ("apso", apso)):
+        if value is not None:
+            raise InputError(f"{name}: only used with solver='apso', which shaper does not use")
+    if sync != "time":
+        raise InputError(
+            f"sync: {sync!r} is not available with shaper (each joint's shaped shape is "
+            "re-optimized on its own); use sync='time'"
+        )
 
 
 def plan_problem(
