@@ -35,8 +35,9 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
+from beztraj._types import FloatArray
 from beztraj.errors import InputError
 from beztraj.problem import Problem, as_vector, make_problem
 
@@ -54,7 +55,6 @@ __all__ = [
     "tightest",
 ]
 
-FloatArray = NDArray[np.float64]
 
 #: The kinematic limits a plan takes, in the order of eq 14.
 LIMIT_FIELDS = ("max_velocity", "max_acceleration", "max_jerk")

@@ -20,11 +20,12 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from numpy.typing import NDArray
 
-from beztraj import bezier, profile
-from beztraj.errors import InputError
+from beztraj import bezier, bezier_profile
+from beztraj._types import FloatArray
+from beztraj.io.figure_file import DPI, FIGURE_SUFFIXES, save_figure
 from beztraj.motion import Motion
+from beztraj.plot_data import limit_dashes, trajectory_panels
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -43,14 +44,6 @@ __all__ = [
     "save_figure",
 ]
 
-FloatArray = NDArray[np.float64]
-
-#: File types the figures are saved as, by extension.
-FIGURE_SUFFIXES = (".png", ".svg", ".pdf")
-
-#: Raster resolution, dots per inch: a 10 x 7.5 in figure is 1200 x 900 px, and
-#: 10 pt text is legible at 100 % zoom.
-DPI = 120
 
 _MISSING = "plotting needs the 'plot' extra: pip install 'beztraj[plot]'"
 
@@ -100,34 +93,6 @@ def _new_figure(width: float, height: float) -> Figure:
     fig = Figure(figsize=(width, height), dpi=DPI, layout="constrained")
     FigureCanvasAgg(fig)
     return fig
-
-
-def save_figure(fig: Figure, path: str | Path) -> Path:
-    """Save ``fig`` atomically as ``.png``, ``.svg`` or ``.pdf`` (by extension).
-
-    Raises
-    ------
-    InputError
-        For another extension or a missing folder.
-    """
-    from beztraj.io.export import check_output_path, write_bytes
-
-    suffix = check_output_path(path, FIGURE_SUFFIXES, "output")
-    import io
-
-    buf = io.BytesIO()
-    fig.savefig(buf, format=suffix[1:], dpi=DPI, metadata=_metadata(suffix))
-    write_bytes(path, buf.getvalue(), "output")
-    return Path(path)
-
-
-def _metadata(suffix: str) -> dict[str, Any]:
-    # Reproducible files: no creation date in SVG and PDF, no software stamp in PNG.
-    if suffix == ".svg":
-        return {"Date": None}
-    if suffix == ".pdf":
-        return {"CreationDate": None}
-    return {"Software": None}
 
 
 def _finish(fig: Figure, path: str | Path | None) -> Figure:
@@ -190,24 +155,8 @@ def plot_trajectory(
     -------
     matplotlib.figure.Figure
     """
-    if not isinstance(traj, Motion):
-        raise InputError(f"traj: must be a beztraj Motion, got {type(traj).__name__}")
-    names = list(joint_names or getattr(traj, "joint_names", None) or [])
-    names = names or [f"j{k + 1}" for k in range(traj.n_dof)]
-    if len(names) != traj.n_dof:
-        raise InputError(f"joint_names: has {len(names)} entries, expected {traj.n_dof}")
-    if limit_values is None:
-        limit_values = getattr(traj, "limits", None)
-    bounds = None if limit_values is None else np.asarray(limit_values, dtype=np.float64)
-    if bounds is not None and bounds.shape != (3, traj.n_dof):
-        raise InputError(f"limit_values: must have shape (3, {traj.n_dof}), got {bounds.shape}")
-    if normalized and bounds is None:
-        raise InputError("normalized: needs the limits (limit_values or a planned trajectory)")
-    step = dt if dt is not None else max(traj.duration, 1e-9) / 2000
-    t, *values = traj.sample(step)
-    if normalized and bounds is not None:
-        # inf (no limit) gives 0: such a joint is drawn flat at 0 in that panel.
-        values = [values[0]] + [values[r] / bounds[r - 1] for r in (1, 2, 3)]
+    panels = trajectory_panels(traj, joint_names, limit_values, normalized, dt)
+    t, values, names, bounds = panels.t, panels.values, panels.names, panels.bounds
     with _style():
         fig = _new_figure(11.0, 8.0)
         axes = fig.subplots(4, 1, sharex=True)
@@ -225,7 +174,9 @@ def plot_trajectory(
                     ax.axhline(sign, color="0.2", ls="--", lw=0.9)
                 ax.set_ylabel(f"{quantity}\n/ limit")
             else:
-                _limit_lines(ax, bounds[row - 1], colors)
+                for value, k, style in limit_dashes(bounds[row - 1]):
+                    for sign in (1.0, -1.0):
+                        ax.axhline(sign * value, color=colors[k], ls=style, lw=1.0, alpha=0.9)
                 ax.set_ylabel(f"{quantity}\n[{unit}{per}]")
         handles, labels = axes[0].get_legend_handles_labels()
         if limits and bounds is not None:
@@ -237,23 +188,6 @@ def plot_trajectory(
         axes[-1].set_xlim(0.0, max(traj.duration, 1e-9))
         fig.suptitle(title or f"Synchronized trajectory, duration T = {traj.duration:.4f} s")
     return _finish(fig, path)
-
-
-#: Dash length of a limit line, points; joints sharing a limit take turns.
-_DASH = 4.0
-
-
-def _limit_lines(ax: Any, bound: FloatArray, colors: list[Any]) -> None:
-    """Draw ``±bound[k]`` per joint; joints with one value share a multi-colour dashed line."""
-    finite = np.isfinite(bound)
-    for value in np.unique(bound[finite]):
-        group = np.flatnonzero(bound == value)
-        m = group.size
-        for i, k in enumerate(group):
-            # Joint i of m draws dash i of every m: the colours alternate along the line.
-            style = (i * _DASH, (_DASH, _DASH if m == 1 else (m - 1) * _DASH))
-            for sign in (1.0, -1.0):
-                ax.axhline(sign * value, color=colors[k], ls=style, lw=1.0, alpha=0.9)
 
 
 # --------------------------------------------------------------------------- Fig 1
@@ -281,8 +215,8 @@ def plot_time_law(
         ax = fig.subplots()
         colors = _colors(len(m_t_values))
         for color, m_t in zip(colors, m_t_values, strict=True):
-            u = bezier.evaluate(profile.time_control_points(m_t), t_r)
-            monotone = m_t <= profile.M_T_BOUNDS[1]
+            u = bezier.evaluate(bezier_profile.time_control_points(m_t), t_r)
+            monotone = m_t <= bezier_profile.M_T_BOUNDS[1]
             label = f"m_t = {m_t:g}"
             if m_t == 0.25:
                 label += " (u = t_r: control points equally spaced)"
@@ -331,12 +265,13 @@ def plot_duration_map(
     resolution : int
         Grid points per axis.
     """
-    from beztraj.solvers.base import JointLimits, joint_durations
+    from beztraj.solvers.solution import joint_durations
+    from beztraj.timing import JointMoves
 
-    m_t = np.linspace(*profile.M_T_BOUNDS, resolution)
-    m_p = np.linspace(*profile.M_P_BOUNDS, resolution)
+    m_t = np.linspace(*bezier_profile.M_T_BOUNDS, resolution)
+    m_p = np.linspace(*bezier_profile.M_P_BOUNDS, resolution)
     mt_grid, mp_grid = np.meshgrid(m_t, m_p)
-    limits = JointLimits(
+    limits = JointMoves(
         distance=np.array([distance]),
         max_velocity=np.array([max_velocity]),
         max_acceleration=np.array([max_acceleration]),
@@ -396,11 +331,15 @@ def _zoom_on_optimum(ax: Any, limits: Any, optimum: tuple[float, float], at: flo
     true one); the inset shows how narrow the valley is and where the star sits in
     it. ``T_min`` is the smaller of the star's duration ``at`` and the inset grid's.
     """
-    from beztraj.solvers.base import joint_durations
+    from beztraj.solvers.solution import joint_durations
 
     half = np.array([0.01, 0.02])  # half-widths in m_t, m_p
-    lo = np.maximum(np.asarray(optimum) - half, [profile.M_T_BOUNDS[0], profile.M_P_BOUNDS[0]])
-    hi = np.minimum(np.asarray(optimum) + half, [profile.M_T_BOUNDS[1], profile.M_P_BOUNDS[1]])
+    lo = np.maximum(
+        np.asarray(optimum) - half, [bezier_profile.M_T_BOUNDS[0], bezier_profile.M_P_BOUNDS[0]]
+    )
+    hi = np.minimum(
+        np.asarray(optimum) + half, [bezier_profile.M_T_BOUNDS[1], bezier_profile.M_P_BOUNDS[1]]
+    )
     m_t = np.linspace(lo[0], hi[0], 101)
     m_p = np.linspace(lo[1], hi[1], 101)
     mt_grid, mp_grid = np.meshgrid(m_t, m_p)

@@ -30,14 +30,16 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
-from beztraj import profile
+from beztraj import bezier_profile
+from beztraj._types import FloatArray
 from beztraj.errors import InputError
 from beztraj.motion import Motion, WrappedMotion, frozen_array
+from beztraj.planner import plan_problem
 from beztraj.problem import make_problem
+from beztraj.timing import duration_from_peaks
 from beztraj.trajectory import BezierMotion
-from beztraj.vibration import PiecewiseSmooth
 
 __all__ = [
     "SHAPER_NAMES",
@@ -49,7 +51,6 @@ __all__ = [
     "shaped_peaks",
 ]
 
-FloatArray = NDArray[np.float64]
 
 SHAPER_NAMES = ("zv", "zvd")
 #: Samples per smooth piece when locating the maxima of a shaped derivative. A
@@ -119,11 +120,11 @@ def make_shaper(name: str, natural_frequency: float, damping_ratio: float = 0.0)
     >>> sum(make_shaper("zvd", 150.8, 0.03).amplitudes)
     1.0
     """
-    from beztraj.vibration import BaseModel  # noqa: PLC0415 - validation only
+    from beztraj.vibration import FlexibleBase  # validation only
 
     if name not in SHAPER_NAMES:
         raise InputError(f"shaper: must be one of {', '.join(SHAPER_NAMES)}, got {name!r}")
-    mode = BaseModel(1.0, natural_frequency, damping_ratio)  # validates both numbers
+    mode = FlexibleBase(1.0, natural_frequency, damping_ratio)  # validates both numbers
     xi = mode.damping_ratio
     k = math.exp(-xi * math.pi / math.sqrt(1.0 - xi * xi))
     half = mode.damped_period / 2.0
@@ -136,12 +137,6 @@ def make_shaper(name: str, natural_frequency: float, damping_ratio: float = 0.0)
     amplitudes[0] = 1.0 - math.fsum(amplitudes[1:])  # sum exactly 1 in floating point
     times = tuple(i * half for i in range(len(raw)))
     return Shaper(name, tuple(amplitudes), times, mode.natural_frequency, xi)
-
-
-def _breakpoints(motion: Motion) -> FloatArray:
-    if isinstance(motion, PiecewiseSmooth):
-        return np.asarray(motion.breakpoints, dtype=np.float64)
-    return np.array([0.0, motion.duration])
 
 
 def _golden_max(func: object, lo: FloatArray, hi: FloatArray) -> FloatArray:
@@ -193,7 +188,7 @@ def certified_suprema(motion: Motion, cuts: FloatArray) -> FloatArray:
     t = lo_edge[:, None] + (hi_edge - lo_edge)[:, None] * u[None, :]
     t[:, 0] = np.nextafter(lo_edge, np.inf)
     t[:, -1] = np.nextafter(hi_edge, -np.inf)
-    _, qd, qdd, qddd = motion._evaluate(t)
+    _, qd, qdd, qddd = motion.evaluate_unchecked(t)
     values = np.abs(np.stack([qd, qdd, qddd]))  # (3, pieces, samples, n_dof)
     best = values.max(axis=(1, 2))
     mid = values[:, :, 1:-1, :]
@@ -204,7 +199,7 @@ def certified_suprema(motion: Motion, cuts: FloatArray) -> FloatArray:
         hi = t[piece, sample + 2]
 
         def abs_derivative(x: FloatArray) -> FloatArray:
-            q = motion._evaluate(x)
+            q = motion.evaluate_unchecked(x)
             rows = np.stack(q[1:])  # (3, m, n_dof)
             out: FloatArray = np.abs(rows[order, np.arange(order.size), joint])
             return out
@@ -271,7 +266,8 @@ class ShapedTrajectory(WrappedMotion):
     @property
     def breakpoints(self) -> FloatArray:
         """Inner breakpoints shifted by every impulse time, s; shape (k,)."""
-        inner_cuts = np.union1d(_breakpoints(self.inner), [0.0, self.inner.duration])
+        inner = np.asarray(self.inner.breakpoints, dtype=np.float64)
+        inner_cuts = np.union1d(inner, [0.0, self.inner.duration])
         cuts = (inner_cuts[None, :] + np.array(self.shaper.times)[:, None]).ravel()
         return frozen_array(np.unique(cuts))
 
@@ -292,21 +288,24 @@ class ShapedTrajectory(WrappedMotion):
             return self.inner.peak_jerk  # raises for impulsive jerk
         return frozen_array(self._peaks[2])
 
-    def _evaluate(self, t: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    def evaluate_unchecked(
+        self, t: FloatArray
+    ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+        """q, qd, qdd, qddd at trusted times ``t`` (:meth:`Motion.evaluate_unchecked`)."""
         out = None
         for amp, shift in zip(self.shaper.amplitudes, self.shaper.times, strict=True):
-            parts = self.inner._evaluate(t - shift)
+            parts = self.inner.evaluate_unchecked(t - shift)
             out = (
                 [amp * p for p in parts]
                 if out is None
                 else [o + amp * p for o, p in zip(out, parts, strict=True)]
             )
-        assert out is not None  # noqa: S101 - a shaper has at least one impulse
+        assert out is not None  # a shaper has at least one impulse
         q, qd, qdd, qddd = out
         # Exact rest values at and beyond the ends (the sum of amplitudes is 1 only
         # to rounding).
-        start, _, _, _ = self.inner._evaluate(np.zeros(1))
-        goal, _, _, _ = self.inner._evaluate(np.full(1, self.inner.duration + 1.0))
+        start, _, _, _ = self.inner.evaluate_unchecked(np.zeros(1))
+        goal, _, _, _ = self.inner.evaluate_unchecked(np.full(1, self.inner.duration + 1.0))
         before = (t <= 0.0)[..., None]
         after = (t >= self.duration)[..., None]
         q = np.where(before, start[0], np.where(after, goal[0], q))
@@ -343,7 +342,7 @@ def shaped_peaks(
     --------
     >>> zv = make_shaper("zv", 150.8, 0.03)
     >>> p = shaped_peaks(0.3, 0.4, 1.0, zv)
-    >>> bool(np.all(p <= profile.normalized_peaks(0.3, 0.4)))
+    >>> bool(np.all(p <= bezier_profile.normalized_peaks(0.3, 0.4)))
     True
     """
     t = np.linspace(0.0, duration + shaper.delay, n_samples)
@@ -351,7 +350,7 @@ def shaped_peaks(
     for amp, shift in zip(shaper.amplitudes, shaper.times, strict=True):
         t_r = (t - shift) / duration
         inside = (t_r > 0.0) & (t_r < 1.0)
-        d = profile.shape_derivatives(m_t, m_p, np.clip(t_r, 0.0, 1.0), max_order=3)[1:]
+        d = bezier_profile.shape_derivatives(m_t, m_p, np.clip(t_r, 0.0, 1.0), max_order=3)[1:]
         total += amp * np.where(inside, d, 0.0)
     scale = duration ** -np.arange(1.0, 4.0)
     out: FloatArray = np.abs(total).max(axis=1) * scale
@@ -396,10 +395,10 @@ def _optimize_joint(
     dist = abs(distance)
 
     def unshaped_duration(x: FloatArray) -> float:
-        m_t = float(np.clip(x[0], *profile.M_T_BOUNDS))
-        m_p = float(np.clip(x[1], *profile.M_P_BOUNDS))
-        s = profile.normalized_peaks(m_t, m_p)
-        plain = float(profile.duration_from_peaks(s, dist, *limits))
+        m_t = float(np.clip(x[0], *bezier_profile.M_T_BOUNDS))
+        m_p = float(np.clip(x[1], *bezier_profile.M_P_BOUNDS))
+        s = bezier_profile.normalized_peaks(m_t, m_p)
+        plain = float(duration_from_peaks(s, dist, *limits))
 
         def g(duration: float) -> float:
             return _limits_violation(dist * shaped_peaks(m_t, m_p, duration, shaper), limits)
@@ -425,8 +424,8 @@ def _optimize_joint(
         )
         if res.fun < best_t:
             best_x, best_t = res.x, float(res.fun)
-    m_t = float(np.clip(best_x[0], *profile.M_T_BOUNDS))
-    m_p = float(np.clip(best_x[1], *profile.M_P_BOUNDS))
+    m_t = float(np.clip(best_x[0], *bezier_profile.M_T_BOUNDS))
+    m_p = float(np.clip(best_x[1], *bezier_profile.M_P_BOUNDS))
     return m_t, m_p, min(best_t, upper)
 
 
@@ -475,8 +474,6 @@ def plan_shaped(
     >>> bool(m.peak_jerk[0] <= 80.0), round(m.duration - m.inner.duration, 6)
     (True, 0.020842)
     """
-    from beztraj.planner import plan_problem  # noqa: PLC0415 - avoid an import cycle
-
     problem = make_problem(start, goal, max_velocity, max_acceleration, max_jerk)
     if not isinstance(reoptimize, bool):
         raise InputError(f"reoptimize: must be True or False, got {reoptimize!r}")

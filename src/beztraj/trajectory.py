@@ -5,21 +5,20 @@ from __future__ import annotations
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
-from beztraj import profile
-from beztraj.motion import Motion, frozen_array
+from beztraj import bezier_profile
+from beztraj._types import FloatArray
+from beztraj.motion import Immutable, Motion, frozen_array
 
 if TYPE_CHECKING:
     from beztraj.problem import Problem
-    from beztraj.solvers.base import ShapeSolution
+    from beztraj.solvers.solution import ShapeSolution
 
 __all__ = ["BezierMotion", "Trajectory"]
 
-FloatArray = NDArray[np.float64]
 
-
-class BezierMotion(Motion):
+class BezierMotion(Immutable, Motion):
     r"""The paper's Bezier motion of ``n_dof`` joints with given shapes and duration.
 
     Joint ``k`` follows :math:`q_k(t) = q_{0,k} + D_k\, s_k(u_k(t / T))` with its own
@@ -32,7 +31,7 @@ class BezierMotion(Motion):
     start, goal : array_like, shape (n_dof,)
         Positions.
     m_t, m_p : array_like, shape (n_dof,)
-        Shape parameters inside :data:`beztraj.profile.M_T_BOUNDS`, ``M_P_BOUNDS``.
+        Shape parameters inside :data:`beztraj.bezier_profile.M_T_BOUNDS`, ``M_P_BOUNDS``.
     duration : float
         ``T``, s, ``>= 0`` (0 only when no joint moves).
     normalized_peaks : array_like, shape (3, n_dof), optional
@@ -70,11 +69,8 @@ class BezierMotion(Motion):
         setattr_(self, "m_p", frozen_array(m_p))
         setattr_(self, "_duration", float(duration))
         if normalized_peaks is None:
-            normalized_peaks = profile.normalized_peaks(self.m_t, self.m_p)
+            normalized_peaks = bezier_profile.normalized_peaks(self.m_t, self.m_p)
         setattr_(self, "normalized_peaks", frozen_array(normalized_peaks))
-
-    def __setattr__(self, name: str, value: object) -> None:
-        raise AttributeError(f"{type(self).__name__} is immutable; cannot set {name!r}")
 
     @property
     def duration(self) -> float:
@@ -108,7 +104,10 @@ class BezierMotion(Motion):
         """Certified peak ``|qddd|`` per joint, units/s³, shape (n_dof,)."""
         return self._peaks(3, self.duration)
 
-    def _evaluate(self, t: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    def evaluate_unchecked(
+        self, t: FloatArray
+    ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+        """q, qd, qdd, qddd at trusted times ``t`` (:meth:`Motion.evaluate_unchecked`)."""
         start = self.start
         goal = self.goal
         dist = goal - start
@@ -117,7 +116,7 @@ class BezierMotion(Motion):
             zeros = np.zeros(shape)
             return np.broadcast_to(start, shape).copy(), zeros, zeros.copy(), zeros.copy()
         t_r = np.clip(t / self.duration, 0.0, 1.0)[..., None]
-        d = profile.shape_derivatives(self.m_t, self.m_p, t_r, max_order=3)
+        d = bezier_profile.shape_derivatives(self.m_t, self.m_p, t_r, max_order=3)
         # s is monotone from 0 to 1 (m_t, m_p inside their bounds); clipping the
         # rounding keeps q between start and goal exactly, so that end points
         # inside position limits keep every sample inside them.

@@ -15,18 +15,18 @@ from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
+from beztraj._types import FloatArray
+from beztraj.api import DEFAULT_SOLVER, plan
 from beztraj.errors import InputError
 from beztraj.limits import check_positions, position_bounds
-from beztraj.motion import Motion, frozen_array
-from beztraj.planner import DEFAULT_SOLVER, plan
+from beztraj.motion import Immutable, Motion, frozen_array
 from beztraj.problem import as_vector
 from beztraj.solvers import APSOSettings
 
 __all__ = ["MAX_WAYPOINTS", "WaypointMotion", "as_waypoints", "plan_waypoints"]
 
-FloatArray = NDArray[np.float64]
 
 #: Most waypoints one sequence may hold: far above any hand-written sequence, and
 #: a bound on the work a hostile problem file can ask for.
@@ -77,7 +77,7 @@ def as_waypoints(value: Any) -> FloatArray:
     return out
 
 
-class WaypointMotion(Motion):
+class WaypointMotion(Immutable, Motion):
     """Legs of rest-to-rest motions played one after the other.
 
     Parameters
@@ -126,9 +126,6 @@ class WaypointMotion(Motion):
         setattr_(self, "joint_names", tuple(joint_names))
         setattr_(self, "_duration", float(ends[-1]))
 
-    def __setattr__(self, name: str, value: object) -> None:
-        raise AttributeError(f"{type(self).__name__} is immutable; cannot set {name!r}")
-
     def __repr__(self) -> str:
         return (
             f"WaypointMotion(segments={len(self.segments)}, n_dof={self.n_dof}, "
@@ -148,8 +145,9 @@ class WaypointMotion(Motion):
     @property
     def waypoints(self) -> FloatArray:
         """The rest points, shape (k + 1, n_dof): each leg's start, then the goal."""
-        rows = [s._evaluate(np.zeros(1))[0][0] for s in self.segments]
-        rows.append(self.segments[-1]._evaluate(np.full(1, self.segments[-1].duration))[0][0])
+        rows = [s.evaluate_unchecked(np.zeros(1))[0][0] for s in self.segments]
+        last = self.segments[-1]
+        rows.append(last.evaluate_unchecked(np.full(1, last.duration))[0][0])
         return frozen_array(rows)
 
     def _peak(self, name: str) -> FloatArray:
@@ -176,14 +174,28 @@ class WaypointMotion(Motion):
         first = getattr(self.segments[0], "limits", None)
         return None if first is None else frozen_array(first)
 
-    def _evaluate(self, t: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    @property
+    def breakpoints(self) -> FloatArray:
+        """Every leg's breakpoints at its place in time (the rest points included), s."""
+        cuts = [s.breakpoints + t0 for s, t0 in zip(self.segments, self.start_times, strict=True)]
+        return frozen_array(np.unique(np.concatenate([*cuts, [0.0, self.duration]])))
+
+    @property
+    def jerk_is_bounded(self) -> bool:
+        """Whether every leg's jerk is bounded."""
+        return all(s.jerk_is_bounded for s in self.segments)
+
+    def evaluate_unchecked(
+        self, t: FloatArray
+    ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+        """q, qd, qdd, qddd at trusted times ``t`` (:meth:`Motion.evaluate_unchecked`)."""
         flat = np.ravel(t)
         leg = np.clip(np.searchsorted(self.start_times, flat, side="right") - 1, 0, None)
         out = [np.empty((flat.size, self.n_dof)) for _ in range(4)]
         for i, segment in enumerate(self.segments):
             mask = leg == i
             if mask.any():
-                parts = segment._evaluate(flat[mask] - self.start_times[i])
+                parts = segment.evaluate_unchecked(flat[mask] - self.start_times[i])
                 for whole, part in zip(out, parts, strict=True):
                     whole[mask] = part
         shape = np.shape(t) + (self.n_dof,)

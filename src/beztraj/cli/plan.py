@@ -26,8 +26,9 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
 
+from beztraj._types import FloatArray
+from beztraj.api import DEFAULT_SOLVER, plan
 from beztraj.errors import InputError
 from beztraj.io.atomic import write_files
 from beztraj.io.export import SAMPLE_SUFFIXES, check_output_path, encode_samples, sample_motion
@@ -42,9 +43,9 @@ from beztraj.io.ros import ROS_SUFFIXES, encode_joint_trajectory, joint_trajecto
 from beztraj.io.urdf import load_urdf_limits
 from beztraj.limits import check_scaling, robot_problem
 from beztraj.motion import Motion, sample_times
-from beztraj.planner import DEFAULT_SOLVER, plan
 from beztraj.problem import as_seed
 from beztraj.solvers import SOLVERS
+from beztraj.solvers.solution import Regime
 from beztraj.sync import SYNC_MODES
 from beztraj.trajectory import Trajectory
 from beztraj.waypoints import WaypointMotion, plan_waypoints
@@ -212,9 +213,9 @@ class CliPlan:
 
     motion: Motion
     joint_names: tuple[str, ...]
-    limits: NDArray[np.float64]
-    min_position: NDArray[np.float64]
-    max_position: NDArray[np.float64]
+    limits: FloatArray
+    min_position: FloatArray
+    max_position: FloatArray
     solver: str
     sync: str
     shaper: str | None
@@ -244,6 +245,8 @@ def motion_summary(result: CliPlan) -> dict[str, Any]:
         if isinstance(single, Trajectory):
             entry["duration"] = float(single.joint_durations[k])
             entry["sync_factor"] = float(single.sync_factors[k])
+            regimes = single.solution.regimes
+            entry["regime"] = None if regimes is None else Regime(int(regimes[k])).label
         if inner is not None and hasattr(inner, "m_t"):
             entry["m_t"] = float(inner.m_t[k])
             entry["m_p"] = float(inner.m_p[k])
@@ -389,7 +392,7 @@ def _check_outputs(args: argparse.Namespace) -> dict[str, str]:
     if args.ros is not None:
         suffixes["--ros"] = check_output_path(args.ros, ROS_SUFFIXES, "--ros")
         if suffixes["--ros"] != ".json":
-            encode_joint_trajectory({}, suffixes["--ros"])  # fails now if PyYAML is missing
+            encode_joint_trajectory({}, suffixes["--ros"], "--ros")  # fails now without PyYAML
     if args.samples is not None and args.ros is not None:
         if Path(args.samples).resolve() == Path(args.ros).resolve():
             raise InputError("--ros: same file as --samples")
@@ -500,10 +503,11 @@ def run(args: argparse.Namespace) -> int:
         samples = sample_motion(result.motion, args.dt, result.joint_names, args.uniform)
         outputs: dict[str, tuple[str, bytes]] = {}
         if "--samples" in suffixes:
-            outputs["--samples"] = (args.samples, encode_samples(samples, suffixes["--samples"]))
+            data = encode_samples(samples, suffixes["--samples"], "--samples")
+            outputs["--samples"] = (args.samples, data)
         if "--ros" in suffixes:
             doc = joint_trajectory_from_samples(samples)
-            outputs["--ros"] = (args.ros, encode_joint_trajectory(doc, suffixes["--ros"]))
+            outputs["--ros"] = (args.ros, encode_joint_trajectory(doc, suffixes["--ros"], "--ros"))
         _write_all(outputs)
     if args.json:
         sys.stdout.write(json.dumps(motion_summary(result), allow_nan=False) + "\n")

@@ -19,9 +19,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-from numpy.typing import NDArray
-
+from beztraj._types import FloatArray
 from beztraj.errors import InputError
 from beztraj.problem import Problem, as_seed, as_vector, make_problem
 from beztraj.waypoints import as_waypoints
@@ -69,7 +67,7 @@ class ProblemFile:
     problem: Problem
     solver: str | None
     seed: int | None
-    waypoints: NDArray[np.float64] | None = None
+    waypoints: FloatArray | None = None
     min_position: list[float] | None = None
     max_position: list[float] | None = None
     velocity_scaling: float | None = None
