@@ -185,3 +185,13 @@ def test_cli_phase_with_shaper_is_refused(capsys):
         capsys, "plan", TWO_AXIS, "--sync", "phase", "--shaper", "zv", "--natural-frequency", "9"
     )
     assert code == 2 and "sync: 'phase' is not available with shaper" in err
+
+
+def test_shaped_result_has_names_limits_and_plot(tmp_path):
+    shaped = beztraj.plan(*ARGS, joint_names=["x", "y"], shaper="zv", natural_frequency=150.8)
+    assert shaped.joint_names == ("x", "y")
+    np.testing.assert_array_equal(shaped.limits, ARGS[2:])
+    pytest.importorskip("matplotlib")
+    fig = shaped.plot(tmp_path / "s.png", normalized=True)
+    assert (tmp_path / "s.png").stat().st_size > 0
+    assert [t.get_text() for t in fig.legends[0].get_texts()][:2] == ["x", "y"]

@@ -13,7 +13,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from beztraj.errors import InputError
-from beztraj.limits import robot_problem
+from beztraj.limits import check_position_extremes, robot_problem
 from beztraj.planner import DEFAULT_SOLVER, plan_problem
 from beztraj.problem import as_seed
 from beztraj.shaping import ShapedTrajectory, plan_shaped
@@ -110,7 +110,7 @@ def plan(
     >>> q.tolist(), qd.tolist()
     ([1.0], [0.0])
     """
-    problem = robot_problem(
+    robot = robot_problem(
         start,
         goal,
         max_velocity,
@@ -121,7 +121,8 @@ def plan(
         max_position=max_position,
         velocity_scaling=velocity_scaling,
         acceleration_scaling=acceleration_scaling,
-    ).problem
+    )
+    problem = robot.problem
     if shaper is None:
         for name, value in (
             ("natural_frequency", natural_frequency),
@@ -133,7 +134,7 @@ def plan(
     _check_shaped_options(solver, seed, rng, apso, sync)
     if natural_frequency is None:
         raise InputError("natural_frequency: required with shaper (rad/s)")
-    return plan_shaped(
+    shaped = plan_shaped(
         problem.start,
         problem.goal,
         problem.max_velocity,
@@ -142,7 +143,22 @@ def plan(
         shaper=shaper,
         natural_frequency=natural_frequency,
         damping_ratio=0.0 if damping_ratio is None else damping_ratio,
+        joint_names=problem.joint_names,
     )
+    if robot.min_position is not None and robot.max_position is not None:
+        # A shaped motion stays between its rest points (a convex combination of
+        # monotone copies); its certified extremes, where the shaping module gives
+        # them, are checked against the bounds as well.
+        extremes = getattr(shaped, "position_extremes", None)
+        if extremes is not None:
+            check_position_extremes(
+                extremes[0],
+                extremes[1],
+                robot.min_position,
+                robot.max_position,
+                problem.joint_names,
+            )
+    return shaped
 
 
 def _check_shaped_options(

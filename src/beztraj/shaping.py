@@ -27,7 +27,9 @@ being within the limits.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -37,7 +39,7 @@ from beztraj._types import FloatArray
 from beztraj.errors import InputError
 from beztraj.motion import Motion, WrappedMotion, frozen_array
 from beztraj.planner import plan_problem
-from beztraj.problem import make_problem
+from beztraj.problem import Problem, make_problem
 from beztraj.timing import duration_from_peaks
 from beztraj.trajectory import BezierMotion
 
@@ -219,6 +221,9 @@ class ShapedTrajectory(WrappedMotion):
         The unshaped motion (any beztraj motion).
     shaper : Shaper
         From :func:`make_shaper`.
+    problem : Problem, optional
+        The planned problem, for ``joint_names`` and ``limits`` (set by
+        :func:`plan_shaped`).
 
     Attributes
     ----------
@@ -226,6 +231,8 @@ class ShapedTrajectory(WrappedMotion):
     shaper : Shaper
     duration : float
         ``inner.duration + shaper.delay``, s.
+    joint_names : tuple of str
+        The problem's names, else ``j1 .. jN``.
 
     Examples
     --------
@@ -238,19 +245,44 @@ class ShapedTrajectory(WrappedMotion):
     True
     """
 
-    __slots__ = ("shaper", "_peaks")
+    __slots__ = ("shaper", "_peaks", "_problem")
 
     shaper: Shaper
     _peaks: FloatArray
+    _problem: Problem | None
 
-    def __init__(self, inner: Motion, shaper: Shaper) -> None:
+    def __init__(self, inner: Motion, shaper: Shaper, problem: Problem | None = None) -> None:
         if not isinstance(inner, Motion):
             raise InputError(f"inner: must be a beztraj Motion, got {type(inner).__name__}")
         if not isinstance(shaper, Shaper):
             raise InputError(f"shaper: must be a Shaper, got {type(shaper).__name__}")
         object.__setattr__(self, "inner", inner)
         object.__setattr__(self, "shaper", shaper)
+        object.__setattr__(self, "_problem", problem)
         object.__setattr__(self, "_peaks", frozen_array(certified_suprema(self, self.breakpoints)))
+
+    @property
+    def joint_names(self) -> tuple[str, ...]:
+        """Joint names, length n_dof (the problem's, else ``j1 .. jN``)."""
+        if self._problem is not None:
+            return self._problem.joint_names
+        return tuple(f"j{k + 1}" for k in range(self.n_dof))
+
+    @property
+    def limits(self) -> FloatArray | None:
+        """The limits the plan kept, shape (3, n_dof), when planned by :func:`plan_shaped`."""
+        p = self._problem
+        if p is None:
+            return None
+        return frozen_array([p.max_velocity, p.max_acceleration, p.max_jerk])
+
+    def plot(self, path: str | None = None, **kwargs: Any) -> Any:
+        """Plot as :meth:`beztraj.trajectory.Trajectory.plot` does (needs the ``plot`` extra)."""
+        import importlib
+
+        # Imported here so that matplotlib stays out of the core.
+        plots = importlib.import_module("beztraj.plots")
+        return plots.plot_trajectory(self, path=path, **kwargs)
 
     def __repr__(self) -> str:
         return (
@@ -440,6 +472,7 @@ def plan_shaped(
     natural_frequency: float,
     damping_ratio: float = 0.0,
     reoptimize: bool = True,
+    joint_names: Sequence[str] | None = None,
 ) -> ShapedTrajectory:
     r"""Plan a Bezier motion shaped for one vibration mode, minimal in shaped time.
 
@@ -459,6 +492,8 @@ def plan_shaped(
         ``True`` (default): choose ``(m_t, m_p)`` and the unshaped duration to
         minimize the shaped duration. ``False``: shape the plain time-optimal
         Bezier motion of :func:`beztraj.plan` (duration grows by the shaper delay).
+    joint_names : sequence of str, optional
+        Names of the result's joints; default ``j1 .. jN``.
 
     Returns
     -------
@@ -474,7 +509,7 @@ def plan_shaped(
     >>> bool(m.peak_jerk[0] <= 80.0), round(m.duration - m.inner.duration, 6)
     (True, 0.020842)
     """
-    problem = make_problem(start, goal, max_velocity, max_acceleration, max_jerk)
+    problem = make_problem(start, goal, max_velocity, max_acceleration, max_jerk, joint_names)
     if not isinstance(reoptimize, bool):
         raise InputError(f"reoptimize: must be True or False, got {reoptimize!r}")
     impulses = make_shaper(shaper, natural_frequency, damping_ratio)
@@ -485,7 +520,7 @@ def plan_shaped(
     dist = problem.displacement
     if not reoptimize or plain.duration <= 0.0:
         return ShapedTrajectory(
-            BezierMotion(problem.start, problem.goal, m_t, m_p, plain.duration), impulses
+            BezierMotion(problem.start, problem.goal, m_t, m_p, plain.duration), impulses, problem
         )
     durations = np.zeros(problem.n_dof)
     for k in range(problem.n_dof):
@@ -502,7 +537,7 @@ def plan_shaped(
     # Certify: the shaped peaks of the final motion must be within the limits.
     for _ in range(20):
         shaped = ShapedTrajectory(
-            BezierMotion(problem.start, problem.goal, m_t, m_p, duration), impulses
+            BezierMotion(problem.start, problem.goal, m_t, m_p, duration), impulses, problem
         )
         peaks = np.stack([shaped.peak_velocity, shaped.peak_acceleration, shaped.peak_jerk])
         ratio = float(np.max(peaks / limits))
