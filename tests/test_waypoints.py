@@ -278,3 +278,58 @@ def test_infinite_limit_with_every_route(options):
     ref = beztraj.plan([0.0, 0.0], [1.5, -0.4], [1e12, 1.0], [2.0, 1e12], [5.0, 6.0], **options)
     assert got.duration == pytest.approx(ref.duration, rel=1e-9)
     np.testing.assert_allclose(got.m_t, ref.m_t, rtol=1e-6, atol=1e-9)
+
+
+def test_waypoint_motion_contract(tmp_path):
+    motion = beztraj.plan_waypoints(WAYPOINTS, V, A, J)
+    assert "segments=3" in repr(motion) and motion.jerk_is_bounded
+    np.testing.assert_array_equal(motion.limits, [V, A, J])
+    cuts = motion.breakpoints
+    assert cuts[0] == 0.0 and cuts[-1] == motion.duration
+    assert set(motion.start_times.tolist()) <= set(cuts.tolist())
+    with pytest.raises(AttributeError):
+        motion.segments = ()
+    with pytest.raises(InputError, match="^segments"):
+        WaypointMotion([], ["a"])
+    with pytest.raises(InputError, match="^segments"):
+        WaypointMotion(motion.segments, ["a"])
+    pytest.importorskip("matplotlib")
+    motion.plot(tmp_path / "w.svg")
+    assert (tmp_path / "w.svg").stat().st_size > 0
+
+
+@pytest.mark.parametrize(
+    "lower, upper, message",
+    [
+        ([0.0, 2.0], [1.0, 1.0], r"^min_position\[1\]: 2\.0 is above max_position\[1\] = 1\.0$"),
+        ([math.inf, 0.0], None, r"^min_position\[0\]: must not be inf$"),
+        (None, [-math.inf, 0.0], r"^max_position\[0\]: must not be -inf$"),
+        ([0.0, math.nan], None, r"^min_position\[1\]: must be finite"),
+        (None, [0.0], r"^max_position: has 1 entries, expected 2"),
+    ],
+)
+def test_bad_position_bounds(lower, upper, message):
+    with pytest.raises(InputError, match=message):
+        beztraj.plan([0.0, 0.0], [0.5, 0.5], 1.0, 1.0, 1.0, min_position=lower, max_position=upper)
+
+
+@pytest.mark.parametrize("value", [True, "0.5", None, 10**400])
+def test_bad_scaling_types(value):
+    with pytest.raises(InputError, match=r"^acceleration_scaling: must be"):
+        beztraj.plan([0.0], [1.0], 1.0, 1.0, 1.0, acceleration_scaling=value)
+
+
+def test_plot_arguments_are_checked():
+    pytest.importorskip("matplotlib")
+    from beztraj import plots
+    from beztraj.baselines import SCurve
+
+    traj = beztraj.plan([0.0], [1.0], 1.0, 2.0, 5.0)
+    with pytest.raises(InputError, match="^traj: must be a beztraj Motion"):
+        plots.plot_trajectory("x")
+    with pytest.raises(InputError, match="^joint_names: has 2 entries"):
+        plots.plot_trajectory(traj, joint_names=["a", "b"])
+    with pytest.raises(InputError, match=r"^limit_values: must have shape \(3, 1\)"):
+        plots.plot_trajectory(traj, limit_values=[1.0, 2.0])
+    with pytest.raises(InputError, match="^normalized: needs the limits"):
+        plots.plot_trajectory(SCurve([0.0], [1.0], [1.0], [2.0], [5.0]), normalized=True)
