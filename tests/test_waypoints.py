@@ -333,3 +333,14 @@ def test_plot_arguments_are_checked():
         plots.plot_trajectory(traj, limit_values=[1.0, 2.0])
     with pytest.raises(InputError, match="^normalized: needs the limits"):
         plots.plot_trajectory(SCurve([0.0], [1.0], [1.0], [2.0], [5.0]), normalized=True)
+
+
+def test_stand_in_bounds_hold_over_the_parameter_box():
+    # finite_equivalent_limits relies on S_r's bounds over the whole box: check them on
+    # a grid that includes the box's edges (the maxima sit on its boundary).
+    from beztraj import bezier_profile, limits
+
+    m_t, m_p = np.meshgrid(np.linspace(0.0, 0.75, 61), np.linspace(0.0, 1.5, 121))
+    peaks = bezier_profile.normalized_peaks(m_t.ravel(), m_p.ravel())
+    assert np.all(peaks.max(axis=1) <= np.array(limits._S_UPPER))
+    assert np.all(peaks.min(axis=1) >= np.array(limits._S_LOWER))
