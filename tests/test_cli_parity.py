@@ -156,28 +156,31 @@ def test_shaped_plan_refuses_what_it_cannot_honour(options, needle):
         beztraj.plan(*ARGS, shaper="zv", natural_frequency=150.8, **options)
 
 
-def test_shaped_plan_honours_names_scaling_and_bounds():
+def test_shaped_plan_honours_names_scaling_and_bounds(tmp_path):
+    # One shaped plan checked for everything plan() promises it (shaped plans are slow).
     shaped = beztraj.plan(
         *ARGS,
+        joint_names=["x", "y"],
         shaper="zv",
         natural_frequency=150.8,
         velocity_scaling=0.5,
         min_position=[0.0, -0.2],
         max_position=[0.8, 0.1],
     )
+    halved = [v * 0.5 for v in ARGS[2]]
     ref = beztraj.plan(
-        ARGS[0],
-        ARGS[1],
-        [v * 0.5 for v in ARGS[2]],
-        ARGS[3],
-        ARGS[4],
-        shaper="zv",
-        natural_frequency=150.8,
+        ARGS[0], ARGS[1], halved, ARGS[3], ARGS[4], shaper="zv", natural_frequency=150.8
     )
     assert shaped.duration == ref.duration
-    assert np.all(shaped.peak_velocity <= np.array(ARGS[2]) * 0.5)
+    assert np.all(shaped.peak_velocity <= np.array(halved))
+    assert shaped.joint_names == ("x", "y")
+    np.testing.assert_array_equal(shaped.limits, [halved, ARGS[3], ARGS[4]])
     with pytest.raises(beztraj.InputError, match=r"^goal\[1\]: joint 'j2' at -0\.2 is below"):
         beztraj.plan(*ARGS, shaper="zv", natural_frequency=150.8, min_position=[0.0, -0.1])
+    pytest.importorskip("matplotlib")
+    fig = shaped.plot(tmp_path / "s.png", normalized=True)
+    assert (tmp_path / "s.png").stat().st_size > 0
+    assert [t.get_text() for t in fig.legends[0].get_texts()][:2] == ["x", "y"]
 
 
 def test_cli_phase_with_shaper_is_refused(capsys):
@@ -185,13 +188,3 @@ def test_cli_phase_with_shaper_is_refused(capsys):
         capsys, "plan", TWO_AXIS, "--sync", "phase", "--shaper", "zv", "--natural-frequency", "9"
     )
     assert code == 2 and "sync: 'phase' is not available with shaper" in err
-
-
-def test_shaped_result_has_names_limits_and_plot(tmp_path):
-    shaped = beztraj.plan(*ARGS, joint_names=["x", "y"], shaper="zv", natural_frequency=150.8)
-    assert shaped.joint_names == ("x", "y")
-    np.testing.assert_array_equal(shaped.limits, ARGS[2:])
-    pytest.importorskip("matplotlib")
-    fig = shaped.plot(tmp_path / "s.png", normalized=True)
-    assert (tmp_path / "s.png").stat().st_size > 0
-    assert [t.get_text() for t in fig.legends[0].get_texts()][:2] == ["x", "y"]
