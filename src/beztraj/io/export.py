@@ -64,7 +64,8 @@ class Samples:
     Attributes
     ----------
     t : ndarray, shape (n,)
-        Times, s; ``t[0] == 0`` and ``t[-1] == duration`` exactly.
+        Times, s; ``t[0] == 0`` and ``t[-1] == duration`` exactly (``uniform``
+        samples: ``ceil(duration / dt) * dt``, where the motion rests at its goal).
     position, velocity, acceleration, jerk : ndarray, shape (n, n_dof)
         Units, units/s, units/s², units/s³.
     joint_names : tuple of str, length n_dof
