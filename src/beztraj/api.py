@@ -14,7 +14,7 @@ from numpy.typing import ArrayLike
 
 from beztraj.errors import InputError
 from beztraj.limits import check_position_extremes, robot_problem
-from beztraj.planner import DEFAULT_SOLVER, plan_problem
+from beztraj.planner import DEFAULT_SOLVER, plan_problem, plan_validated
 from beztraj.problem import as_seed
 from beztraj.shaping import ShapedTrajectory, plan_shaped
 from beztraj.solvers import APSOSettings
@@ -79,7 +79,7 @@ def plan(
     natural_frequency : float, optional
         The mode's undamped natural frequency, rad/s; required with ``shaper``.
     damping_ratio : float, optional
-        The mode's damping ratio, ``0 <= xi < 1``; default 0, only with ``shaper``.
+        The mode's damping ratio, ``0 <= xi <= 0.99``; default 0, only with ``shaper``.
     min_position, max_position : array_like, shape (n_dof,), or float, optional
         Position bounds (``-inf``/``inf`` or ``None`` for none): a start or goal
         outside them is an error naming the joint. Every motion of the Bezier
@@ -130,7 +130,7 @@ def plan(
         ):
             if value is not None:
                 raise InputError(f"{name}: only used with shaper; give shaper='zv' or 'zvd'")
-        return plan_problem(problem, solver=solver, seed=seed, rng=rng, apso=apso, sync=sync)
+        return plan_validated(problem, solver=solver, seed=seed, rng=rng, apso=apso, sync=sync)
     _check_shaped_options(solver, seed, rng, apso, sync)
     if natural_frequency is None:
         raise InputError("natural_frequency: required with shaper (rad/s)")

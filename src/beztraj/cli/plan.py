@@ -30,8 +30,8 @@ import numpy as np
 from beztraj._types import FloatArray
 from beztraj.api import DEFAULT_SOLVER, plan
 from beztraj.errors import InputError
-from beztraj.io.atomic import write_files
-from beztraj.io.export import SAMPLE_SUFFIXES, check_output_path, encode_samples, sample_motion
+from beztraj.io.atomic import Content, write_files
+from beztraj.io.export import SAMPLE_SUFFIXES, check_output_path, sample_motion, samples_content
 from beztraj.io.moveit import LimitsFile, load_joint_limits, merge_limits, scaling_defaults
 from beztraj.io.problem_file import (
     ProblemFile,
@@ -39,7 +39,12 @@ from beztraj.io.problem_file import (
     problem_from_mapping,
     read_problem_document,
 )
-from beztraj.io.ros import ROS_SUFFIXES, encode_joint_trajectory, joint_trajectory_from_samples
+from beztraj.io.ros import (
+    ROS_SUFFIXES,
+    check_document_size,
+    encode_joint_trajectory,
+    joint_trajectory_from_samples,
+)
 from beztraj.io.urdf import load_urdf_limits
 from beztraj.limits import check_scaling, robot_problem
 from beztraj.motion import Motion, sample_times
@@ -409,7 +414,7 @@ def _check_outputs(args: argparse.Namespace) -> dict[str, str]:
     return suffixes
 
 
-def _write_all(outputs: dict[str, tuple[str, bytes]]) -> None:
+def _write_all(outputs: dict[str, tuple[str, Content]]) -> None:
     """Write every output atomically; if one fails, none is left behind.
 
     An ``OSError`` (disk full, permissions) becomes a one-line :class:`InputError`
@@ -500,12 +505,16 @@ def run(args: argparse.Namespace) -> int:
     suffixes = _check_outputs(args)
     result = plan_from_args(args)
     if suffixes:
-        samples = sample_motion(result.motion, args.dt, result.joint_names, args.uniform)
-        outputs: dict[str, tuple[str, bytes]] = {}
+        outputs: dict[str, tuple[str, Content]] = {}
+        motion, names = result.motion, result.joint_names
         if "--samples" in suffixes:
-            data = encode_samples(samples, suffixes["--samples"], "--samples")
+            data = samples_content(
+                motion, args.dt, names, suffixes["--samples"], "--samples", args.uniform
+            )
             outputs["--samples"] = (args.samples, data)
         if "--ros" in suffixes:
+            check_document_size(motion.duration + args.dt, args.dt, motion.n_dof)
+            samples = sample_motion(motion, args.dt, names, args.uniform)
             doc = joint_trajectory_from_samples(samples)
             outputs["--ros"] = (args.ros, encode_joint_trajectory(doc, suffixes["--ros"], "--ros"))
         _write_all(outputs)
