@@ -484,3 +484,21 @@ def test_control_characters_in_joint_names_are_refused(tmp_path, capsys, name):
         ),
     )
     assert_bad_input(capsys, ["plan", problem], "joint_names[0]")
+
+
+def test_shaped_extremes_are_checked_against_the_bounds(monkeypatch):
+    # The api checks a shaped plan's certified extremes: simulate a profile that
+    # overshoots its goal and see it refused, naming the joint and the bound.
+    from beztraj import shaping
+
+    real = shaping.ShapedTrajectory.position_extremes
+
+    def overshooting(self):
+        low, high = real.fget(self)
+        return np.stack([low, high + 0.1])
+
+    monkeypatch.setattr(shaping.ShapedTrajectory, "position_extremes", property(overshooting))
+    with pytest.raises(InputError, match=r"^motion\[0\]: joint 'j1' reaches 0\.9.* above its max"):
+        beztraj.plan(
+            [0.0], [0.8], 1.24, 6.0, 80.0, shaper="zv", natural_frequency=150.8, max_position=0.85
+        )

@@ -147,17 +147,12 @@ def plan(
     )
     if robot.min_position is not None and robot.max_position is not None:
         # A shaped motion stays between its rest points (a convex combination of
-        # monotone copies); its certified extremes, where the shaping module gives
-        # them, are checked against the bounds as well.
-        extremes = getattr(shaped, "position_extremes", None)
-        if extremes is not None:
-            check_position_extremes(
-                extremes[0],
-                extremes[1],
-                robot.min_position,
-                robot.max_position,
-                problem.joint_names,
-            )
+        # monotone copies); its certified extremes are checked against the bounds
+        # as well, so a profile that could overshoot would be refused here.
+        lowest, highest = shaped.position_extremes
+        check_position_extremes(
+            lowest, highest, robot.min_position, robot.max_position, problem.joint_names
+        )
     return shaped
 
 
