@@ -53,9 +53,12 @@ def test_sample_with_the_smallest_subnormal_dt() -> None:
         traj.sample(5e-324)
 
 
-@pytest.mark.parametrize("bad", [np.nan, np.inf, -1.0, 1e-120])
+@pytest.mark.parametrize("bad", [np.nan, -np.inf, -1.0, 1e-120])
 def test_plan_problem_validates_a_hand_built_problem(bad: float) -> None:
+    # (+inf is "no limit" since issue 10: accepted while another limit is finite)
     one = np.ones(1)
+    unlimited = Problem(np.zeros(1), one, one, one, np.array([np.inf]), ("j1",))
+    assert beztraj.plan_problem(unlimited).duration > 0.0
     problem = Problem(np.zeros(1), one, one, one, np.array([bad]), ("j1",))
     with pytest.raises(InputError, match=r"^max_jerk\[0\]: ") as err:
         beztraj.plan_problem(problem)
