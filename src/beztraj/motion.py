@@ -96,7 +96,7 @@ def check_dt(dt: object) -> float:
     return value
 
 
-def sample_count(duration: float, dt: float) -> int:
+def sample_count(duration: float, dt: float, uniform: bool = False) -> int:
     """Number of samples :func:`sample_times` gives, computed without allocating.
 
     Raises
@@ -109,7 +109,20 @@ def sample_count(duration: float, dt: float) -> int:
     >>> sample_count(1.0, 0.375), sample_count(1.0, 0.25), sample_count(0.0, 0.001)
     (4, 5, 1)
     """
-    return _grid_size(duration, check_dt(dt)) + (1 if duration > 0 else 0)
+    dt = check_dt(dt)
+    if uniform:
+        return _uniform_size(duration, dt)
+    return _grid_size(duration, dt) + (1 if duration > 0 else 0)
+
+
+def _uniform_size(duration: float, dt: float) -> int:
+    """Count of ``0, dt, ..., n dt`` with ``n dt >= duration`` the first such (``uniform``)."""
+    n_grid = _grid_size(duration, dt)
+    if duration <= 0:
+        return n_grid
+    # n_grid * dt is within the grid tolerance of the end: one more step unless it
+    # already reaches it (the last sample never comes before the end).
+    return n_grid + 1 if n_grid * dt >= duration else n_grid + 2
 
 
 def _grid_size(duration: float, dt: float) -> int:
@@ -128,7 +141,7 @@ def _grid_size(duration: float, dt: float) -> int:
     return int(k[0]) + int(np.count_nonzero(below)) if below.size else 0
 
 
-def sample_times(duration: float, dt: float) -> FloatArray:
+def sample_times(duration: float, dt: float, uniform: bool = False) -> FloatArray:
     """Return the controller clock ``0, dt, 2 dt, ...`` closed by exactly ``duration``.
 
     Parameters
@@ -137,6 +150,12 @@ def sample_times(duration: float, dt: float) -> FloatArray:
         Motion duration, s, ``>= 0``.
     dt : float
         Sample period, s, ``> 0`` and finite.
+    uniform : bool
+        ``False`` (default): the last sample is exactly ``duration`` (the last
+        interval may be shorter). ``True``: every interval is ``dt``, for
+        fixed-rate streamers (libfranka at 1 kHz, ros2_control); the last sample
+        is ``ceil(duration / dt) * dt >= duration``, where a motion rests at its
+        goal.
 
     Returns
     -------
@@ -158,16 +177,22 @@ def sample_times(duration: float, dt: float) -> FloatArray:
     [0.0, 0.25, 0.5, 0.75, 1.0]
     >>> sample_times(0.0, 0.001).tolist()
     [0.0]
+    >>> sample_times(1.0, 0.375, uniform=True).tolist()
+    [0.0, 0.375, 0.75, 1.125]
     """
-    return np.concatenate(list(_time_chunks(duration, check_dt(dt), MAX_SAMPLES)))
+    return np.concatenate(list(_time_chunks(duration, check_dt(dt), MAX_SAMPLES, uniform)))
 
 
-def _time_chunks(duration: float, dt: float, size: int) -> Iterator[FloatArray]:
+def _time_chunks(
+    duration: float, dt: float, size: int, uniform: bool = False
+) -> Iterator[FloatArray]:
     """The times of :func:`sample_times` in consecutive pieces of at most ``size``."""
-    n_grid = _grid_size(duration, dt)
+    if not isinstance(uniform, (bool, np.bool_)):
+        raise InputError(f"uniform: must be True or False, got {uniform!r}")
+    n_grid = _uniform_size(duration, dt) if uniform else _grid_size(duration, dt)
     for first in range(0, n_grid, size):
         yield np.arange(first, min(first + size, n_grid), dtype=np.float64) * dt
-    if duration > 0:
+    if duration > 0 and not uniform:
         yield np.array([float(duration)])
 
 
@@ -183,7 +208,7 @@ def check_sample_memory(n_samples: int, n_dof: int) -> None:
 
 
 def sample_chunks(
-    motion: Motion, dt: float
+    motion: Motion, dt: float, uniform: bool = False
 ) -> Iterator[tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]]:
     """:meth:`Motion.sample` in consecutive pieces, for exports that stream.
 
@@ -193,7 +218,7 @@ def sample_chunks(
     """
     dt = check_dt(dt)
     size = max(1, CHUNK_VALUES // (1 + 4 * motion.n_dof))
-    for t in _time_chunks(motion.duration, dt, size):
+    for t in _time_chunks(motion.duration, dt, size, uniform):
         q, qd, qdd, qddd = motion.evaluate_unchecked(t)
         yield t, q, qd, qdd, qddd
 
@@ -334,7 +359,7 @@ class Motion(abc.ABC):
         return self.evaluate_unchecked(check_times(t))
 
     def sample(
-        self, dt: float
+        self, dt: float, uniform: bool = False
     ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
         """Sample on a controller clock of period ``dt`` s (see :func:`sample_times`).
 
@@ -342,19 +367,28 @@ class Motion(abc.ABC):
         memory; a result above :data:`MAX_SAMPLE_BYTES` is refused before any
         allocation (:class:`~beztraj.errors.InputError` naming ``dt``).
 
+        Parameters
+        ----------
+        dt : float
+            Sample period, s.
+        uniform : bool
+            ``True``: equal intervals, the last sample at ``ceil(T / dt) * dt``
+            holding the goal at rest (for fixed-rate streamers).
+
         Returns
         -------
         t : ndarray, shape (n,)
-            Times, s; first exactly 0, last exactly ``duration``.
+            Times, s; first exactly 0, last exactly ``duration`` (with ``uniform``,
+            ``ceil(duration / dt) * dt``).
         q, qd, qdd, qddd : ndarray, shape (n, n_dof)
             Position, velocity, acceleration, jerk.
         """
-        n_samples = sample_count(self.duration, dt)
+        n_samples = sample_count(self.duration, dt, uniform)
         check_sample_memory(n_samples, self.n_dof)
         t = np.empty(n_samples)
         q, qd, qdd, qddd = (np.empty((n_samples, self.n_dof)) for _ in range(4))
         first = 0
-        for chunk in sample_chunks(self, dt):
+        for chunk in sample_chunks(self, dt, uniform):
             last = first + chunk[0].shape[0]
             for out, part in zip((t, q, qd, qdd, qddd), chunk, strict=True):
                 out[first:last] = part

@@ -35,7 +35,8 @@ converges whichever limit binds (:func:`_certified_shaped`).
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -45,7 +46,7 @@ from beztraj._types import BoolArray, FloatArray
 from beztraj.errors import InputError
 from beztraj.motion import Motion, WrappedMotion, frozen_array
 from beztraj.planner import plan_validated
-from beztraj.problem import make_problem
+from beztraj.problem import Problem, make_problem
 from beztraj.shapers import (
     DERIVATIVE_ORDERS,
     SHAPER_NAMES,
@@ -97,6 +98,9 @@ class ShapedTrajectory(WrappedMotion):
         The unshaped motion (any beztraj motion).
     shaper : Shaper
         From :func:`make_shaper`.
+    problem : Problem, optional
+        The planned problem, for ``joint_names`` and ``limits`` (set by
+        :func:`plan_shaped`).
 
     Attributes
     ----------
@@ -104,6 +108,8 @@ class ShapedTrajectory(WrappedMotion):
     shaper : Shaper
     duration : float
         ``inner.duration + shaper.delay``, s.
+    joint_names : tuple of str
+        The problem's names, else ``j1 .. jN``.
 
     Examples
     --------
@@ -116,23 +122,48 @@ class ShapedTrajectory(WrappedMotion):
     True
     """
 
-    __slots__ = ("shaper", "_peaks")
+    __slots__ = ("shaper", "_peaks", "_problem")
 
     shaper: Shaper
     _peaks: FloatArray
+    _problem: Problem | None
 
-    def __init__(self, inner: Motion, shaper: Shaper) -> None:
+    def __init__(self, inner: Motion, shaper: Shaper, problem: Problem | None = None) -> None:
         if not isinstance(inner, Motion):
             raise InputError(f"inner: must be a beztraj Motion, got {type(inner).__name__}")
         if not isinstance(shaper, Shaper):
             raise InputError(f"shaper: must be a Shaper, got {type(shaper).__name__}")
         object.__setattr__(self, "inner", inner)
         object.__setattr__(self, "shaper", shaper)
+        object.__setattr__(self, "_problem", problem)
         if isinstance(inner, BezierMotion):
             peaks = _bezier_shaped_peaks(inner, shaper)
         else:
             peaks = certified_suprema(self, self.breakpoints)
         object.__setattr__(self, "_peaks", frozen_array(peaks))
+
+    @property
+    def joint_names(self) -> tuple[str, ...]:
+        """Joint names, length n_dof (the problem's, else ``j1 .. jN``)."""
+        if self._problem is not None:
+            return self._problem.joint_names
+        return tuple(f"j{k + 1}" for k in range(self.n_dof))
+
+    @property
+    def limits(self) -> FloatArray | None:
+        """The limits the plan kept, shape (3, n_dof), when planned by :func:`plan_shaped`."""
+        p = self._problem
+        if p is None:
+            return None
+        return frozen_array([p.max_velocity, p.max_acceleration, p.max_jerk])
+
+    def plot(self, path: str | None = None, **kwargs: Any) -> Any:
+        """Plot as :meth:`beztraj.trajectory.Trajectory.plot` does (needs the ``plot`` extra)."""
+        import importlib
+
+        # Imported here so that matplotlib stays out of the core.
+        plots = importlib.import_module("beztraj.plots")
+        return plots.plot_trajectory(self, path=path, **kwargs)
 
     def __repr__(self) -> str:
         return (
@@ -374,6 +405,7 @@ def _certified_shaped(
     feasible: float,
     shaper: Shaper,
     limits: FloatArray,
+    problem: Problem | None = None,
 ) -> ShapedTrajectory:
     """The shaped motion at the shortest certified duration ``>= duration``.
 
@@ -388,7 +420,7 @@ def _certified_shaped(
     motions: dict[float, ShapedTrajectory] = {}
 
     def ratios(trial: float) -> FloatArray:
-        motion = ShapedTrajectory(BezierMotion(start, goal, m_t, m_p, trial), shaper)
+        motion = ShapedTrajectory(BezierMotion(start, goal, m_t, m_p, trial), shaper, problem)
         motions[trial] = motion
         out: FloatArray = motion.certified_peaks / limits
         return out
@@ -412,6 +444,7 @@ def plan_shaped(
     natural_frequency: float,
     damping_ratio: float = 0.0,
     reoptimize: bool = True,
+    joint_names: Sequence[str] | None = None,
 ) -> ShapedTrajectory:
     r"""Plan a Bezier motion shaped for one vibration mode, minimal in shaped time.
 
@@ -431,6 +464,8 @@ def plan_shaped(
         ``True`` (default): choose ``(m_t, m_p)`` and the unshaped duration to
         minimize the shaped duration. ``False``: shape the plain time-optimal
         Bezier motion of :func:`beztraj.plan` (duration grows by the shaper delay).
+    joint_names : sequence of str, optional
+        Names of the result's joints; default ``j1 .. jN``.
 
     Returns
     -------
@@ -446,7 +481,7 @@ def plan_shaped(
     >>> bool(m.peak_jerk[0] <= 80.0), round(m.duration - m.inner.duration, 6)
     (True, 0.020842)
     """
-    problem = make_problem(start, goal, max_velocity, max_acceleration, max_jerk)
+    problem = make_problem(start, goal, max_velocity, max_acceleration, max_jerk, joint_names)
     if not isinstance(reoptimize, bool):
         raise InputError(f"reoptimize: must be True or False, got {reoptimize!r}")
     impulses = make_shaper(shaper, natural_frequency, damping_ratio)
@@ -457,7 +492,7 @@ def plan_shaped(
     dist = problem.displacement
     if not reoptimize or plain.duration <= 0.0:
         return ShapedTrajectory(
-            BezierMotion(problem.start, problem.goal, m_t, m_p, plain.duration), impulses
+            BezierMotion(problem.start, problem.goal, m_t, m_p, plain.duration), impulses, problem
         )
     durations = np.zeros(problem.n_dof)
     for k in range(problem.n_dof):
@@ -476,5 +511,5 @@ def plan_shaped(
     plain_durations = duration_from_peaks(bezier_profile.normalized_peaks(m_t, m_p), dist, *limits)
     feasible = max(float(plain_durations.max()), duration)
     return _certified_shaped(
-        problem.start, problem.goal, m_t, m_p, duration, feasible, impulses, limits
+        problem.start, problem.goal, m_t, m_p, duration, feasible, impulses, limits, problem
     )
