@@ -13,8 +13,9 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from beztraj.errors import InputError
+from beztraj.limits import check_position_extremes, robot_problem
 from beztraj.planner import DEFAULT_SOLVER, plan_problem, plan_validated
-from beztraj.problem import make_problem
+from beztraj.problem import as_seed
 from beztraj.shaping import ShapedTrajectory, plan_shaped
 from beztraj.solvers import APSOSettings
 from beztraj.trajectory import Trajectory
@@ -37,7 +38,11 @@ def plan(
     sync: str = "time",
     shaper: str | None = None,
     natural_frequency: float | None = None,
-    damping_ratio: float = 0.0,
+    damping_ratio: float | None = None,
+    min_position: ArrayLike | None = None,
+    max_position: ArrayLike | None = None,
+    velocity_scaling: float = 1.0,
+    acceleration_scaling: float = 1.0,
 ) -> Trajectory | ShapedTrajectory:
     """Plan a smooth, time-optimal, time-synchronized rest-to-rest trajectory.
 
@@ -45,8 +50,9 @@ def plan(
     ----------
     start, goal : array_like, shape (n_dof,)
         Joint positions (rad, m, ...).
-    max_velocity, max_acceleration, max_jerk : array_like, shape (n_dof,)
-        Limits > 0 (units/s, units/s², units/s³).
+    max_velocity, max_acceleration, max_jerk : array_like, shape (n_dof,), or float
+        Limits > 0 (units/s, units/s², units/s³); a scalar applies to every joint.
+        ``inf`` means no limit, as long as each joint keeps one finite limit.
     solver : {"exact", "apso"}
         Shape solver: ``"exact"`` (default) is the deterministic global optimum of
         eq 14 (:mod:`beztraj.solvers.exact`); ``"apso"`` is the paper's
@@ -72,8 +78,16 @@ def plan(
         (see :func:`beztraj.shaping.plan_shaped`).
     natural_frequency : float, optional
         The mode's undamped natural frequency, rad/s; required with ``shaper``.
-    damping_ratio : float
-        The mode's damping ratio, ``0 <= xi <= 0.99``.
+    damping_ratio : float, optional
+        The mode's damping ratio, ``0 <= xi <= 0.99``; default 0, only with ``shaper``.
+    min_position, max_position : array_like, shape (n_dof,), or float, optional
+        Position bounds (``-inf``/``inf`` or ``None`` for none): a start or goal
+        outside them is an error naming the joint. Every motion of the Bezier
+        family is monotone in each joint between its two rest points, so the whole
+        motion then stays inside (see :mod:`beztraj.limits`).
+    velocity_scaling, acceleration_scaling : float
+        MoveIt-style factors in ``(0, 1]`` of the velocity and acceleration limits
+        (jerk is not scaled).
 
     Returns
     -------
@@ -96,18 +110,78 @@ def plan(
     >>> q.tolist(), qd.tolist()
     ([1.0], [0.0])
     """
-    if shaper is not None:
-        if natural_frequency is None:
-            raise InputError("natural_frequency: required with shaper (rad/s)")
-        return plan_shaped(
-            start,
-            goal,
-            max_velocity,
-            max_acceleration,
-            max_jerk,
-            shaper=shaper,
-            natural_frequency=natural_frequency,
-            damping_ratio=damping_ratio,
+    robot = robot_problem(
+        start,
+        goal,
+        max_velocity,
+        max_acceleration,
+        max_jerk,
+        joint_names,
+        min_position=min_position,
+        max_position=max_position,
+        velocity_scaling=velocity_scaling,
+        acceleration_scaling=acceleration_scaling,
+    )
+    problem = robot.problem
+    if shaper is None:
+        for name, value in (
+            ("natural_frequency", natural_frequency),
+            ("damping_ratio", damping_ratio),
+        ):
+            if value is not None:
+                raise InputError(f"{name}: only used with shaper; give shaper='zv' or 'zvd'")
+        return plan_validated(problem, solver=solver, seed=seed, rng=rng, apso=apso, sync=sync)
+    _check_shaped_options(solver, seed, rng, apso, sync)
+    if natural_frequency is None:
+        raise InputError("natural_frequency: required with shaper (rad/s)")
+    shaped = plan_shaped(
+        problem.start,
+        problem.goal,
+        problem.max_velocity,
+        problem.max_acceleration,
+        problem.max_jerk,
+        shaper=shaper,
+        natural_frequency=natural_frequency,
+        damping_ratio=0.0 if damping_ratio is None else damping_ratio,
+        joint_names=problem.joint_names,
+    )
+    if robot.min_position is not None and robot.max_position is not None:
+        # A shaped motion stays between its rest points (a convex combination of
+        # monotone copies); its certified extremes are checked against the bounds
+        # as well, so a profile that could overshoot would be refused here.
+        lowest, highest = shaped.position_extremes
+        check_position_extremes(
+            lowest, highest, robot.min_position, robot.max_position, problem.joint_names
         )
-    problem = make_problem(start, goal, max_velocity, max_acceleration, max_jerk, joint_names)
-    return plan_validated(problem, solver=solver, seed=seed, rng=rng, apso=apso, sync=sync)
+    return shaped
+
+
+def _check_shaped_options(
+    solver: str,
+    seed: int | None,
+    rng: np.random.Generator | None,
+    apso: APSOSettings | None,
+    sync: str,
+) -> None:
+    """Refuse the options a shaped plan cannot honour (it never drops one silently).
+
+    The shaped planner re-optimizes every joint's shape for the shaped time itself
+    (Nelder-Mead on certified shaped peaks, from the exact solver's plan), so
+    ``solver="apso"``, ``rng`` and ``apso`` would have no effect, and the per-joint
+    shapes cannot be one shared shape (``sync="phase"``). ``seed`` is validated and,
+    as with ``solver="exact"``, unused.
+    """
+    as_seed(seed)
+    if solver != DEFAULT_SOLVER:
+        raise InputError(
+            f"solver: {solver!r} is not used with shaper (the shaped plan re-optimizes "
+            f"each joint's shape itself); use solver={DEFAULT_SOLVER!r}"
+        )
+    for name, value in (("rng", rng), ("apso", apso)):
+        if value is not None:
+            raise InputError(f"{name}: only used with solver='apso', which shaper does not use")
+    if sync != "time":
+        raise InputError(
+            f"sync: {sync!r} is not available with shaper (each joint's shaped shape is "
+            "re-optimized on its own); use sync='time'"
+        )

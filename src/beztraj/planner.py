@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from beztraj.errors import InputError
+from beztraj.limits import finite_equivalent_limits
 from beztraj.problem import Problem, as_seed, check_problem
 from beztraj.solvers import (
     SOLVERS,
@@ -62,12 +63,13 @@ def plan_validated(
     if rng is not None and not isinstance(rng, np.random.Generator):
         raise InputError(f"rng: must be a numpy.random.Generator, got {type(rng).__name__}")
     seed = as_seed(seed)
-    limits = JointMoves(
-        distance=np.abs(problem.displacement),
-        max_velocity=problem.max_velocity,
-        max_acceleration=problem.max_acceleration,
-        max_jerk=problem.max_jerk,
-    )
+    distance = np.abs(problem.displacement)
+    velocity, acceleration, jerk = problem.max_velocity, problem.max_acceleration, problem.max_jerk
+    if problem.has_infinite_limit:  # "no limit": a finite stand-in that never binds
+        velocity, acceleration, jerk = finite_equivalent_limits(
+            distance, velocity, acceleration, jerk
+        )
+    limits = JointMoves(distance, velocity, acceleration, jerk)
 
     def solve(joints: JointMoves) -> ShapeSolution:
         if solver == "exact":

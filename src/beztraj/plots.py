@@ -23,9 +23,9 @@ import numpy as np
 
 from beztraj import bezier, bezier_profile
 from beztraj._types import FloatArray
-from beztraj.errors import InputError
 from beztraj.io.figure_file import DPI, FIGURE_SUFFIXES, save_figure
 from beztraj.motion import Motion
+from beztraj.plot_data import limit_dashes, trajectory_panels
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -117,6 +117,8 @@ def plot_trajectory(
     unit: str = "rad",
     joint_names: Sequence[str] | None = None,
     limits: bool = True,
+    limit_values: Any = None,
+    normalized: bool = False,
     dt: float | None = None,
     title: str | None = None,
 ) -> Figure:
@@ -125,8 +127,8 @@ def plot_trajectory(
     Parameters
     ----------
     traj : Motion
-        A :class:`~beztraj.trajectory.Trajectory` (its problem supplies names and
-        limits) or any other motion.
+        A :class:`~beztraj.trajectory.Trajectory`, a waypoint motion (their
+        ``limits`` are drawn) or any other motion.
     path : str or Path, optional
         Also save the figure here (.png, .svg, .pdf).
     unit : str
@@ -134,7 +136,16 @@ def plot_trajectory(
     joint_names : sequence of str, optional
         Legend names; default the trajectory's, else ``j1 .. jN``.
     limits : bool
-        Draw ``±limit`` of each joint as a dashed line in the joint's colour.
+        Draw ``±limit`` of each joint as a dashed line in the joint's colour;
+        joints that share a limit value share one line whose dashes alternate
+        their colours, so every joint's limit stays visible.
+    limit_values : array_like, shape (3, n_dof), optional
+        Velocity, acceleration, jerk limits (``inf``: none); default
+        ``traj.limits`` when the motion has them.
+    normalized : bool
+        Draw velocity, acceleration and jerk as fractions of each joint's limit
+        (the limit is then ``±1`` for every joint): what matters when some limits
+        are loose, where raw curves of the tight joints look flat.
     dt : float, optional
         Sample period, s; default ``duration / 2000``.
     title : str, optional
@@ -144,38 +155,35 @@ def plot_trajectory(
     -------
     matplotlib.figure.Figure
     """
-    if not isinstance(traj, Motion):
-        raise InputError(f"traj: must be a beztraj Motion, got {type(traj).__name__}")
-    problem = getattr(traj, "problem", None)
-    names = list(joint_names or getattr(traj, "joint_names", None) or [])
-    names = names or [f"j{k + 1}" for k in range(traj.n_dof)]
-    if len(names) != traj.n_dof:
-        raise InputError(f"joint_names: has {len(names)} entries, expected {traj.n_dof}")
-    step = dt if dt is not None else max(traj.duration, 1e-9) / 2000
-    t, *values = traj.sample(step)
-    bounds = (
-        [None, problem.max_velocity, problem.max_acceleration, problem.max_jerk]
-        if limits and problem is not None
-        else [None] * 4
-    )
+    panels = trajectory_panels(traj, joint_names, limit_values, normalized, dt)
+    t, values, names, bounds = panels.t, panels.values, panels.names, panels.bounds
     with _style():
-        fig = _new_figure(10.0, 8.0)
+        fig = _new_figure(11.0, 8.0)
         axes = fig.subplots(4, 1, sharex=True)
         colors = _colors(traj.n_dof)
-        for row, (ax, (quantity, per), data, bound) in enumerate(
-            zip(axes, _QUANTITIES, values, bounds, strict=True)
+        for row, (ax, (quantity, per), data) in enumerate(
+            zip(axes, _QUANTITIES, values, strict=True)
         ):
             for k in range(traj.n_dof):
                 ax.plot(t, data[:, k], color=colors[k], label=names[k])
-                if bound is not None:
+            if row == 0 or not limits or bounds is None:
+                ax.set_ylabel(f"{quantity}\n[{unit}{per}]")
+                continue
+            if normalized:
+                for sign in (1.0, -1.0):
+                    ax.axhline(sign, color="0.2", ls="--", lw=0.9)
+                ax.set_ylabel(f"{quantity}\n/ limit")
+            else:
+                for value, k, style in limit_dashes(bounds[row - 1]):
                     for sign in (1.0, -1.0):
-                        ax.axhline(sign * bound[k], color=colors[k], ls="--", lw=0.9, alpha=0.8)
-            ax.set_ylabel(f"{quantity}\n[{unit}{per}]")
-            if row == 0:
-                ax.legend(ncol=min(traj.n_dof, 6), loc="upper left", fontsize=8)
-        if bounds[1] is not None:
+                        ax.axhline(sign * value, color=colors[k], ls=style, lw=1.0, alpha=0.9)
+                ax.set_ylabel(f"{quantity}\n[{unit}{per}]")
+        handles, labels = axes[0].get_legend_handles_labels()
+        if limits and bounds is not None:
             (handle,) = axes[1].plot([], [], color="0.3", ls="--", lw=0.9)
-            axes[1].legend([handle], ["±limit (joint colour)"], loc="upper right", fontsize=8)
+            handles.append(handle)
+            labels.append("±1 = limit" if normalized else "±limit (joint colours)")
+        fig.legend(handles, labels, loc="outside right upper", fontsize=8)
         axes[-1].set_xlabel("time t [s]")
         axes[-1].set_xlim(0.0, max(traj.duration, 1e-9))
         fig.suptitle(title or f"Synchronized trajectory, duration T = {traj.duration:.4f} s")

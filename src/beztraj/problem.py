@@ -34,7 +34,6 @@ rather than returning a wrong number.
 
 from __future__ import annotations
 
-import functools
 import itertools
 import math
 import numbers
@@ -49,6 +48,8 @@ from numpy.typing import ArrayLike
 from beztraj._compat import cbrt
 from beztraj._types import BoolArray, FloatArray
 from beztraj.errors import InputError
+from beztraj.joint_names import check_joint_names as _joint_names
+from beztraj.joint_names import default_names as _default_names
 from beztraj.timing import time_scales
 
 __all__ = [
@@ -112,9 +113,12 @@ class Problem:
     start, goal : ndarray, shape (n_dof,)
         Positions (rad, m or any unit).
     max_velocity, max_acceleration, max_jerk : ndarray, shape (n_dof,)
-        Limits > 0, in units/s, units/s², units/s³.
+        Limits > 0, in units/s, units/s², units/s³ (``inf``: no limit).
     joint_names : tuple of str, length n_dof
         Names used in tables and files; default ``j1 .. jN``.
+    has_infinite_limit : bool
+        Whether some limit is ``inf`` (no limit), so that the planner knows without
+        a scan of the arrays.
     """
 
     start: FloatArray
@@ -123,6 +127,7 @@ class Problem:
     max_acceleration: FloatArray
     max_jerk: FloatArray
     joint_names: tuple[str, ...]
+    has_infinite_limit: bool = False
 
     @property
     def n_dof(self) -> int:
@@ -165,7 +170,9 @@ def _fast_vector(value: Any, n: int | None) -> FloatArray | None:
     return out
 
 
-def as_vector(name: str, value: ArrayLike, n: int | None = None) -> FloatArray:
+def as_vector(
+    name: str, value: ArrayLike, n: int | None = None, *, allow_infinite: bool = False
+) -> FloatArray:
     """Validate a 1-D vector of finite real numbers (booleans and strings refused).
 
     Parameters
@@ -176,6 +183,8 @@ def as_vector(name: str, value: ArrayLike, n: int | None = None) -> FloatArray:
         A sequence of numbers or a 1-D numeric array.
     n : int, optional
         Required length.
+    allow_infinite : bool
+        Also accept ``inf`` and ``-inf`` (never NaN): "no limit" / "unbounded".
 
     Returns
     -------
@@ -224,7 +233,7 @@ def as_vector(name: str, value: ArrayLike, n: int | None = None) -> FloatArray:
             raise InputError(
                 f"{name}[{i}]: must be finite, got an integer too large for a float"
             ) from None
-        if not math.isfinite(as_float):
+        if not math.isfinite(as_float) and not (allow_infinite and math.isinf(as_float)):
             raise InputError(f"{name}[{i}]: must be finite, got {as_float!r}")
     if n is not None and len(items) != n:
         raise InputError(f"{name}: has {len(items)} entries, expected {n} (one per joint)")
@@ -234,7 +243,7 @@ def as_vector(name: str, value: ArrayLike, n: int | None = None) -> FloatArray:
 
 
 def as_limit(name: str, value: ArrayLike, n: int) -> FloatArray:
-    """Validate a limit vector: ``n`` finite numbers, each ``> 0``.
+    """Validate a limit vector: ``n`` numbers, each ``> 0``; ``inf`` means no limit.
 
     Examples
     --------
@@ -243,7 +252,7 @@ def as_limit(name: str, value: ArrayLike, n: int) -> FloatArray:
     ...
     beztraj.errors.InputError: max_jerk[1]: must be > 0, got 0.0
     """
-    vec = as_vector(name, value, n)
+    vec = as_vector(name, value, n, allow_infinite=True)
     if not (vec > 0.0).all():
         bad = np.flatnonzero(vec <= 0.0)
         raise InputError(f"{name}[{bad[0]}]: must be > 0, got {float(vec[bad[0]])!r}")
@@ -282,7 +291,8 @@ def make_problem(
     start, goal : array_like, shape (n_dof,)
         Positions; any finite numbers, ``start == goal`` allowed per joint.
     max_velocity, max_acceleration, max_jerk : array_like, shape (n_dof,)
-        Limits, finite and > 0 (units/s, units/s², units/s³).
+        Limits > 0 (units/s, units/s², units/s³); ``inf`` means no limit, but each
+        joint needs at least one finite limit.
     joint_names : sequence of str, optional
         Unique, non-empty names; default ``j1 .. jN``.
 
@@ -314,9 +324,17 @@ def make_problem(
         ("max_jerk", max_jerk),
     ):
         limits.append(as_limit(name, value, n))
+    infinite = np.isinf(np.stack(limits))
+    unlimited = np.flatnonzero(infinite.all(axis=0))
+    if unlimited.size:
+        k = int(unlimited[0])
+        raise InputError(
+            f"max_jerk[{k}]: max_velocity, max_acceleration and max_jerk of joint {k} are "
+            "all inf; give at least one finite limit"
+        )
     _check_range(start_v, goal_v, limits)
     names = _joint_names(joint_names, n)
-    return Problem(start_v, goal_v, limits[0], limits[1], limits[2], names)
+    return Problem(start_v, goal_v, limits[0], limits[1], limits[2], names, bool(infinite.any()))
 
 
 def check_problem(problem: object) -> Problem:
@@ -397,12 +415,6 @@ def _small_problem(vectors: tuple[Any, ...], joint_names: Sequence[str] | None) 
     return Problem(stacked[0], stacked[1], stacked[2], stacked[3], stacked[4], names)
 
 
-@functools.lru_cache(maxsize=64)
-def _default_names(n: int) -> tuple[str, ...]:
-    """``("j1", ..., "jn")``."""
-    return tuple(f"j{i + 1}" for i in range(n))
-
-
 #: Relative distance to an edge under which the rule is decided in exact rationals:
 #: the float time scale is within a few ulps of the exact one, far inside this.
 _EXACT_MARGIN = 1e-12
@@ -473,7 +485,7 @@ def _in_range(start: FloatArray, goal: FloatArray, limits: list[FloatArray]) -> 
     """Whether every rule of :func:`_check_range` holds (the fast, common answer)."""
     lo, hi = LIMIT_RANGE
     stacked = np.stack(limits)
-    if not ((stacked >= lo).all() and (stacked <= hi).all()):
+    if not ((stacked >= lo).all() and ((stacked <= hi) | (stacked == np.inf)).all()):
         return False
     if max(np.abs(start).max(), np.abs(goal).max()) > POSITION_MAX:
         return False
@@ -550,7 +562,7 @@ def _check_range(
             )
     lo, hi = LIMIT_RANGE
     for name, vec in zip(_LIMIT_NAMES, limits, strict=True):
-        bad = np.flatnonzero((vec < lo) | (vec > hi))
+        bad = np.flatnonzero((vec < lo) | ((vec > hi) & (vec < np.inf)))  # inf: no limit
         if bad.size:
             raise InputError(
                 f"{name}[{index_text(int(bad[0]), where)}]: must be in [{lo:g}, {hi:g}] "
@@ -581,20 +593,3 @@ def _check_range(
             f"{float(tau[k]):g} s is below {t_lo:g} s (certified range [{t_lo:g}, {t_hi:g}] s; "
             "use goal == start for a joint that does not move)"
         )
-
-
-def _joint_names(joint_names: Sequence[str] | None, n: int) -> tuple[str, ...]:
-    if joint_names is None:
-        return _default_names(n)
-    if isinstance(joint_names, str) or not isinstance(joint_names, Sequence):
-        raise InputError("joint_names: must be a list of strings")
-    if len(joint_names) != n:
-        raise InputError(f"joint_names: has {len(joint_names)} entries, expected {n}")
-    for i, name in enumerate(joint_names):
-        if not isinstance(name, str) or not name.strip():
-            raise InputError(f"joint_names[{i}]: must be a non-empty string")
-        if any(c in name for c in ',"\n\r'):
-            raise InputError(f"joint_names[{i}]: must not contain commas, quotes or newlines")
-    if len(set(joint_names)) != n:
-        raise InputError("joint_names: names must be unique")
-    return tuple(joint_names)

@@ -69,7 +69,8 @@ class Samples:
     Attributes
     ----------
     t : ndarray, shape (n,)
-        Times, s; ``t[0] == 0`` and ``t[-1] == duration`` exactly.
+        Times, s; ``t[0] == 0`` and ``t[-1] == duration`` exactly (``uniform``
+        samples: ``ceil(duration / dt) * dt``, where the motion rests at its goal).
     position, velocity, acceleration, jerk : ndarray, shape (n, n_dof)
         Units, units/s, units/s², units/s³.
     joint_names : tuple of str, length n_dof
@@ -92,17 +93,22 @@ class Samples:
         return float(self.t[-1])
 
 
-def sample_motion(motion: Motion, dt: float, joint_names: tuple[str, ...]) -> Samples:
+def sample_motion(
+    motion: Motion, dt: float, joint_names: tuple[str, ...], uniform: bool = False
+) -> Samples:
     """Sample ``motion`` every ``dt`` s (see :func:`beztraj.motion.sample_times`).
 
     Parameters
     ----------
     motion : Motion
-        Any rest-to-rest motion of ``n_dof`` joints.
+        Any rest-to-rest motion of ``n_dof`` joints (one plan, a shaped plan or a
+        waypoint sequence).
     dt : float
         Sample period, s, > 0.
     joint_names : tuple of str, length n_dof
         Names written to the file.
+    uniform : bool
+        Equal intervals, the last sample at ``ceil(T / dt) * dt`` at rest.
 
     Returns
     -------
@@ -116,7 +122,7 @@ def sample_motion(motion: Motion, dt: float, joint_names: tuple[str, ...]) -> Sa
     """
     if len(joint_names) != motion.n_dof:
         raise InputError(f"joint_names: has {len(joint_names)} entries, expected {motion.n_dof}")
-    t, q, qd, qdd, qddd = motion.sample(dt)
+    t, q, qd, qdd, qddd = motion.sample(dt, uniform)
     return Samples(t, q, qd, qdd, qddd, tuple(joint_names), float(dt))
 
 
@@ -151,9 +157,11 @@ def _chunks_of(samples: Samples) -> Callable[[], Iterator[Chunk]]:
     return chunks
 
 
-def _chunks_of_motion(motion: Motion, dt: float) -> Callable[[], Iterator[Chunk]]:
+def _chunks_of_motion(
+    motion: Motion, dt: float, uniform: bool = False
+) -> Callable[[], Iterator[Chunk]]:
     def chunks() -> Iterator[Chunk]:
-        return sample_chunks(motion, dt)
+        return sample_chunks(motion, dt, uniform)
 
     return chunks
 
@@ -239,7 +247,12 @@ def encode_samples(samples: Samples, suffix: str, field: str = "suffix") -> byte
 
 
 def samples_content(
-    motion: Motion, dt: float, joint_names: tuple[str, ...], suffix: str, field: str = "suffix"
+    motion: Motion,
+    dt: float,
+    joint_names: tuple[str, ...],
+    suffix: str,
+    field: str = "suffix",
+    uniform: bool = False,
 ) -> Content:
     """What :func:`beztraj.io.atomic.write_files` writes for a samples file.
 
@@ -247,7 +260,8 @@ def samples_content(
     (:func:`beztraj.motion.sample_chunks`) while it writes, so a long move's file
     needs no array of all samples. ``.npz`` needs the arrays: their size is checked
     first (:data:`beztraj.motion.MAX_SAMPLE_BYTES`). ``field`` names ``suffix`` in
-    the error for another suffix.
+    the error for another suffix. ``uniform``: equal intervals (see
+    :func:`beztraj.motion.sample_times`).
 
     Raises
     ------
@@ -258,14 +272,14 @@ def samples_content(
     if len(joint_names) != motion.n_dof:
         raise InputError(f"joint_names: has {len(joint_names)} entries, expected {motion.n_dof}")
     dt = check_dt(dt)
-    sample_count(motion.duration, dt)  # refuses too many samples now, not mid-write
+    sample_count(motion.duration, dt, uniform)  # refuses too many samples now, not mid-write
     names = tuple(joint_names)
-    chunks = _chunks_of_motion(motion, dt)
+    chunks = _chunks_of_motion(motion, dt, uniform)
     if suffix == ".csv":
         return lambda fh: _write_csv(fh, names, chunks)
     if suffix == ".json":
         return lambda fh: _write_json(fh, names, dt, motion.duration, chunks)
-    return encode_samples(sample_motion(motion, dt, names), suffix, field)
+    return encode_samples(sample_motion(motion, dt, names, uniform), suffix, field)
 
 
 def write_samples(
