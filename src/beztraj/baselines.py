@@ -35,6 +35,7 @@ from numpy.typing import ArrayLike, NDArray
 from beztraj import profile
 from beztraj.errors import InputError
 from beztraj.motion import Motion, WrappedMotion, frozen_array
+from beztraj.optimal.seven_segment import time_optimal_timing
 from beztraj.problem import as_limit, as_vector, make_problem
 
 __all__ = [
@@ -87,7 +88,9 @@ def s_curve_timing(
     the jerk gain: ``J`` for constant jerk, ``2J/pi`` for a half-sine pulse of
     amplitude ``J``. Then ``v_p = a_p (t_j + t_a)`` and the phase covers
     ``v_p (2 t_j + t_a) / 2`` (its acceleration is symmetric). The largest
-    feasible ``v_p`` gives the minimal time.
+    feasible ``v_p`` gives the minimal time. The closed form is the ``optimal``
+    family's (:func:`beztraj.optimal.seven_segment.time_optimal_timing`), here for
+    one joint.
 
     Parameters
     ----------
@@ -110,24 +113,9 @@ def s_curve_timing(
     >>> round(4 * t_j + 2 * t_a + t_c, 6), v_p, a_p
     (0.926828, 1.24, 6.0)
     """
-    v, a, g = max_velocity, max_acceleration, jerk_gain
-    if v * g >= a * a:
-        t_j, t_a, a_p = a / g, v / a - a / g, a
-    else:
-        t_j, t_a = math.sqrt(v / g), 0.0
-        a_p = g * t_j
-    accel_distance = v * (2.0 * t_j + t_a) / 2.0
-    if 2.0 * accel_distance <= distance:
-        return t_j, t_a, (distance - 2.0 * accel_distance) / v, v, a_p
-    # No cruise: try an acceleration plateau, D = v_p (t_j + v_p / a).
-    t_j = a / g
-    v_p = 0.5 * a * (-t_j + math.sqrt(t_j * t_j + 4.0 * distance / a))
-    t_a = v_p / a - t_j
-    if t_a >= 0.0:
-        return t_j, t_a, 0.0, v_p, a
-    # Neither: D = 2 g t_j^3.
-    t_j = (distance / (2.0 * g)) ** (1.0 / 3.0)
-    return t_j, 0.0, 0.0, g * t_j * t_j, g * t_j
+    timing = time_optimal_timing(distance, max_velocity, max_acceleration, jerk_gain)
+    t_j, t_a, t_c, v_p, a_p = (float(x) for x in timing)
+    return t_j, t_a, t_c, v_p, a_p
 
 
 def _segment_state(
