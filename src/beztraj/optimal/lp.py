@@ -1,0 +1,329 @@
+r"""The fine-grid linear program: a guess of the optimal structure under vibration constraints.
+
+On ``N`` intervals of ``dt = T / N`` the highest derivative (the *control*: jerk, or
+snap for a snap-limited profile) is constant, and the lower derivatives follow the
+exact zero-order-hold discretization (Taylor steps of the polynomial pieces, no
+approximation at the knots):
+
+.. math:: x^{(d)}_{i+1} = \sum_{m=0}^{r-1-d} x^{(d+m)}_i\,\frac{dt^m}{m!}
+          + u_i \frac{dt^{r-d}}{(r-d)!},
+
+``r = 3`` (jerk control) or ``4`` (snap control). Limits are bounds on the state and
+control variables at the knots (exact for the control and, being piecewise linear,
+the derivative just below it; the velocity is only bounded at the knots here, which
+is why the product recovers exact switch times and certifies the peaks afterwards,
+:mod:`beztraj.optimal.recovery`). Rest-to-rest end conditions are bounds too.
+
+A mode enters through the modal end state of :mod:`beztraj.optimal.residual`, linear
+in the variables: :math:`\lambda z(T) = \sum_i e^{\lambda(T - t_{i+1})}\,dt\,(j_i\varphi_1
++ u_i\,dt\,\varphi_2)` with :math:`a(T) = 0`. A nominal mode gives two equalities
+(real and imaginary part zero); a band gives, at every frequency of a dense set, the
+residual bound as a 16-gon inscribed in the disk :math:`|z| \le \varepsilon\omega_d`.
+
+Every variable is normalized by its limit and every mode row by its bound, because
+HiGHS's feasibility tolerance (about 1e-7) is absolute: an unscaled residual row of
+1e-8 m would be ignored (GUIDE section 6).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+from numpy.typing import NDArray
+from scipy.optimize import linprog
+
+from beztraj.vibration import _phi12
+
+__all__ = ["GridProfile", "ModeRows", "grid_lp", "minimal_grid_duration"]
+
+FloatArray = NDArray[np.float64]
+ComplexArray = NDArray[np.complex128]
+
+#: Sides of the polygon inscribed in a band's residual disk: the polygon bound is
+#: within ``1 - cos(pi / 16) = 1.9 %`` of the disk.
+POLYGON_SIDES = 16
+#: HiGHS status codes (scipy.optimize.linprog).
+_OPTIMAL = 0
+
+
+@dataclass(frozen=True)
+class ModeRows:
+    """One mode's constraint on one joint, for the LP and the recovery.
+
+    Attributes
+    ----------
+    poles : ndarray, complex, shape (m,)
+        Modal poles, 1/s: one for a nominal mode, a dense set covering a band.
+    bound : float or None
+        Residual amplitude bound, position units (``|z| / omega_d``); ``None`` for a
+        nominal mode (zero residual).
+    """
+
+    poles: ComplexArray
+    bound: float | None
+
+
+@dataclass(frozen=True)
+class GridProfile:
+    """The LP's solution: the control on the grid.
+
+    Attributes
+    ----------
+    duration : float
+        ``T``, s.
+    control : ndarray, shape (N,)
+        Jerk (units/s³, ``order == 3``) or snap (units/s⁴, ``order == 4``) per interval.
+    order : int
+        3 or 4.
+    """
+
+    duration: float
+    control: FloatArray
+    order: int
+
+
+def _scales(distance: float, limits: Sequence[float], order: int) -> FloatArray:
+    """State scales (position, velocity, acceleration[, jerk]) and the control's last."""
+    return np.array([distance, *limits[:order]], dtype=np.float64)
+
+
+def grid_lp(
+    distance: float,
+    limits: Sequence[float],
+    constraints: Sequence[ModeRows],
+    duration: float,
+    intervals: int,
+    objective: str = "time",
+) -> GridProfile | None:
+    """Solve the grid LP at one duration; ``None`` when it is infeasible.
+
+    Parameters
+    ----------
+    distance : float
+        ``D > 0``, position units.
+    limits : sequence of float
+        ``(V, A, J)`` for jerk control, ``(V, A, J, S)`` for snap control.
+    constraints : sequence of ModeRows
+        The modes.
+    duration : float
+        ``T``, s.
+    intervals : int
+        ``N``.
+    objective : {"time", "velocity", "none"}
+        "time": maximize the sum of positions (reach the goal early: the structure of
+        the time-optimal motion when ``T`` is just above the optimum); "velocity":
+        minimize the peak velocity (a profile that uses the whole duration, for time
+        synchronization); "none": feasibility only.
+
+    Returns
+    -------
+    GridProfile or None
+    """
+    order = len(limits)
+    n = intervals
+    dt = duration / n
+    scale = _scales(distance, limits, order)  # length order + 1; last is the control's
+    n_state = order * (n + 1)
+    ctrl0 = n_state
+    n_base = n_state + n
+    band = [c for c in constraints if c.bound is not None]
+    n_aux = 2 * sum(c.poles.size for c in band)
+    n_obj = {"velocity": 1, "effort": n}.get(objective, 0)
+    n_var = n_base + n_aux + n_obj
+
+    def state(d: int) -> NDArray[np.intp]:
+        return d * (n + 1) + np.arange(n + 1)
+
+    rows: list[NDArray[np.intp]] = []
+    cols: list[NDArray[np.intp]] = []
+    vals: list[FloatArray] = []
+    row = 0
+    idx = np.arange(n)
+    for d in range(order):
+        r = row + idx
+        rows.append(r)
+        cols.append(state(d)[1:])
+        vals.append(np.ones(n))
+        for m in range(order - d):
+            rows.append(r)
+            cols.append(state(d + m)[:-1])
+            vals.append(np.full(n, -scale[d + m] / scale[d] * dt**m / math.factorial(m)))
+        rows.append(r)
+        cols.append(ctrl0 + idx)
+        k = order - d
+        vals.append(np.full(n, -scale[order] / scale[d] * dt**k / math.factorial(k)))
+        row += n
+    eq_rows, eq_cols, eq_vals = [np.concatenate(x) for x in (rows, cols, vals)]
+    b_eq = [np.zeros(row)]
+    ub_parts: list[tuple[FloatArray, FloatArray, FloatArray]] = []
+    b_ub: list[FloatArray] = []
+    n_ub = 0
+    aux = n_base
+    extra_eq = []  # dense mode rows: (column indices, values)
+    for c in constraints:
+        lam = c.poles
+        x = lam * dt
+        phi1, phi2 = _phi12(x.astype(np.complex128))
+        decay = np.exp(lam[:, None] * dt * (n - 1 - idx)[None, :])
+        if order == 3:
+            coef_cols = ctrl0 + idx
+            coef = decay * (dt * phi1)[:, None] * scale[3]
+            col_all = coef_cols
+            coef_all = coef
+        else:
+            col_all = np.concatenate([state(3)[:-1], ctrl0 + idx])
+            coef_all = np.concatenate(
+                [
+                    decay * (dt * phi1)[:, None] * scale[3],
+                    decay * (dt * dt * phi2)[:, None] * scale[4],
+                ],
+                axis=1,
+            )
+        if c.bound is None:
+            for part in (coef_all.real, coef_all.imag):
+                for k in range(lam.size):
+                    values = part[k] / np.max(np.abs(part[k]))
+                    extra_eq.append((col_all, values, -1))
+        else:
+            radius = c.bound * np.abs(lam) * lam.imag  # |lambda z| <= bound * omega_d * |lambda|
+            for k in range(lam.size):
+                for part, shift in ((coef_all.real, 0), (coef_all.imag, 1)):
+                    extra_eq.append((col_all, part[k] / radius[k], aux + 2 * k + shift))
+            theta = 2.0 * np.pi * np.arange(POLYGON_SIDES) / POLYGON_SIDES
+            for k in range(lam.size):
+                r_idx = n_ub + np.arange(POLYGON_SIDES)
+                ub_parts.append(
+                    (
+                        np.concatenate([r_idx, r_idx]).astype(np.float64),
+                        np.concatenate(
+                            [
+                                np.full(POLYGON_SIDES, aux + 2 * k),
+                                np.full(POLYGON_SIDES, aux + 2 * k + 1),
+                            ]
+                        ).astype(np.float64),
+                        np.concatenate([np.cos(theta), np.sin(theta)]),
+                    )
+                )
+                b_ub.append(np.full(POLYGON_SIDES, math.cos(math.pi / POLYGON_SIDES)))
+                n_ub += POLYGON_SIDES
+            aux += 2 * lam.size
+    dense_rows = []
+    dense_cols = []
+    dense_vals = []
+    for k, (col, values, aux_col) in enumerate(extra_eq):
+        r = row + k
+        dense_rows.append(np.full(col.size, r))
+        dense_cols.append(col)
+        dense_vals.append(values)
+        if aux_col >= 0:
+            dense_rows.append(np.array([r]))
+            dense_cols.append(np.array([aux_col]))
+            dense_vals.append(np.array([-1.0]))
+    n_eq = row + len(extra_eq)
+    b_eq.append(np.zeros(len(extra_eq)))
+    if dense_rows:
+        eq_rows = np.concatenate([eq_rows, *dense_rows])
+        eq_cols = np.concatenate([eq_cols, *dense_cols])
+        eq_vals = np.concatenate([eq_vals, *dense_vals])
+    a_eq = sp.csr_array((eq_vals, (eq_rows, eq_cols)), shape=(n_eq, n_var))
+    cost = np.zeros(n_var)
+    if objective == "time":
+        cost[state(0)] = -1.0 / n
+    elif objective == "effort":
+        t_idx = n_base + n_aux + idx
+        cost[t_idx] = 1.0 / n
+        r_idx = n_ub + np.arange(2 * n)
+        ub_parts.append(
+            (
+                np.concatenate([r_idx, r_idx]).astype(np.float64),
+                np.concatenate([ctrl0 + idx, ctrl0 + idx, t_idx, t_idx]).astype(np.float64),
+                np.concatenate([np.ones(n), -np.ones(n), -np.ones(2 * n)]),
+            )
+        )
+        b_ub.append(np.zeros(2 * n))
+        n_ub += 2 * n
+    elif objective == "velocity":
+        w = n_var - 1
+        cost[w] = 1.0
+        v_idx = state(1)
+        r_idx = n_ub + np.arange(2 * (n + 1))
+        ub_parts.append(
+            (
+                np.concatenate([r_idx, r_idx]).astype(np.float64),
+                np.concatenate([v_idx, v_idx, np.full(2 * (n + 1), w)]).astype(np.float64),
+                np.concatenate([np.ones(n + 1), -np.ones(n + 1), -np.ones(2 * (n + 1))]),
+            )
+        )
+        b_ub.append(np.zeros(2 * (n + 1)))
+        n_ub += 2 * (n + 1)
+    lower = np.full(n_var, -1.0)
+    upper = np.full(n_var, 1.0)
+    lower[state(0)] = -np.inf
+    upper[state(0)] = np.inf
+    lower[n_base:] = -np.inf
+    upper[n_base:] = np.inf
+    for d in range(order):
+        i0, i1 = state(d)[0], state(d)[-1]
+        lower[i0] = upper[i0] = 0.0
+        lower[i1] = upper[i1] = 1.0 if d == 0 else 0.0
+    if objective == "velocity":
+        lower[-1], upper[-1] = 0.0, 1.0
+    if objective == "effort":
+        lower[n_base + n_aux :], upper[n_base + n_aux :] = 0.0, 1.0
+    a_ub = None
+    ub = None
+    if ub_parts:
+        r_all = np.concatenate([p[0] for p in ub_parts]).astype(np.intp)
+        c_all = np.concatenate([p[1] for p in ub_parts]).astype(np.intp)
+        v_all = np.concatenate([p[2] for p in ub_parts])
+        a_ub = sp.csr_array((v_all, (r_all, c_all)), shape=(n_ub, n_var))
+        ub = np.concatenate(b_ub)
+    result = linprog(
+        cost,
+        A_ub=a_ub,
+        b_ub=ub,
+        A_eq=a_eq,
+        b_eq=np.concatenate(b_eq),
+        bounds=np.stack([lower, upper], axis=1),
+        method="highs",
+    )
+    if result.status != _OPTIMAL:
+        return None
+    control = np.asarray(result.x[ctrl0 : ctrl0 + n], dtype=np.float64) * scale[order]
+    return GridProfile(duration=float(duration), control=control, order=order)
+
+
+def minimal_grid_duration(
+    distance: float,
+    limits: Sequence[float],
+    constraints: Sequence[ModeRows],
+    lower: float,
+    upper: float,
+    intervals: int,
+    rtol: float,
+) -> GridProfile:
+    """Bisect the duration between an infeasible ``lower`` and a feasible ``upper``.
+
+    Returns the "time" solution at the smallest feasible duration found (to ``rtol``
+    relative); at ``upper`` itself if every trial fails (``upper`` must be feasible
+    in continuous time, as the shaped profile that gives it is).
+    """
+    lo, hi = lower, upper
+    while (hi - lo) > rtol * hi:
+        mid = 0.5 * (lo + hi)
+        if grid_lp(distance, limits, constraints, mid, intervals, "none") is None:
+            lo = mid
+        else:
+            hi = mid
+    best = grid_lp(distance, limits, constraints, hi, intervals, "time")
+    grow = 1.0
+    while best is None and grow < 1.5:
+        grow *= 1.0 + 10.0 * rtol
+        best = grid_lp(distance, limits, constraints, hi * grow, intervals, "time")
+    if best is None:
+        raise ArithmeticError("the grid LP found no feasible duration")
+    return best
