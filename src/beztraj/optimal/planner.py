@@ -1,0 +1,258 @@
+r"""Plan a multi-joint motion of the ``optimal`` family: the dispatch over the joint solvers.
+
+- Without ``max_snap`` and modes every joint is the time-optimal 7-segment profile
+  (:mod:`beztraj.optimal.seven_segment`, closed form, vectorized over joints).
+- With ``max_snap`` or modes, each joint is solved by
+  :func:`beztraj.optimal.vibration.solve_joint` (snap-limited and/or
+  vibration-constrained, exact switch times).
+
+Time synchronization (``sync="time"``) re-solves every joint at the common duration
+``T = max_k T_k`` (not a time stretch: each joint keeps full jerk where it can).
+With modes a joint need not be feasible at every longer duration, so the common
+duration is searched upward from the slowest joint until every joint is feasible.
+``sync="phase"`` moves all joints along one normalized profile ``s(t)``,
+``q_k = q_{0,k} + D_k s(t)`` (a straight line in joint space), planned under the
+tightest normalized limits ``min_k limit_k / |D_k|``; it is offered for the
+7-segment case.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from beztraj.errors import InputError
+from beztraj.modes import Mode, as_modes
+from beztraj.optimal.segments import InfeasibleProfileError, Segments
+from beztraj.optimal.seven_segment import (
+    segments_from_timing,
+    time_optimal_timing,
+    timing_of_duration,
+)
+from beztraj.optimal.trajectory import OptimalMotion, pad_segments
+from beztraj.problem import Problem, as_limit
+
+__all__ = ["OPTIMAL_SYNC_MODES", "plan_optimal", "joint_modes"]
+
+FloatArray = NDArray[np.float64]
+
+#: Synchronization modes of this family.
+OPTIMAL_SYNC_MODES = ("time", "phase")
+#: First step of the upward search for a common duration every joint meets, relative
+#: to the slowest joint's own duration; it doubles after every failure.
+_SEARCH_FIRST_STEP = 1e-6
+#: Steps of that search before giving up (the step then exceeds 2^60 * 1e-6: a plan
+#: that fails so far is a bug, since a shaped 7-segment profile always exists).
+_SEARCH_STEPS = 60
+
+
+def joint_modes(problem: Problem, modes: Iterable[Mode]) -> tuple[tuple[Mode, ...], ...]:
+    """The modes that apply to each joint, after checking that every named joint exists.
+
+    Examples
+    --------
+    >>> from beztraj.problem import make_problem
+    >>> p = make_problem([0, 0], [1, 1], [1, 1], [1, 1], [1, 1], joint_names=["x", "y"])
+    >>> [len(m) for m in joint_modes(p, [Mode(10.0, joints=("y",)), Mode(20.0)])]
+    [1, 2]
+    """
+    out: list[list[Mode]] = [[] for _ in range(problem.n_dof)]
+    names = problem.joint_names
+    for i, mode in enumerate(modes):
+        if mode.joints is not None:
+            for item in mode.joints:
+                if isinstance(item, str) and item not in names:
+                    raise InputError(f"modes[{i}].joints: {item!r} is not a joint name")
+                if not isinstance(item, str) and not 0 <= item < problem.n_dof:
+                    raise InputError(
+                        f"modes[{i}].joints: index {item} is out of range ({problem.n_dof} joints)"
+                    )
+        for k in range(problem.n_dof):
+            if mode.applies_to(k, names[k]):
+                out[k].append(mode)
+    return tuple(tuple(m) for m in out)
+
+
+def _check_sync(sync: object) -> str:
+    if not isinstance(sync, str) or sync not in OPTIMAL_SYNC_MODES:
+        raise InputError(f"sync: must be one of {', '.join(OPTIMAL_SYNC_MODES)}, got {sync!r}")
+    return sync
+
+
+def plan_optimal(
+    problem: Problem,
+    max_snap: ArrayLike | None = None,
+    modes: Iterable[Mode] | Mode | None = (),
+    sync: str = "time",
+) -> OptimalMotion:
+    """Plan the time-optimal motion of the ``optimal`` family for a validated problem.
+
+    Parameters
+    ----------
+    problem : Problem
+        Start, goal and v/a/j limits (see :func:`beztraj.problem.make_problem`).
+    max_snap : array_like, shape (n_dof,) or scalar, optional
+        Snap limit per joint, units/s⁴, ``> 0``: the jerk becomes continuous.
+    modes : sequence of Mode, optional
+        Vibration modes the motion must leave at rest (each applies to every joint
+        unless it names its joints).
+    sync : {"time", "phase"}
+        Time synchronization (each joint re-solved at the common duration) or phase
+        synchronization (one normalized profile; the 7-segment case only).
+
+    Returns
+    -------
+    OptimalMotion
+        Certified peaks within the limits.
+
+    Raises
+    ------
+    InputError
+        Naming the bad field.
+
+    Examples
+    --------
+    >>> from beztraj.problem import make_problem
+    >>> m = plan_optimal(make_problem([0.0, 0.0], [1.0, 0.2], [1.0, 1.0], [2.0, 2.0], [5.0, 5.0]))
+    >>> round(m.duration, 6), m.joint_durations.round(6).tolist()
+    (1.9, [1.9, 1.085767])
+    """
+    sync = _check_sync(sync)
+    n = problem.n_dof
+    snap = (
+        None
+        if max_snap is None
+        else as_limit(
+            "max_snap", np.broadcast_to(max_snap, (n,)) if np.ndim(max_snap) == 0 else max_snap, n
+        )
+    )
+    mode_tuple = as_modes(modes)
+    per_joint = joint_modes(problem, mode_tuple)
+    if snap is None and not mode_tuple:
+        return _plan_seven_segment(problem, sync)
+    if sync == "phase":
+        raise InputError(
+            "sync: 'phase' is available for profile 'optimal' only without max_snap and modes"
+        )
+    return _plan_solved(problem, snap, per_joint, mode_tuple)
+
+
+def _plan_seven_segment(problem: Problem, sync: str) -> OptimalMotion:
+    """Every joint a 7-segment profile, time- or phase-synchronized (closed form)."""
+    dist = np.abs(problem.displacement)
+    v, a, j = problem.max_velocity, problem.max_acceleration, problem.max_jerk
+    own = time_optimal_timing(dist, v, a, j)
+    own_durations = 4.0 * own[0] + 2.0 * own[1] + own[2]
+    if sync == "phase":
+        moving = dist > 0.0
+        if not np.any(moving):
+            return _seven_segment_motion(problem, own, j, own_durations, sync)
+        with np.errstate(divide="ignore"):
+            scale = np.where(moving, dist, 1.0)
+            limits = [float(np.min(np.where(moving, x / scale, math.inf))) for x in (v, a, j)]
+        path = time_optimal_timing(1.0, *limits)
+        timing = tuple(np.where(moving, x, 0.0) for x in (path[0], path[1], path[2])) + (
+            dist * path[3],
+            dist * path[4],
+        )
+        return _seven_segment_motion(problem, timing, dist * limits[2], own_durations, sync)
+    duration = float(own_durations.max())
+    timing = timing_of_duration(dist, v, a, j, duration)
+    return _seven_segment_motion(problem, timing, j, own_durations, sync)
+
+
+def _seven_segment_motion(
+    problem: Problem,
+    timing: tuple[FloatArray, ...],
+    jerk: FloatArray,
+    own_durations: FloatArray,
+    sync: str,
+) -> OptimalMotion:
+    t_j, t_a, t_c = timing[0], timing[1], timing[2]
+    h, jerk0, snap = segments_from_timing(t_j, t_a, t_c, jerk)
+    moving = t_j > 0.0
+    # The 7-segment profile's suprema in closed form: cruise velocity, plateau (or
+    # pulse-top) acceleration, and the jerk of the pulses.
+    peaks = np.stack([timing[3], timing[4], np.where(moving, jerk, 0.0), np.zeros_like(t_j)])
+    return OptimalMotion(problem, h, jerk0, snap, own_durations, sync=sync, peaks=peaks)
+
+
+def _solve(
+    distance: float,
+    limits: tuple[float, float, float],
+    snap: float | None,
+    modes: tuple[Mode, ...],
+    duration: float | None,
+) -> Segments:
+    # Imported here: the vibration-constrained solver needs scipy's LP, which a
+    # 7-segment plan does not.
+    from beztraj.optimal.vibration import solve_joint
+
+    return solve_joint(distance, *limits, snap=snap, modes=modes, duration=duration)
+
+
+def _plan_solved(
+    problem: Problem,
+    snap: FloatArray | None,
+    per_joint: tuple[tuple[Mode, ...], ...],
+    modes: tuple[Mode, ...],
+) -> OptimalMotion:
+    """Each joint by the snap/vibration solver, then synchronized by re-solving."""
+    dist = np.abs(problem.displacement)
+    n = problem.n_dof
+    limits = [
+        (
+            float(problem.max_velocity[k]),
+            float(problem.max_acceleration[k]),
+            float(problem.max_jerk[k]),
+        )
+        for k in range(n)
+    ]
+    joint_snap = [None if snap is None else float(snap[k]) for k in range(n)]
+    own: list[Segments | None] = [None] * n
+    own_durations = np.zeros(n)
+    for k in range(n):
+        if dist[k] > 0.0:
+            seg = _solve(float(dist[k]), limits[k], joint_snap[k], per_joint[k], None)
+            own[k] = seg
+            own_durations[k] = seg.duration
+    duration = float(own_durations.max())
+    step = _SEARCH_FIRST_STEP * duration
+    for _ in range(_SEARCH_STEPS):
+        try:
+            profiles = [
+                _synchronized(
+                    own[k], float(dist[k]), limits[k], joint_snap[k], per_joint[k], duration
+                )
+                for k in range(n)
+            ]
+        except InfeasibleProfileError:
+            duration += step
+            step *= 2.0
+            continue
+        h, jerk0, snap_rows = pad_segments([(s.h, s.jerk0, s.snap) for s in profiles])
+        return OptimalMotion(
+            problem, h, jerk0, snap_rows, own_durations, sync="time", max_snap=snap, modes=modes
+        )
+    raise RuntimeError(
+        "no common duration found for the vibration-constrained joints; this is a bug"
+    )
+
+
+def _synchronized(
+    own: Segments | None,
+    distance: float,
+    limits: tuple[float, float, float],
+    snap: float | None,
+    modes: tuple[Mode, ...],
+    duration: float,
+) -> Segments:
+    """Joint's profile lasting ``duration``: its own when it is the slowest."""
+    if own is None:
+        return Segments.from_arrays(np.zeros(0), np.zeros(0), np.zeros(0))
+    if own.duration >= duration:
+        return own
+    return _solve(distance, limits, snap, modes, duration)
