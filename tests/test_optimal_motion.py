@@ -166,3 +166,19 @@ def test_bad_input_names_the_field() -> None:
         plan_optimal(problem, modes=[Mode(10.0, joints=(2,))])
     with pytest.raises(InputError, match="^modes: "):
         plan_optimal(problem, modes=[3.0])  # type: ignore[list-item]
+
+
+def test_few_joint_path_agrees_with_the_array_path() -> None:
+    """The float-arithmetic single plan and the vectorized one give the same motion."""
+    from beztraj.optimal import planner
+
+    rng = np.random.default_rng(21)
+    for _ in range(200):
+        problem = _random_problem(rng, int(rng.integers(1, 9)))
+        few = planner._plan_seven_segment_few(problem)
+        arrays = planner._plan_seven_segment_arrays(problem, "time")
+        assert few.duration == pytest.approx(arrays.duration, rel=1e-15)
+        np.testing.assert_allclose(few.h, arrays.h, rtol=1e-13, atol=1e-15 * few.duration)
+        np.testing.assert_array_equal(few.jerk0, arrays.jerk0)
+        np.testing.assert_allclose(few._peaks, arrays._peaks, rtol=1e-13, atol=0.0)
+        np.testing.assert_allclose(few.joint_durations, arrays.joint_durations, rtol=1e-15)

@@ -28,6 +28,8 @@ from beztraj.errors import InputError
 from beztraj.modes import Mode, as_modes
 from beztraj.optimal.segments import InfeasibleProfileError, Segments
 from beztraj.optimal.seven_segment import (
+    joint_timing,
+    joint_timing_of_duration,
     segments_from_timing,
     time_optimal_timing,
     timing_of_duration,
@@ -39,6 +41,9 @@ __all__ = ["OPTIMAL_SYNC_MODES", "plan_optimal", "joint_modes"]
 
 FloatArray = NDArray[np.float64]
 
+#: Up to this many joints a single 7-segment plan runs in float arithmetic (numpy's
+#: per-call overhead exceeds the arithmetic below about a dozen joints).
+_FEW_JOINTS = 8
 #: Synchronization modes of this family.
 OPTIMAL_SYNC_MODES = ("time", "phase")
 #: First step of the upward search for a common duration every joint meets, relative
@@ -140,8 +145,57 @@ def plan_optimal(
     return _plan_solved(problem, snap, per_joint, mode_tuple)
 
 
+def _plan_seven_segment_few(problem: Problem) -> OptimalMotion:
+    """:func:`_plan_seven_segment` with ``sync="time"`` in float arithmetic, joint by joint.
+
+    The same closed forms (:func:`~beztraj.optimal.seven_segment.joint_timing`) without
+    array overhead, for a single plan of a few joints.
+    """
+    rows = zip(
+        problem.start.tolist(),
+        problem.goal.tolist(),
+        problem.max_velocity.tolist(),
+        problem.max_acceleration.tolist(),
+        problem.max_jerk.tolist(),
+        strict=True,
+    )
+    joints = [(abs(q1 - q0), v, a, j) for q0, q1, v, a, j in rows]
+    own = [joint_timing(*joint) for joint in joints]
+    own_durations = [4.0 * x[0] + 2.0 * x[1] + x[2] for x in own]
+    duration = max(own_durations)
+    table = []
+    for (d, v, a, j), mine, own_duration in zip(joints, own, own_durations, strict=True):
+        timing = (
+            mine if own_duration >= duration else joint_timing_of_duration(d, v, a, j, duration)
+        )
+        t_j, t_a, t_c, v_p, a_p = timing
+        jk = j if t_j > 0.0 else 0.0
+        # One row: h (7), jerk0 (7), the peaks |v|, |a|, |j|, |snap| and the own duration.
+        table.append(
+            (t_j, t_a, t_j, t_c, t_j, t_a, t_j, jk, 0.0, -jk, 0.0, -jk, 0.0, jk)
+            + (v_p, a_p, jk, 0.0, own_duration)
+        )
+    block = np.array(table) + 0.0
+    return OptimalMotion.from_trusted(
+        problem,
+        block[:, :7],
+        block[:, 7:14],
+        np.zeros((len(table), 7)),
+        block[:, 18],
+        block[:, 14:18].T,
+        duration,
+    )
+
+
 def _plan_seven_segment(problem: Problem, sync: str) -> OptimalMotion:
     """Every joint a 7-segment profile, time- or phase-synchronized (closed form)."""
+    if sync == "time" and problem.n_dof <= _FEW_JOINTS:
+        return _plan_seven_segment_few(problem)
+    return _plan_seven_segment_arrays(problem, sync)
+
+
+def _plan_seven_segment_arrays(problem: Problem, sync: str) -> OptimalMotion:
+    """:func:`_plan_seven_segment` on arrays, vectorized over joints."""
     dist = np.abs(problem.displacement)
     v, a, j = problem.max_velocity, problem.max_acceleration, problem.max_jerk
     own = time_optimal_timing(dist, v, a, j)
@@ -161,7 +215,7 @@ def _plan_seven_segment(problem: Problem, sync: str) -> OptimalMotion:
         return _seven_segment_motion(problem, timing, dist * limits[2], own_durations, sync)
     duration = float(own_durations.max())
     timing = timing_of_duration(dist, v, a, j, duration)
-    return _seven_segment_motion(problem, timing, j, own_durations, sync)
+    return _seven_segment_motion(problem, timing, j, own_durations, sync, duration)
 
 
 def _seven_segment_motion(
@@ -170,13 +224,17 @@ def _seven_segment_motion(
     jerk: FloatArray,
     own_durations: FloatArray,
     sync: str,
+    duration: float | None = None,
 ) -> OptimalMotion:
+    """The motion of 7-segment timings; time-synchronized to ``duration`` when given."""
     t_j, t_a, t_c = timing[0], timing[1], timing[2]
     h, jerk0, snap = segments_from_timing(t_j, t_a, t_c, jerk)
     moving = t_j > 0.0
     # The 7-segment profile's suprema in closed form: cruise velocity, plateau (or
     # pulse-top) acceleration, and the jerk of the pulses.
     peaks = np.stack([timing[3], timing[4], np.where(moving, jerk, 0.0), np.zeros_like(t_j)])
+    if duration is not None:
+        return OptimalMotion.from_trusted(problem, h, jerk0, snap, own_durations, peaks, duration)
     return OptimalMotion(problem, h, jerk0, snap, own_durations, sync=sync, peaks=peaks)
 
 

@@ -25,8 +25,12 @@ import math
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from beztraj._compat import cbrt
+
 __all__ = [
     "SEGMENT_COUNT",
+    "joint_timing",
+    "joint_timing_of_duration",
     "seven_segment",
     "segments_from_timing",
     "time_optimal_timing",
@@ -215,6 +219,91 @@ def timing_of_duration(
         np.where(slower, v_new, own[3]),
         np.where(slower, a_p, own[4]),
     )
+
+
+def joint_timing(
+    distance: float, max_velocity: float, max_acceleration: float, jerk_gain: float
+) -> tuple[float, float, float, float, float]:
+    """:func:`time_optimal_timing` for one joint in float arithmetic (the few-joint path).
+
+    The same closed form, case by case, without array overhead; it agrees with
+    the array function to an ulp (the cube root is the C library's).
+
+    Examples
+    --------
+    >>> [round(x, 9) for x in joint_timing(0.8, 1.24, 6.0, 80.0)]
+    [0.075, 0.131666667, 0.363494624, 1.24, 6.0]
+    """
+    d, v, a, g = distance, max_velocity, max_acceleration, jerk_gain
+    if d <= 0.0:
+        return 0.0, 0.0, 0.0, 0.0, 0.0
+    if v * g >= a * a:
+        t_j, t_a = a / g, v / a - a / g
+    else:
+        t_j, t_a = math.sqrt(v / g), 0.0
+    accel_distance = v * (2.0 * t_j + t_a) / 2.0
+    if 2.0 * accel_distance <= d:
+        return t_j, max(t_a, 0.0), max((d - 2.0 * accel_distance) / v, 0.0), v, g * t_j
+    t_j = a / g
+    v_p = 2.0 * d / (t_j + math.sqrt(t_j * t_j + 4.0 * d / a))
+    t_a = v_p / a - t_j
+    if t_a >= 0.0:
+        return t_j, t_a, 0.0, v_p, a
+    t_j = cbrt(d / (2.0 * g))
+    return t_j, 0.0, 0.0, g * t_j * t_j, g * t_j
+
+
+def joint_timing_of_duration(
+    distance: float,
+    max_velocity: float,
+    max_acceleration: float,
+    max_jerk: float,
+    duration: float,
+) -> tuple[float, float, float, float, float]:
+    """:func:`timing_of_duration` for one joint in float arithmetic (the few-joint path).
+
+    Examples
+    --------
+    >>> t_j, t_a, t_c, v_p, a_p = joint_timing_of_duration(0.8, 1.24, 6.0, 80.0, 1.2)
+    >>> round(4 * t_j + 2 * t_a + t_c, 12), round(v_p, 6)
+    (1.2, 0.807779)
+    """
+    d, v, a, j, big_t = distance, max_velocity, max_acceleration, max_jerk, duration
+    own = joint_timing(d, v, a, j)
+    if d <= 0.0 or big_t <= 4.0 * own[0] + 2.0 * own[1] + own[2]:
+        return own
+    use_plateau = own[3] >= a * a / j and big_t < d * j / (a * a) + 2.0 * a / j
+    if use_plateau:
+        span = big_t - a / j
+        v_new = 2.0 * d / (span + math.sqrt(max(span * span - 4.0 * d / a, 0.0)))
+    else:
+        root_j = math.sqrt(j)
+        w = _smaller_cubic_root_one(-big_t * root_j / 2.0, d * root_j / 2.0)
+        v_new = w * w
+    if not (math.isfinite(v_new) and v_new > 0.0):
+        v_new = own[3]
+    v_new = min(v_new, own[3])
+    t_j = a / j if use_plateau else math.sqrt(v_new / j)
+    t_a = v_new / a - a / j if use_plateau else 0.0
+    return t_j, max(t_a, 0.0), max(big_t - 4.0 * t_j - 2.0 * t_a, 0.0), v_new, j * t_j
+
+
+def _smaller_cubic_root_one(b: float, d: float) -> float:
+    """:func:`_smaller_cubic_root` of floats (the few-joint path)."""
+    p = -b * b / 3.0
+    q = 2.0 * b**3 / 27.0 + d
+    arg = min(max(1.5 * q / p * math.sqrt(-3.0 / p), -1.0), 1.0) if p < 0.0 else 1.0
+    root = (
+        2.0 * math.sqrt(-p / 3.0) * math.cos(math.acos(arg) / 3.0 - 2.0 * math.pi / 3.0) - b / 3.0
+    )
+    for _ in range(_NEWTON_POLISH):
+        slope = root * (3.0 * root + 2.0 * b)
+        if slope == 0.0:
+            break
+        step = (root * root * (root + b) + d) / slope
+        if math.isfinite(step):
+            root -= step
+    return root
 
 
 def segments_from_timing(

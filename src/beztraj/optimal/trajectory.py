@@ -184,6 +184,43 @@ class OptimalMotion(Motion):
         set_(self, "_peaks", frozen_array(peaks))
         set_(self, "_range", [])
 
+    @classmethod
+    def from_trusted(
+        cls,
+        problem: Problem,
+        h: FloatArray,
+        jerk0: FloatArray,
+        snap: FloatArray,
+        joint_durations: FloatArray,
+        peaks: FloatArray,
+        duration: float,
+    ) -> OptimalMotion:
+        """A time-synchronized motion from arrays the planner owns (no copies, no checks).
+
+        The arrays, of the shapes of :class:`OptimalMotion`'s parameters, are made
+        read-only and kept (views of one block the planner made are fine); ``peaks``
+        must be certified and ``duration`` the longest joint's.
+        """
+        self = cls.__new__(cls)
+        set_ = object.__setattr__
+        for array in (h, jerk0, snap, joint_durations, peaks):
+            array.setflags(write=False)
+        factors = joint_durations / duration if duration > 0.0 else np.zeros_like(joint_durations)
+        factors.setflags(write=False)
+        set_(self, "problem", problem)
+        set_(self, "h", h)
+        set_(self, "jerk0", jerk0)
+        set_(self, "snap", snap)
+        set_(self, "joint_durations", joint_durations)
+        set_(self, "sync_factors", factors)
+        set_(self, "sync", "time")
+        set_(self, "max_snap", None)
+        set_(self, "modes", ())
+        set_(self, "_duration", duration)
+        set_(self, "_peaks", peaks)
+        set_(self, "_range", [])
+        return self
+
     def __setattr__(self, name: str, value: object) -> None:
         raise AttributeError(f"{type(self).__name__} is immutable; cannot set {name!r}")
 
@@ -294,10 +331,10 @@ class OptimalMotion(Motion):
                 continue
             sign = 1.0 if dist[k] > 0.0 else -1.0
             state = sg.evaluate(self.h[k], self.jerk0[k], self.snap[k], flat)
-            ended = flat >= float(np.sum(self.h[k]))
+            ended = flat >= min(float(np.sum(self.h[k])), self.duration)
             # After the joint's own end: the goal itself.
             out[0, :, k] = np.where(ended, goal[k], _position(state[0], start[k], goal[k]))
-            out[1:, :, k] = sign * state[1:4] + 0.0
+            out[1:, :, k] = np.where(ended, 0.0, sign * state[1:4]) + 0.0
         shape = t.shape + (self.n_dof,)
         return (
             out[0].reshape(shape),
