@@ -8,8 +8,10 @@ r"""Plan a multi-joint motion of the ``optimal`` family: the dispatch over the j
 
 Time synchronization (``sync="time"``) re-solves every joint at the common duration
 ``T = max_k T_k`` (not a time stretch: each joint keeps full jerk where it can).
-With modes a joint need not be feasible at every longer duration, so the common
-duration is searched upward from the slowest joint until every joint is feasible.
+With modes a joint is feasible at every longer duration: the joint solver falls
+back to a shaped profile of that duration, or to its own optimum followed by rest
+(the mode is left at rest at its own end and stays so), so the slowest joint's
+duration is the common one.
 ``sync="phase"`` moves all joints along one normalized profile ``s(t)``,
 ``q_k = q_{0,k} + D_k s(t)`` (a straight line in joint space), planned under the
 tightest normalized limits ``min_k limit_k / |D_k|``; it is offered for the
@@ -26,7 +28,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from beztraj.errors import InputError
 from beztraj.modes import Mode, as_modes
-from beztraj.optimal.segments import InfeasibleProfileError, Segments
+from beztraj.optimal.segments import Segments
 from beztraj.optimal.seven_segment import (
     joint_timing,
     joint_timing_of_duration,
@@ -46,12 +48,6 @@ FloatArray = NDArray[np.float64]
 _FEW_JOINTS = 8
 #: Synchronization modes of this family.
 OPTIMAL_SYNC_MODES = ("time", "phase")
-#: First step of the upward search for a common duration every joint meets, relative
-#: to the slowest joint's own duration; it doubles after every failure.
-_SEARCH_FIRST_STEP = 1e-6
-#: Steps of that search before giving up (the step then exceeds 2^60 * 1e-6: a plan
-#: that fails so far is a bug, since a shaped 7-segment profile always exists).
-_SEARCH_STEPS = 60
 
 
 def joint_modes(problem: Problem, modes: Iterable[Mode]) -> tuple[tuple[Mode, ...], ...]:
@@ -249,7 +245,7 @@ def _solve(
     # 7-segment plan does not.
     from beztraj.optimal.vibration import solve_joint
 
-    return solve_joint(distance, *limits, snap=snap, modes=modes, duration=duration)
+    return solve_joint(distance, *limits, max_snap=snap, modes=modes, duration=duration)
 
 
 def _plan_solved(
@@ -278,25 +274,13 @@ def _plan_solved(
             own[k] = seg
             own_durations[k] = seg.duration
     duration = float(own_durations.max())
-    step = _SEARCH_FIRST_STEP * duration
-    for _ in range(_SEARCH_STEPS):
-        try:
-            profiles = [
-                _synchronized(
-                    own[k], float(dist[k]), limits[k], joint_snap[k], per_joint[k], duration
-                )
-                for k in range(n)
-            ]
-        except InfeasibleProfileError:
-            duration += step
-            step *= 2.0
-            continue
-        h, jerk0, snap_rows = pad_segments([(s.h, s.jerk0, s.snap) for s in profiles])
-        return OptimalMotion(
-            problem, h, jerk0, snap_rows, own_durations, sync="time", max_snap=snap, modes=modes
-        )
-    raise RuntimeError(
-        "no common duration found for the vibration-constrained joints; this is a bug"
+    profiles = [
+        _synchronized(own[k], float(dist[k]), limits[k], joint_snap[k], per_joint[k], duration)
+        for k in range(n)
+    ]
+    h, jerk0, snap_rows = pad_segments([(s.h, s.jerk0, s.snap) for s in profiles])
+    return OptimalMotion(
+        problem, h, jerk0, snap_rows, own_durations, sync="time", max_snap=snap, modes=modes
     )
 
 

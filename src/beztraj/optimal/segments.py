@@ -35,7 +35,6 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 __all__ = [
-    "InfeasibleProfileError",
     "ProfilePeaks",
     "Segments",
     "certified_peaks",
@@ -50,16 +49,6 @@ FloatArray = NDArray[np.float64]
 #: Bisection steps for a velocity root inside a monotone piece of a segment: 64
 #: halvings take any bracket in [0, h] down to the spacing of floats.
 _ROOT_BISECTIONS = 64
-
-
-class InfeasibleProfileError(ArithmeticError):
-    """No profile meets the constraints at the duration asked for.
-
-    Raised by a joint solver given a fixed duration (time synchronization with
-    vibration constraints, where a longer duration is not automatically feasible);
-    the multi-joint planner then tries a longer common duration. Never raised to
-    the user: a vibration-constrained plan always exists.
-    """
 
 
 def knot_times(h: ArrayLike) -> FloatArray:
