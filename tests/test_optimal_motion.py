@@ -182,3 +182,42 @@ def test_few_joint_path_agrees_with_the_array_path() -> None:
         np.testing.assert_array_equal(few.jerk0, arrays.jerk0)
         np.testing.assert_allclose(few._peaks, arrays._peaks, rtol=1e-13, atol=0.0)
         np.testing.assert_allclose(few.joint_durations, arrays.joint_durations, rtol=1e-15)
+
+
+def _residual_by_ode(motion: OptimalMotion, joint: int, mode: Mode) -> float:
+    """Residual amplitude of ``mode`` driven by the joint's acceleration, by solve_ivp.
+
+    Independent of the planner's functional: integrates y'' + 2 xi w y' + w^2 y = a(t)
+    numerically, panel by panel between the motion's breakpoints.
+    """
+    from scipy.integrate import solve_ivp
+
+    w, xi = mode.natural_frequency, mode.damping_ratio
+
+    def rhs(t: float, y: np.ndarray) -> list[float]:
+        acc = float(motion.at_time(t)[2][joint])
+        return [y[1], acc - 2.0 * xi * w * y[1] - w * w * y[0]]
+
+    state = np.zeros(2)
+    cuts = motion.breakpoints
+    for lo, hi in zip(cuts[:-1], cuts[1:], strict=True):
+        if hi > lo:
+            # Inside a panel the acceleration is a polynomial (and it is continuous).
+            sol = solve_ivp(rhs, (lo, hi), state, method="DOP853", rtol=1e-12, atol=1e-16)
+            state = sol.y[:, -1]
+    wd = w * np.sqrt(1.0 - xi * xi)
+    return float(np.hypot(state[0], (state[1] + xi * w * state[0]) / wd))
+
+
+def test_synchronized_plan_with_a_mode_leaves_it_at_rest() -> None:
+    """Both joints, the slowest and the one re-solved at the common duration."""
+    mode = Mode(150.8, 0.03)
+    problem = make_problem([0.0, 0.0], [0.8, -0.3], [1.24, 1.0], [6.0, 6.0], [80.0, 80.0])
+    m = plan_optimal(problem, modes=[mode])
+    plain = plan_optimal(problem)
+    _within_limits(m)
+    assert m.duration <= 0.9275  # the issue's target on this stage
+    np.testing.assert_allclose(m.h.sum(axis=-1), m.duration, rtol=1e-12)
+    for joint in (0, 1):
+        unshaped = _residual_by_ode(plain, joint, mode)
+        assert _residual_by_ode(m, joint, mode) <= 1e-4 * unshaped
