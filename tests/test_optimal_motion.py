@@ -184,29 +184,19 @@ def test_few_joint_path_agrees_with_the_array_path() -> None:
         np.testing.assert_allclose(few.joint_durations, arrays.joint_durations, rtol=1e-15)
 
 
-def _residual_by_ode(motion: OptimalMotion, joint: int, mode: Mode) -> float:
-    """Residual amplitude of ``mode`` driven by the joint's acceleration, by solve_ivp.
+def _residual_by_simulation(motion: OptimalMotion, joint: int, mode: Mode) -> float:
+    """Residual peak-to-peak of ``mode`` over 1 s after the move, simulated by vibration.py.
 
-    Independent of the planner's functional: integrates y'' + 2 xi w y' + w^2 y = a(t)
-    numerically, panel by panel between the motion's breakpoints.
+    Independent of the planner's functional (:mod:`beztraj.optimal.residual`): the
+    base model's simulation samples the motion's acceleration (exact for the
+    piecewise-linear acceleration of bang-bang jerk) and also gives the amplitude by
+    Gauss-Legendre quadrature of the Duhamel integral; both must agree.
     """
-    from scipy.integrate import solve_ivp
+    from beztraj.vibration import BaseModel, residual_vibration
 
-    w, xi = mode.natural_frequency, mode.damping_ratio
-
-    def rhs(t: float, y: np.ndarray) -> list[float]:
-        acc = float(motion.at_time(t)[2][joint])
-        return [y[1], acc - 2.0 * xi * w * y[1] - w * w * y[0]]
-
-    state = np.zeros(2)
-    cuts = motion.breakpoints
-    for lo, hi in zip(cuts[:-1], cuts[1:], strict=True):
-        if hi > lo:
-            # Inside a panel the acceleration is a polynomial (and it is continuous).
-            sol = solve_ivp(rhs, (lo, hi), state, method="DOP853", rtol=1e-12, atol=1e-16)
-            state = sol.y[:, -1]
-    wd = w * np.sqrt(1.0 - xi * xi)
-    return float(np.hypot(state[0], (state[1] + xi * w * state[0]) / wd))
+    base = BaseModel(1.0, mode.natural_frequency, mode.damping_ratio)
+    result = residual_vibration(motion, base, joint=joint)
+    return max(result.peak_to_peak, result.peak_to_peak_closed_form)
 
 
 def test_synchronized_plan_with_a_mode_leaves_it_at_rest() -> None:
@@ -219,5 +209,21 @@ def test_synchronized_plan_with_a_mode_leaves_it_at_rest() -> None:
     assert m.duration <= 0.9275  # the issue's target on this stage
     np.testing.assert_allclose(m.h.sum(axis=-1), m.duration, rtol=1e-12)
     for joint in (0, 1):
-        unshaped = _residual_by_ode(plain, joint, mode)
-        assert _residual_by_ode(m, joint, mode) <= 1e-4 * unshaped
+        unshaped = _residual_by_simulation(plain, joint, mode)
+        assert _residual_by_simulation(m, joint, mode) <= 1e-4 * unshaped
+
+
+def test_phase_sync_with_a_mode_is_a_straight_line_at_rest() -> None:
+    mode = Mode(150.8, 0.03)
+    problem = make_problem([0.0, 1.0], [0.8, 0.7], [1.24, 1.0], [6.0, 6.0], [80.0, 80.0])
+    m = plan_optimal(problem, modes=[mode], sync="phase")
+    _within_limits(m)
+    t = np.linspace(0.0, m.duration, 301)
+    q = m.at_time(t)[0]
+    s = q[:, 0] / 0.8
+    np.testing.assert_allclose(q[:, 1], 1.0 - 0.3 * s, atol=1e-12)
+    plain = plan_optimal(problem, sync="phase")
+    for joint in (0, 1):
+        assert _residual_by_simulation(m, joint, mode) <= 1e-4 * _residual_by_simulation(
+            plain, joint, mode
+        )

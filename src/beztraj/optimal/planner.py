@@ -14,12 +14,13 @@ back to a shaped profile of that duration, or to its own optimum followed by res
 duration is the common one.
 ``sync="phase"`` moves all joints along one normalized profile ``s(t)``,
 ``q_k = q_{0,k} + D_k s(t)`` (a straight line in joint space), planned under the
-tightest normalized limits ``min_k limit_k / |D_k|``; it is offered for the
-7-segment case.
+tightest normalized limits ``min_k limit_k / |D_k|`` (and, with modes, under every
+mode of a moving joint).
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Iterable
 
@@ -102,7 +103,7 @@ def plan_optimal(
         unless it names its joints).
     sync : {"time", "phase"}
         Time synchronization (each joint re-solved at the common duration) or phase
-        synchronization (one normalized profile; the 7-segment case only).
+        synchronization (one normalized profile for all joints).
 
     Returns
     -------
@@ -135,9 +136,7 @@ def plan_optimal(
     if snap is None and not mode_tuple:
         return _plan_seven_segment(problem, sync)
     if sync == "phase":
-        raise InputError(
-            "sync: 'phase' is available for profile 'optimal' only without max_snap and modes"
-        )
+        return _plan_solved_phase(problem, snap, per_joint, mode_tuple)
     return _plan_solved(problem, snap, per_joint, mode_tuple)
 
 
@@ -281,6 +280,57 @@ def _plan_solved(
     h, jerk0, snap_rows = pad_segments([(s.h, s.jerk0, s.snap) for s in profiles])
     return OptimalMotion(
         problem, h, jerk0, snap_rows, own_durations, sync="time", max_snap=snap, modes=modes
+    )
+
+
+def _plan_solved_phase(
+    problem: Problem,
+    snap: FloatArray | None,
+    per_joint: tuple[tuple[Mode, ...], ...],
+    modes: tuple[Mode, ...],
+) -> OptimalMotion:
+    r"""Phase synchronization with a snap limit or modes: one normalized path ``s(t)``.
+
+    Joint ``k`` moves :math:`q_{0,k} + D_k s(t)`, so its velocity ... snap are
+    :math:`|D_k|` times the path's, and (the residual being linear in the input) so
+    is each mode's residual. The path is solved once under the tightest normalized
+    limits ``min_k limit_k / |D_k|`` over the moving joints and under every mode that
+    applies to a moving joint, with the band bound ``min_k bound_k / |D_k|`` over
+    those joints (:meth:`~beztraj.modes.Mode.residual_bound`; with the default bound,
+    which scales with the acceleration limit, it is the normalized path's own
+    default).
+    """
+    dist = np.abs(problem.displacement)
+    moving = dist > 0.0
+    n = problem.n_dof
+    if not np.any(moving):
+        zeros = np.zeros((n, 1))
+        return OptimalMotion(problem, zeros, zeros, zeros, np.zeros(n), sync="phase")
+    scale = dist[moving]
+    limits = (
+        float(np.min(problem.max_velocity[moving] / scale)),
+        float(np.min(problem.max_acceleration[moving] / scale)),
+        float(np.min(problem.max_jerk[moving] / scale)),
+    )
+    path_snap = None if snap is None else float(np.min(snap[moving] / scale))
+    path_modes = []
+    for mode in modes:
+        users = [k for k in np.flatnonzero(moving) if mode in per_joint[k]]
+        if users:
+            bound = min(
+                mode.residual_bound(float(problem.max_acceleration[k])) / dist[k] for k in users
+            )
+            path_modes.append(dataclasses.replace(mode, max_residual=bound, joints=None))
+    path = _solve(1.0, limits, path_snap, tuple(path_modes), None)
+    rows = [
+        (path.h, dist[k] * path.jerk0, dist[k] * path.snap) if moving[k] else ([0.0], [0.0], [0.0])
+        for k in range(n)
+    ]
+    h, jerk0, snap_rows = pad_segments(rows)
+    # Each joint's own duration under the shared path is the path's (phase sync).
+    own = np.where(moving, path.duration, 0.0)
+    return OptimalMotion(
+        problem, h, jerk0, snap_rows, own, sync="phase", max_snap=snap, modes=modes
     )
 
 

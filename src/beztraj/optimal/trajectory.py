@@ -87,7 +87,8 @@ class OptimalMotion(Motion):
     h, jerk0, snap : array_like, shape (n_dof, n)
         Each joint's segments for ``|D_k|`` (see :mod:`beztraj.optimal.segments`).
     joint_durations : array_like, shape (n_dof,)
-        Each joint's own minimal duration under its constraints, s.
+        Each joint's own minimal duration under its constraints, s (for phase
+        synchronization with ``max_snap`` or modes: the shared path's duration).
     sync : str
         ``"time"`` or ``"phase"``.
     max_snap : array_like, shape (n_dof,), optional
