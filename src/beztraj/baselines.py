@@ -35,7 +35,7 @@ from numpy.typing import ArrayLike, NDArray
 from beztraj import profile
 from beztraj.errors import InputError
 from beztraj.motion import Motion, WrappedMotion, frozen_array
-from beztraj.optimal.seven_segment import time_optimal_timing
+from beztraj.optimal.seven_segment import joint_timing
 from beztraj.problem import as_limit, as_vector, make_problem
 
 __all__ = [
@@ -89,8 +89,7 @@ def s_curve_timing(
     amplitude ``J``. Then ``v_p = a_p (t_j + t_a)`` and the phase covers
     ``v_p (2 t_j + t_a) / 2`` (its acceleration is symmetric). The largest
     feasible ``v_p`` gives the minimal time. The closed form is the ``optimal``
-    family's (:func:`beztraj.optimal.seven_segment.time_optimal_timing`), here for
-    one joint.
+    family's (:func:`beztraj.optimal.seven_segment.joint_timing`).
 
     Parameters
     ----------
@@ -113,9 +112,7 @@ def s_curve_timing(
     >>> round(4 * t_j + 2 * t_a + t_c, 6), v_p, a_p
     (0.926828, 1.24, 6.0)
     """
-    timing = time_optimal_timing(distance, max_velocity, max_acceleration, jerk_gain)
-    t_j, t_a, t_c, v_p, a_p = (float(x) for x in timing)
-    return t_j, t_a, t_c, v_p, a_p
+    return joint_timing(distance, max_velocity, max_acceleration, jerk_gain)
 
 
 def _segment_state(
