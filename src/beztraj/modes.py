@@ -117,7 +117,7 @@ class Mode:
                 raise InputError(f"max_residual: must be a finite number > 0, got {bound!r}")
             set_(self, "max_residual", bound)
         if self.joints is not None:
-            joints = self.joints
+            joints: object = self.joints
             if isinstance(joints, (str, int)) or not isinstance(joints, Iterable):
                 raise InputError("joints: must be a sequence of joint indices or names")
             items = tuple(joints)

@@ -46,6 +46,15 @@ ComplexArray = NDArray[np.complex128]
 #: Sides of the polygon inscribed in a band's residual disk: the polygon bound is
 #: within ``1 - cos(pi / 16) = 1.9 %`` of the disk.
 POLYGON_SIDES = 16
+#: Relative margin on the knot bounds of velocity, acceleration (and jerk) and on a
+#: band's residual bound: HiGHS meets them to about 1e-7 relative, and the exact
+#: correction of the end state (:func:`beztraj.optimal.recovery.exact_grid_profile`)
+#: moves the knots by about as much.
+KNOT_MARGIN = 1e-6
+BAND_MARGIN = 1e-5
+#: Relative steps above the lower bound tried before bisecting (most vibration
+#: constraints cost well under a percent).
+PROBE_FACTORS = (3e-4, 3e-3, 1.5e-2, 5e-2)
 #: HiGHS status codes (scipy.optimize.linprog).
 _OPTIMAL = 0
 
@@ -189,7 +198,8 @@ def grid_lp(
                     values = part[k] / np.max(np.abs(part[k]))
                     extra_eq.append((col_all, values, -1))
         else:
-            radius = c.bound * np.abs(lam) * lam.imag  # |lambda z| <= bound * omega_d * |lambda|
+            # |lambda z| <= bound * omega_d * |lambda|, with a margin for HiGHS.
+            radius = c.bound * (1.0 - BAND_MARGIN) * np.abs(lam) * lam.imag
             for k in range(lam.size):
                 for part, shift in ((coef_all.real, 0), (coef_all.imag, 1)):
                     extra_eq.append((col_all, part[k] / radius[k], aux + 2 * k + shift))
@@ -215,12 +225,12 @@ def grid_lp(
     dense_cols = []
     dense_vals = []
     for k, (col, values, aux_col) in enumerate(extra_eq):
-        r = row + k
-        dense_rows.append(np.full(col.size, r))
+        r_k = row + k
+        dense_rows.append(np.full(col.size, r_k))
         dense_cols.append(col)
         dense_vals.append(values)
         if aux_col >= 0:
-            dense_rows.append(np.array([r]))
+            dense_rows.append(np.array([r_k]))
             dense_cols.append(np.array([aux_col]))
             dense_vals.append(np.array([-1.0]))
     n_eq = row + len(extra_eq)
@@ -266,6 +276,14 @@ def grid_lp(
     upper[state(0)] = np.inf
     lower[n_base:] = -np.inf
     upper[n_base:] = np.inf
+    # Knot bounds that hold between the knots too: a derivative whose next one is
+    # bounded by B can exceed its knot values inside an interval by at most
+    # B dt^2 / 8 (an extremum at the middle); HiGHS's tolerance gets a margin.
+    for d in range(1, order):
+        inner = scale[d + 2] * dt * dt / 8.0 if d + 2 <= order else 0.0
+        bound = (1.0 - KNOT_MARGIN) - inner / scale[d]
+        lower[state(d)] = -bound
+        upper[state(d)] = bound
     for d in range(order):
         i0, i1 = state(d)[0], state(d)[-1]
         lower[i0] = upper[i0] = 0.0
@@ -313,6 +331,16 @@ def minimal_grid_duration(
     in continuous time, as the shaped profile that gives it is).
     """
     lo, hi = lower, upper
+    # Bracket first: the optimum is usually close above the lower bound.
+    for factor in PROBE_FACTORS:
+        trial = lower * (1.0 + factor)
+        if trial >= hi:
+            break
+        if grid_lp(distance, limits, constraints, trial, intervals, "none") is None:
+            lo = trial
+        else:
+            hi = trial
+            break
     while (hi - lo) > rtol * hi:
         mid = 0.5 * (lo + hi)
         if grid_lp(distance, limits, constraints, mid, intervals, "none") is None:

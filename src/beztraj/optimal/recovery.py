@@ -24,20 +24,30 @@ to a shaped profile if anything fails (:mod:`beztraj.optimal.vibration`).
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.sparse as sp
 from numpy.typing import NDArray
-from scipy.optimize import minimize
+from scipy.optimize import linprog
 
-from beztraj.optimal.lp import GridProfile, ModeRows
+from beztraj.optimal.lp import POLYGON_SIDES, GridProfile, ModeRows
 from beztraj.optimal.residual import modal_end_state
-from beztraj.optimal.segments import knot_states
+from beztraj.optimal.segments import knot_states, knot_times
+from beztraj.vibration import _phi12
 
-__all__ = ["Structure", "levels_from_grid", "profile_of", "solve_switch_times"]
+__all__ = [
+    "Structure",
+    "exact_grid_profile",
+    "levels_from_grid",
+    "profile_of",
+    "solve_switch_times",
+]
 
 FloatArray = NDArray[np.float64]
+ComplexArray = NDArray[np.complex128]
 
 #: A grid control within this fraction of a level counts as that level.
 _LEVEL_ATOL = 1e-6
@@ -49,8 +59,17 @@ _LIMIT_MARGIN = 1e-12
 #: A limit counts as active in the polish when within this relative slack.
 _ACTIVE_RTOL = 1e-7
 _POLISH_STEPS = 12
-_SLSQP_ITERATIONS = 300
-_SLSQP_FTOL = 1e-14
+#: Sequential LP: iterations, penalty on the L1 constraint violation (above any
+#: multiplier of the scaled constraints), trust radius (in units of the starting
+#: duration) first, largest and smallest, and the relative predicted decrease below
+#: which it stops.
+_SLP_ITERATIONS = 60
+_SLP_PENALTY = 1e4
+_SLP_FIRST_RADIUS = 1e-3
+_SLP_MAX_RADIUS = 0.1
+_SLP_MIN_RADIUS = 1e-14
+_SLP_STOP = 1e-15
+_TRACE: list[tuple[float, ...]] | None = None
 
 
 @dataclass(frozen=True)
@@ -117,6 +136,71 @@ def levels_from_grid(grid: GridProfile, control_limit: float) -> Structure:
     return Structure(np.array(levels), np.array(lengths), grid.order)
 
 
+def _end_functional(
+    h: FloatArray,
+    jerk0: FloatArray,
+    snap: FloatArray,
+    distance: float,
+    limits: Sequence[float],
+    constraints: Sequence[ModeRows],
+    accel_limit: float,
+    order: int,
+) -> FloatArray:
+    """Scaled end state and nominal modal end states, shape (..., k); linear in the control."""
+    p, v, a, j = knot_states(h, jerk0, snap)
+    parts = [p[..., -1:] / distance, v[..., -1:] / limits[0], a[..., -1:] / limits[1]]
+    if order == 4:
+        parts.append(j[..., -1:] / limits[2])
+    for c in constraints:
+        if c.bound is None:
+            scale = np.abs(c.poles) ** 2 / (c.poles.imag * accel_limit)
+            rel = modal_end_state(h, jerk0, snap, c.poles) * scale
+            parts += [rel.real, rel.imag]
+    return np.concatenate(parts, axis=-1)
+
+
+def exact_grid_profile(
+    grid: GridProfile,
+    distance: float,
+    limits: Sequence[float],
+    constraints: Sequence[ModeRows],
+    accel_limit: float,
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """The LP's own grid profile, its end state and nominal modes made exact.
+
+    With the grid fixed the end state and the modal end states are *linear* in the
+    control values, so one least-norm correction of the controls that are not at
+    their limit (computed from the exact functionals, not from HiGHS's states) meets
+    them to rounding; a second step removes the rounding of the first. The LP's
+    knot bounds carry a margin for this correction and for the extrema between
+    knots (:data:`beztraj.optimal.lp.KNOT_MARGIN`).
+
+    Returns
+    -------
+    h, jerk0, snap : ndarray, shape (N,)
+        ``N`` equal segments.
+    """
+    order = grid.order
+    limit = limits[order - 1]
+    n = grid.control.size
+    h = np.full(n, grid.duration / n)
+    levels = np.clip(grid.control / limit, -1.0, 1.0)
+    target = np.zeros(0)
+    unit = np.eye(n)
+    basis = _end_functional(
+        *profile_of(unit, h, order, limit), distance, limits, constraints, accel_limit, order
+    )  # (n, k): row i is the functional of a unit control on interval i
+    target = np.zeros(basis.shape[1])
+    target[0] = 1.0
+    for _ in range(2):
+        free = np.abs(levels) < 1.0 - 1e-9
+        now = levels @ basis
+        delta, *_ = np.linalg.lstsq(basis[free].T, target - now, rcond=None)
+        levels = levels.copy()
+        levels[free] = np.clip(levels[free] + delta, -1.0, 1.0)
+    return profile_of(levels, h, order, limit)
+
+
 def profile_of(
     levels: FloatArray, h: FloatArray, order: int, control_limit: float
 ) -> tuple[FloatArray, FloatArray, FloatArray]:
@@ -125,133 +209,312 @@ def profile_of(
     Order 3: jerk ``levels * U``, no snap. Order 4: snap ``levels * U`` and the jerk
     continuous from 0.
     """
+    levels, h = np.broadcast_arrays(levels, h)
     if order == 3:
         return h, levels * control_limit, np.zeros_like(h)
     snap = levels * control_limit
-    jerk_end = np.cumsum(snap * h)
-    jerk0 = np.concatenate([[0.0], jerk_end[:-1]])
+    jerk_end = np.cumsum(snap * h, axis=-1)
+    jerk0 = np.concatenate([np.zeros(h.shape[:-1] + (1,)), jerk_end[..., :-1]], axis=-1)
     return h, jerk0, snap
 
 
-def _segment_extremes(
-    h: FloatArray, jerk0: FloatArray, snap: FloatArray
-) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """Per-segment candidates for the extremes of v, a and j, continuous in ``h``.
+class _Evaluator:
+    """Constraint values and exact Jacobians of a level sequence, as functions of ``h``.
 
-    Returns arrays of shape (n, c): the values at both ends and at the interior
-    roots of the next derivative, clipped into the segment (a root outside gives an
-    end value again).
+    The unknowns are ``x = h / scale_t``. Knot states follow :func:`knot_states`; a
+    longer segment ``i`` shifts its end state by the next derivative (``v, a, j`` or
+    the control) and the later segments carry the shift by their Taylor steps, so
+    ``d x^(e)_m / d h_i = sum_{f >= e} D_f(i) tau^(f-e) / (f-e)!``, ``tau = t_m -
+    t_{i+1}``. For a mode, with ``I = lambda z + a`` (the modal rate),
+    ``d z(T) / d h_i = e^{lambda L} I_{i+1} + D_2(i) L phi_1(lambda L)
+    + D_3(i) L^2 phi_2(lambda L)``, ``L = T - t_{i+1}``. Interior extrema of a
+    derivative are where the next one vanishes, so their gradient is the one at a
+    fixed local time (envelope theorem).
     """
-    _, v, a, _ = knot_states(h, jerk0, snap)
-    vk, ak = v[:-1], a[:-1]
-    j_end = jerk0 + snap * h
-    jerk = np.stack([jerk0, j_end], axis=1)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        t_a = np.where(snap != 0.0, -jerk0 / np.where(snap != 0.0, snap, 1.0), 0.0)
-    t_a = np.clip(t_a, 0.0, h)
-    a_mid = ak + t_a * (jerk0 + t_a * snap / 2.0)
-    acc = np.stack([ak, a[1:], a_mid], axis=1)
-    # Velocity: zeros of ak + j0 t + s t^2 / 2.
-    with np.errstate(divide="ignore", invalid="ignore"):
-        disc = jerk0 * jerk0 - 2.0 * snap * ak
-        root = np.sqrt(np.maximum(disc, 0.0))
-        quad = snap != 0.0
-        safe_s = np.where(quad, snap, 1.0)
-        r1 = np.where(
-            quad,
-            (-jerk0 + root) / safe_s,
-            np.where(jerk0 != 0.0, -ak / np.where(jerk0 != 0.0, jerk0, 1.0), 0.0),
-        )
-        r2 = np.where(quad, (-jerk0 - root) / safe_s, 0.0)
-    r1 = np.where(np.isfinite(r1) & (disc >= 0.0), r1, 0.0)
-    r2 = np.where(np.isfinite(r2) & (disc >= 0.0), r2, 0.0)
-    cand = [vk, v[1:]]
-    for r in (r1, r2):
-        t = np.clip(r, 0.0, h)
-        cand.append(vk + t * (ak + t * (jerk0 / 2.0 + t * snap / 6.0)))
-    vel = np.stack(cand, axis=1)
-    return vel, acc, jerk
 
-
-@dataclass(frozen=True)
-class _Problem:
-    distance: float
-    limits: tuple[float, ...]  # V, A, J[, S]
-    constraints: tuple[ModeRows, ...]
-    order: int
-    levels: FloatArray
-    scale_t: float
-    duration: float | None
-    accel_limit: float
+    def __init__(
+        self,
+        levels: FloatArray,
+        order: int,
+        limits: tuple[float, ...],
+        distance: float,
+        constraints: tuple[ModeRows, ...],
+        accel_limit: float,
+        scale_t: float,
+        duration: float | None,
+    ) -> None:
+        self.levels = levels
+        self.order = order
+        self.limits = limits
+        self.distance = distance
+        self.constraints = constraints
+        self.accel_limit = accel_limit
+        self.scale_t = scale_t
+        self.duration = duration
+        self._key = b""
+        self._eq: tuple[FloatArray, FloatArray] = (np.zeros(0), np.zeros((0, 0)))
+        self._ineq: tuple[FloatArray, FloatArray] = (np.zeros(0), np.zeros((0, 0)))
 
     @property
     def control_limit(self) -> float:
         return self.limits[self.order - 1]
 
     def segments(self, x: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
-        return profile_of(
-            self.levels, np.maximum(x, 0.0) * self.scale_t, self.order, self.control_limit
-        )
+        h = np.maximum(x, 0.0) * self.scale_t
+        return profile_of(self.levels, h, self.order, self.control_limit)
 
     def equalities(self, x: FloatArray) -> FloatArray:
-        h, j0, s = self.segments(x)
-        p, v, a, j = knot_states(h, j0, s)
-        out = [p[-1] / self.distance - 1.0, v[-1] / self.limits[0], a[-1] / self.limits[1]]
-        if self.order == 4:
-            out.append(j[-1] / self.limits[2])
-        for c in self.constraints:
-            if c.bound is None:
-                z = modal_end_state(h, j0, s, c.poles)
-                w2 = np.abs(c.poles) ** 2
-                rel = z * w2 / (c.poles.imag * self.accel_limit)
-                out.extend(rel.real.tolist())
-                out.extend(rel.imag.tolist())
-        if self.duration is not None:
-            out.append(float(np.sum(h)) / self.duration - 1.0)
-        return np.array(out)
+        self._update(x)
+        return self._eq[0]
+
+    def equality_jacobian(self, x: FloatArray) -> FloatArray:
+        self._update(x)
+        return self._eq[1]
 
     def inequalities(self, x: FloatArray) -> FloatArray:
-        h, j0, s = self.segments(x)
-        vel, acc, jerk = _segment_extremes(h, j0, s)
-        parts = [
-            1.0 - np.abs(vel).ravel() / self.limits[0],
-            1.0 - np.abs(acc).ravel() / self.limits[1],
-        ]
-        if self.order == 4:
-            parts.append(1.0 - np.abs(jerk).ravel() / self.limits[2])
+        self._update(x)
+        return self._ineq[0]
+
+    def inequality_jacobian(self, x: FloatArray) -> FloatArray:
+        self._update(x)
+        return self._ineq[1]
+
+    def _update(self, x: FloatArray) -> None:
+        key = np.asarray(x, dtype=np.float64).tobytes()
+        if key == self._key:
+            return
+        self._key = key
+        order = self.order
+        h, j0, snap = self.segments(np.asarray(x, dtype=np.float64))
+        n = h.size
+        p, v, a, j = knot_states(h, j0, snap)
+        t = knot_times(h)
+        ctrl = self.levels * self.control_limit
+        states = np.stack([p, v, a, j][:order])  # (order, n + 1)
+        # D_f(i): rate of x^(f) at the end of segment i.
+        rates = np.empty((order, n))
+        rates[: order - 1] = states[1:, 1:]
+        rates[order - 1] = ctrl
+        tau = t[:, None] - t[None, 1:]  # (n + 1, n)
+        later = np.arange(n)[None, :] < np.arange(n + 1)[:, None]
+        tau = np.where(later, tau, 0.0)
+        d_states = np.zeros((order, n + 1, n))
+        for e in range(order):
+            for f in range(e, order):
+                d_states[e] += rates[f][None, :] * tau ** (f - e) / math.factorial(f - e)
+            d_states[e] *= later
+        d_states *= self.scale_t
+        # Equalities: end state, nominal modes, duration.
+        eq_vals: list[FloatArray] = []
+        eq_jacs: list[FloatArray] = []
+        scales = (self.distance, *self.limits[: order - 1])
+        for e in range(order):
+            target = 1.0 if e == 0 else 0.0
+            eq_vals.append(np.array([states[e, -1] / scales[e] - target]))
+            eq_jacs.append(d_states[e, -1][None, :] / scales[e])
+        # Inequalities: knots and interior extrema, as 1 - (x / X)^2 >= 0.
+        in_vals: list[FloatArray] = []
+        in_jacs: list[FloatArray] = []
+        for e in range(1, order):
+            limit = self.limits[e - 1]
+            in_vals.append(1.0 - (states[e] / limit) ** 2)
+            in_jacs.append(-2.0 * states[e][:, None] / limit**2 * d_states[e])
+        for d, tau_star in self._interior(states, ctrl, h):
+            val, grad = self._taylor(d, tau_star, states, d_states, ctrl)
+            # A root beyond the segment is clipped to its end: the knot value, which
+            # also moves with the segment's own length.
+            at_end = (tau_star >= h) & (h > 0.0)
+            k = np.nonzero(at_end)[0]
+            grad[k, k] += rates[d, k] * self.scale_t
+            limit = self.limits[d - 1]
+            in_vals.append(1.0 - (val / limit) ** 2)
+            in_jacs.append(-2.0 * val[:, None] / limit**2 * grad)
         for c in self.constraints:
-            if c.bound is not None:
-                z = modal_end_state(h, j0, s, c.poles)
-                parts.append(1.0 - (np.abs(z) / (c.bound * c.poles.imag)) ** 2)
-        return np.concatenate(parts)
+            z, dz = self._modal(c.poles, h, j0, snap, t, states, rates)
+            if c.bound is None:
+                scale = np.abs(c.poles) ** 2 / (c.poles.imag * self.accel_limit)
+                rel, drel = z * scale, dz * scale[:, None]
+                eq_vals += [rel.real, rel.imag]
+                eq_jacs += [drel.real, drel.imag]
+            else:
+                # The 16-gon inscribed in |z| <= bound * omega_d: linear in z, so the
+                # linearized steps stay accurate far from the bound.
+                apothem = c.bound * c.poles.imag * np.cos(np.pi / POLYGON_SIDES)
+                turn = np.exp(-2j * np.pi * np.arange(POLYGON_SIDES) / POLYGON_SIDES)
+                side = (turn[None, :] * z[:, None]).real / apothem[:, None]
+                d_side = (turn[None, :, None] * dz[:, None, :]).real / apothem[:, None, None]
+                in_vals.append(1.0 - side.ravel())
+                in_jacs.append(-d_side.reshape(-1, n))
+        if self.duration is not None:
+            eq_vals.append(np.array([float(np.sum(h)) / self.duration - 1.0]))
+            eq_jacs.append(np.full((1, n), self.scale_t / self.duration))
+        self._eq = (np.concatenate(eq_vals), np.concatenate(eq_jacs, axis=0))
+        self._ineq = (np.concatenate(in_vals), np.concatenate(in_jacs, axis=0))
+
+    def _interior(
+        self, states: FloatArray, ctrl: FloatArray, h: FloatArray
+    ) -> list[tuple[int, FloatArray]]:
+        """(derivative order, local time clipped into each segment) of interior extrema."""
+        order = self.order
+        out = []
+        if order == 3:
+            ak = states[2, :-1]
+            with np.errstate(divide="ignore", invalid="ignore"):
+                root = np.where(ctrl != 0.0, -ak / np.where(ctrl != 0.0, ctrl, 1.0), 0.0)
+            out.append((1, np.clip(root, 0.0, h)))
+            return out
+        ak, jk = states[2, :-1], states[3, :-1]
+        quad = ctrl != 0.0
+        safe = np.where(quad, ctrl, 1.0)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            out.append((2, np.clip(np.where(quad, -jk / safe, 0.0), 0.0, h)))
+            disc = jk * jk - 2.0 * ctrl * ak
+            root = np.sqrt(np.maximum(disc, 0.0))
+            linear = np.where(jk != 0.0, -ak / np.where(jk != 0.0, jk, 1.0), 0.0)
+            r1 = np.where(quad, (-jk + root) / safe, linear)
+            r2 = np.where(quad, (-jk - root) / safe, 0.0)
+        for r in (r1, r2):
+            r = np.where(np.isfinite(r) & (disc >= 0.0), r, 0.0)
+            out.append((1, np.clip(r, 0.0, h)))
+        return out
+
+    def _taylor(
+        self,
+        d: int,
+        tau: FloatArray,
+        states: FloatArray,
+        d_states: FloatArray,
+        ctrl: FloatArray,
+    ) -> tuple[FloatArray, FloatArray]:
+        """x^(d) at local time ``tau`` of each segment and its gradient (fixed ``tau``)."""
+        order = self.order
+        n = tau.size
+        val = np.zeros(n)
+        grad = np.zeros((n, n))
+        for e in range(d, order):
+            w = tau ** (e - d) / math.factorial(e - d)
+            val += states[e, :-1] * w
+            grad += d_states[e, :-1] * w[:, None]
+        val += ctrl * tau ** (order - d) / math.factorial(order - d)
+        return val, grad
+
+    def _modal(
+        self,
+        lam: ComplexArray,
+        h: FloatArray,
+        j0: FloatArray,
+        snap: FloatArray,
+        t: FloatArray,
+        states: FloatArray,
+        rates: FloatArray,
+    ) -> tuple[ComplexArray, ComplexArray]:
+        """z(T) per pole and its gradient in ``x``; shapes (m,) and (m, n)."""
+        n = h.size
+        phi1, phi2 = _phi12((lam[:, None] * h[None, :]).astype(np.complex128))
+        pieces = h * (j0 * phi1 + snap * h * phi2)
+        growth = np.exp(lam[:, None] * h[None, :])
+        rate = np.zeros((lam.size, n + 1), dtype=np.complex128)  # I_k = lambda z_k + a_k
+        for k in range(n):
+            rate[:, k + 1] = growth[:, k] * rate[:, k] + pieces[:, k]
+        z = (rate[:, -1] - states[2, -1]) / lam
+        rest = t[-1] - t[1:]
+        x = lam[:, None] * rest[None, :]
+        q1, q2 = _phi12(x.astype(np.complex128))
+        dz = np.exp(x) * rate[:, 1:] + rates[2] * rest * q1
+        if self.order == 4:
+            dz = dz + rates[3] * rest**2 * q2
+        return z, dz * self.scale_t
 
 
-def _polish(problem: _Problem, x: FloatArray) -> FloatArray:
+def _polish(problem: _Evaluator, x: FloatArray) -> FloatArray:
     """Least-norm Newton steps on the equalities and the active limits (step 3)."""
     x = np.maximum(x, 0.0)
     live = x > 0.0
-    ineq0 = problem.inequalities(x)
-    active = ineq0 < _ACTIVE_RTOL
-
-    def residual(y: FloatArray) -> FloatArray:
-        eq = problem.equalities(y)
-        act = problem.inequalities(y)[active] - _LIMIT_MARGIN
-        return np.concatenate([eq, act])
-
+    active = problem.inequalities(x) < _ACTIVE_RTOL
     for _ in range(_POLISH_STEPS):
-        r = residual(x)
+        r = np.concatenate([problem.equalities(x), problem.inequalities(x)[active] - _LIMIT_MARGIN])
         if np.max(np.abs(r)) <= 0.25 * EQUALITY_RTOL:
             break
-        idx = np.nonzero(live)[0]
-        step = 1e-7 * np.maximum(x[idx], 1e-3)
-        jac = np.empty((r.size, idx.size))
-        for col, (k, dk) in enumerate(zip(idx, step, strict=True)):
-            y = x.copy()
-            y[k] += dk
-            jac[:, col] = (residual(y) - r) / dk
+        jac = np.concatenate(
+            [problem.equality_jacobian(x), problem.inequality_jacobian(x)[active]], axis=0
+        )[:, live]
         delta, *_ = np.linalg.lstsq(jac, -r, rcond=None)
         x = x.copy()
-        x[idx] = np.maximum(x[idx] + delta, 0.0)
+        x[live] = np.maximum(x[live] + delta, 0.0)
+    return x
+
+
+def _violation(problem: _Evaluator, x: FloatArray) -> float:
+    return float(
+        np.sum(np.abs(problem.equalities(x))) + np.sum(np.maximum(-problem.inequalities(x), 0.0))
+    )
+
+
+def _sequential_lp(problem: _Evaluator, x0: FloatArray, *, minimize_time: bool) -> FloatArray:
+    """Sequential linear programming with a trust region and an exact L1 penalty.
+
+    Each step solves, with HiGHS, the linearized problem in the step ``d``:
+    minimize ``sum(d) + mu (|e| + g-)`` subject to ``E + J_E d = e``,
+    ``G + J_G d >= -g-``, ``|d| <= radius``, ``x + d >= 0`` (rows that cannot become
+    active inside the trust region are left out). A step is accepted when the merit
+    ``sum(x) + mu * violation`` falls by at least a tenth of the predicted decrease;
+    the radius grows after a good step and shrinks after a bad one. The optimum of a
+    time-optimal structure is a vertex (as many active constraints as segments), where
+    these steps converge fast; the Newton polish then finishes the active set.
+    """
+    n = x0.size
+    weight = 1.0 if minimize_time else 0.0
+    x = np.maximum(x0, 0.0)
+    radius = _SLP_FIRST_RADIUS
+    merit = weight * float(np.sum(x)) + _SLP_PENALTY * _violation(problem, x)
+    for _ in range(_SLP_ITERATIONS):
+        e, je = problem.equalities(x), problem.equality_jacobian(x)
+        g, jg = problem.inequalities(x), problem.inequality_jacobian(x)
+        near = g - np.sum(np.abs(jg), axis=1) * radius <= 0.0
+        g, jg = g[near], jg[near]
+        m_e, m_i = e.size, g.size
+        # Variables: d (n), e+ (m_e), e- (m_e), g- (m_i).
+        cost = np.concatenate([np.full(n, weight), np.full(2 * m_e + m_i, _SLP_PENALTY)])
+        eye_e = sp.identity(m_e, format="csr")
+        a_eq = sp.hstack([sp.csr_array(je), -eye_e, eye_e, sp.csr_array((m_e, m_i))])
+        a_ub = sp.hstack(
+            [sp.csr_array(-jg), sp.csr_array((m_i, 2 * m_e)), -sp.identity(m_i, format="csr")]
+        )
+        lower = np.concatenate([np.maximum(-radius, -x), np.zeros(2 * m_e + m_i)])
+        upper = np.concatenate([np.full(n, radius), np.full(2 * m_e + m_i, np.inf)])
+        res = linprog(
+            cost,
+            A_ub=a_ub if m_i else None,
+            b_ub=g if m_i else None,
+            A_eq=a_eq,
+            b_eq=-e,
+            bounds=np.stack([lower, upper], axis=1),
+            method="highs",
+        )
+        if res.status != 0:
+            radius *= 0.25
+            if radius < _SLP_MIN_RADIUS:
+                break
+            continue
+        step = np.asarray(res.x[:n], dtype=np.float64)
+        predicted = merit - (weight * float(np.sum(x)) + float(res.fun))
+        trial = np.maximum(x + step, 0.0)
+        trial_merit = weight * float(np.sum(trial)) + _SLP_PENALTY * _violation(problem, trial)
+        size = float(np.max(np.abs(step)))
+        if predicted <= _SLP_STOP * max(1.0, merit) or size <= _SLP_MIN_RADIUS:
+            if trial_merit < merit:
+                x = trial
+            break
+        if _TRACE is not None:
+            _TRACE.append((merit, trial_merit, predicted, radius, size, m_i))
+        if merit - trial_merit >= 0.1 * predicted:
+            x, merit = trial, trial_merit
+            if size >= 0.5 * radius:
+                radius = min(2.0 * radius, _SLP_MAX_RADIUS)
+        else:
+            radius = 0.25 * size
+            if radius < _SLP_MIN_RADIUS:
+                break
     return x
 
 
@@ -286,46 +549,19 @@ def solve_switch_times(
         Segments of positive length.
     """
     scale_t = float(np.sum(structure.h))
-    problem = _Problem(
-        distance,
-        tuple(float(x) for x in limits),
-        tuple(constraints),
-        structure.order,
+    problem = _Evaluator(
         structure.levels,
+        structure.order,
+        tuple(float(x) for x in limits),
+        distance,
+        tuple(constraints),
+        accel_limit,
         scale_t,
         duration,
-        accel_limit,
     )
     x0 = structure.h / scale_t
-    n = x0.size
-    if duration is None:
-
-        def objective(x: FloatArray) -> float:
-            return float(np.sum(x))
-
-        def gradient(x: FloatArray) -> FloatArray:
-            return np.ones_like(x)
-    else:
-
-        def objective(x: FloatArray) -> float:
-            return 0.0
-
-        def gradient(x: FloatArray) -> FloatArray:
-            return np.zeros_like(x)
-
-    result = minimize(
-        objective,
-        x0,
-        jac=gradient,
-        method="SLSQP",
-        bounds=[(0.0, None)] * n,
-        constraints=[
-            {"type": "eq", "fun": problem.equalities},
-            {"type": "ineq", "fun": problem.inequalities},
-        ],
-        options={"maxiter": _SLSQP_ITERATIONS, "ftol": _SLSQP_FTOL},
-    )
-    x = _polish(problem, np.asarray(result.x, dtype=np.float64))
+    x = _sequential_lp(problem, x0, minimize_time=duration is None)
+    x = _polish(problem, x)
     h, j0, s = problem.segments(x)
     keep = h > 0.0
     return h[keep], j0[keep] + 0.0, s[keep] + 0.0

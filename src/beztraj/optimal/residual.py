@@ -61,15 +61,15 @@ def modal_end_state(
 
     Parameters
     ----------
-    h, jerk0, snap : array_like, shape (n,)
-        One profile's segments (see :mod:`beztraj.optimal.segments`), s, units/s³,
-        units/s⁴.
+    h, jerk0, snap : array_like, shape (..., n)
+        Segments (see :mod:`beztraj.optimal.segments`), s, units/s³, units/s⁴; any
+        leading batch shape (broadcast).
     pole : array_like, shape (m,)
         Modal poles :math:`\lambda`, 1/s (:func:`poles`).
 
     Returns
     -------
-    ndarray, complex, shape (m,)
+    ndarray, complex, shape (..., m)
         :math:`z(T)`, units/s (the module docstring's closed form).
 
     Examples
@@ -84,14 +84,15 @@ def modal_end_state(
     length = np.asarray(h, dtype=np.float64)
     j0 = np.asarray(jerk0, dtype=np.float64)
     s = np.asarray(snap, dtype=np.float64)
+    length, j0, s = np.broadcast_arrays(length, j0, s)
     lam = np.asarray(pole, dtype=np.complex128).ravel()
     ends = knot_times(length)
     _, _, acc, _ = knot_states(length, j0, s)
-    x = lam[:, None] * length[None, :]
-    phi1, phi2 = _phi12(x)
-    decay = np.exp(lam[:, None] * (ends[-1] - ends[None, 1:]))
-    pieces = decay * length * (j0 * phi1 + s * length * phi2)
-    out: ComplexArray = (pieces.sum(axis=1) - acc[-1]) / lam
+    seg = length[..., None, :]
+    phi1, phi2 = _phi12(lam[:, None] * seg)
+    decay = np.exp(lam[:, None] * (ends[..., -1:] - ends[..., 1:])[..., None, :])
+    pieces = decay * seg * (j0[..., None, :] * phi1 + s[..., None, :] * seg * phi2)
+    out: ComplexArray = (pieces.sum(axis=-1) - acc[..., -1:]) / lam
     return out
 
 

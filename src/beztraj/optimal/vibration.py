@@ -1,0 +1,440 @@
+r"""One joint's time-optimal rest-to-rest profile under a snap limit and vibration modes.
+
+:func:`solve_joint` is the joint solver of the ``optimal`` family when ``max_snap`` or
+modes are given (the plain 7-segment case is closed form,
+:mod:`beztraj.optimal.seven_segment`). The method (issue 12, GUIDE section 6):
+
+1. **Bounds.** The 7-segment duration is a lower bound. A shaped profile is a
+   feasible upper bound, always: the 7-segment profile (for a snap limit, followed by
+   a moving average of length ``J/S``, the fourth stage of the moving-average
+   cascade) convolved with a ZV shaper per nominal mode (exact zero residual, damped
+   or not) and with ZV shapers repeated until each band's residual bound holds
+   (:mod:`beztraj.optimal.shaped`). Convolutions never raise a peak.
+2. **Structure.** The fine-grid LP (:mod:`beztraj.optimal.lp`) bisected on the
+   duration, then solved just above its minimal duration with the least total
+   control (which removes the grid's chattering), guesses the switching structure.
+3. **Exact switch times** (:mod:`beztraj.optimal.recovery`): a small nonlinear
+   program on the segment durations with the exact end state, modal end states and
+   limits, then Newton polishing to ``1e-12``.
+4. **Certification.** Peaks by :func:`~beztraj.optimal.segments.certified_peaks`;
+   end state and nominal residual to ``1e-12`` relative; a band's residual on a
+   frequency set ten times denser than the one the program used (the worst
+   frequencies are added and step 3 repeated when it fails). If anything fails, or
+   the result is not faster, the shaped profile of step 1 is returned: "infeasible"
+   never happens.
+
+A band's residual bound is :meth:`beztraj.modes.Mode.residual_bound` (scale-aware,
+relative to the static deflection ``a_max / omega^2`` unless given).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from beztraj.modes import Mode
+from beztraj.optimal.lp import GridProfile, ModeRows, grid_lp, minimal_grid_duration
+from beztraj.optimal.recovery import (
+    EQUALITY_RTOL,
+    Structure,
+    exact_grid_profile,
+    levels_from_grid,
+    solve_switch_times,
+)
+from beztraj.optimal.residual import poles, residual_amplitude
+from beztraj.optimal.segments import Segments, certified_peaks, knot_states
+from beztraj.optimal.seven_segment import seven_segment
+from beztraj.optimal.shaped import convolve_impulses, moving_average, zv_impulses
+
+__all__ = ["JointSolution", "solve_joint", "solve_joint_detailed"]
+
+FloatArray = NDArray[np.float64]
+Profile = tuple[FloatArray, FloatArray, FloatArray]
+
+#: Grid intervals of the structure LP. 200 resolves the Table 4 structure (the
+#: recovered switch times do not depend on it; only the guess does).
+LP_INTERVALS = 200
+#: Relative width at which the duration bisection of the LP stops.
+_BISECTION_RTOL = 1e-5
+#: The structure LP is solved this far (relative) above the bisected duration.
+_STRUCTURE_SLACK = 1e-5
+#: Frequencies per band in the LP and the nonlinear program.
+BAND_POINTS = 41
+#: Frequencies per band in the certification (10x denser).
+BAND_CHECK_POINTS = 401
+#: Rounds of adding the worst band frequencies when the dense check fails, and
+#: frequencies added per band and round.
+_EXCHANGE_ROUNDS = 4
+#: The exchange adds every local maximum of the residual over the dense set within
+#: this relative distance of the bound (or above it).
+_EXCHANGE_NEAR = 0.05
+#: After an exchange the bisection first tries this much (relative) above the last
+#: duration, which a small residual excess needs, before the shaped upper bound.
+_EXCHANGE_STEP = 1e-3
+#: The switch-time program is skipped for structures with more segments (a snap
+#: grid far from bang-bang): the grid profile is kept.
+_MAX_STRUCTURE_SEGMENTS = 80
+#: Whether step 3 (exact switch times from the LP's structure) runs after the grid
+#: profile; its result replaces the grid profile when it is certified and faster.
+RECOVER_SWITCH_TIMES = True
+#: Certified peaks may exceed a limit by this relative amount (rounding only: the
+#: recovery aims active limits at ``1 - 1e-12`` of the limit).
+PEAK_RTOL = 1e-12
+#: A band's residual may exceed its bound by this relative amount (rounding only).
+_BAND_RTOL = 1e-9
+#: Most ZV shapers a band fallback stacks; each divides the band-edge residual by
+#: at least ``1 / cos(pi (1 - tau) / 2) > 1.4`` for ``tau < 0.5``.
+_MAX_ZV_STACK = 80
+
+
+@dataclass(frozen=True)
+class JointSolution:
+    """A joint's profile and how it was obtained.
+
+    Attributes
+    ----------
+    segments : Segments
+        The profile (non-negative displacement).
+    method : str
+        ``"exact"`` (LP structure, exact switch times), ``"shaped"`` (the fallback of
+        step 1), ``"padded"`` (a given duration reached by resting after the own
+        optimum) or ``"seven-segment"`` (no snap limit, no modes).
+    """
+
+    segments: Segments
+    method: str
+
+
+def _mode_rows(modes: Sequence[Mode], max_acceleration: float, points: int) -> list[ModeRows]:
+    rows = []
+    for m in modes:
+        lam = poles(m.band_frequencies(points), m.damping_ratio)
+        bound = None if m.is_nominal else m.residual_bound(max_acceleration)
+        rows.append(ModeRows(lam, bound))
+    return rows
+
+
+def _band_excess(
+    profile: Profile, modes: Sequence[Mode], max_acceleration: float
+) -> list[FloatArray]:
+    """Per band mode: the check frequencies where the residual exceeds the bound."""
+    out = []
+    for m in modes:
+        if m.is_nominal:
+            continue
+        freqs = m.band_frequencies(BAND_CHECK_POINTS)
+        r = residual_amplitude(*profile, freqs, m.damping_ratio)
+        out.append(freqs[r > m.residual_bound(max_acceleration) * (1.0 + _BAND_RTOL)])
+    return out
+
+
+def _certified(
+    profile: Profile,
+    distance: float,
+    limits: Sequence[float],
+    modes: Sequence[Mode],
+    duration: float | None,
+) -> bool:
+    """Whether the profile meets the end state, the limits and the modes (step 4)."""
+    h, j0, s = profile
+    if h.size == 0 or not all(np.all(np.isfinite(x)) for x in profile) or np.any(h < 0.0):
+        return False
+    p, v, a, j = knot_states(h, j0, s)
+    v_max, a_max, j_max = limits[:3]
+    if abs(p[-1] - distance) > EQUALITY_RTOL * distance * 4.0:
+        return False
+    if abs(v[-1]) > EQUALITY_RTOL * v_max * 4.0 or abs(a[-1]) > EQUALITY_RTOL * a_max * 4.0:
+        return False
+    if duration is not None and abs(float(np.sum(h)) - duration) > EQUALITY_RTOL * duration * 4.0:
+        return False
+    pk = certified_peaks(h, j0, s)
+    peaks = [pk.velocity, pk.acceleration, pk.jerk] + ([pk.snap] if len(limits) == 4 else [])
+    if len(limits) == 4 and abs(j[-1]) > EQUALITY_RTOL * j_max * 4.0:
+        return False
+    if any(float(pv) > lim * (1.0 + PEAK_RTOL) for pv, lim in zip(peaks, limits, strict=True)):
+        return False
+    for m in modes:
+        if m.is_nominal:
+            amp = float(residual_amplitude(h, j0, s, [m.natural_frequency], m.damping_ratio)[0])
+            if amp > 4.0 * EQUALITY_RTOL * a_max / m.natural_frequency**2:
+                return False
+    return not any(x.size for x in _band_excess(profile, modes, a_max))
+
+
+def _base_profile(distance: float, limits: Sequence[float], duration: float | None) -> Profile:
+    """The 7-segment profile, with the moving average of a snap limit (no modes)."""
+    v_max, a_max, j_max = limits[:3]
+    if len(limits) == 3:
+        h, j0, s = seven_segment(distance, v_max, a_max, j_max, duration)
+        return h[h > 0.0], j0[h > 0.0], s[h > 0.0]
+    snap = limits[3]
+    for length in (j_max / snap, 2.0 * j_max / snap):
+        inner = None if duration is None else duration - length
+        h, j0, _ = seven_segment(distance, v_max, a_max, j_max, inner)
+        keep = h > 0.0
+        out = moving_average(h[keep], j0[keep], length)
+        if float(np.max(np.abs(out[2]))) <= snap * (1.0 + PEAK_RTOL):
+            return out
+    raise ArithmeticError("moving average of 2 J / S exceeds the snap limit")  # pragma: no cover
+
+
+def _shaped_fallback(
+    distance: float,
+    limits: Sequence[float],
+    modes: Sequence[Mode],
+    duration: float | None = None,
+) -> Profile:
+    """Step 1's feasible profile: the base convolved with ZV shapers (see the module docstring).
+
+    With ``duration``, the base is the profile of the remaining duration (the shapers'
+    delays subtracted), so the result lasts exactly ``duration``.
+    """
+    a_max = limits[1]
+    shapers: list[tuple[FloatArray, FloatArray]] = []
+    for m in modes:
+        if m.is_nominal:
+            shapers.append(zv_impulses(m.natural_frequency, m.damping_ratio))
+    base = _base_profile(distance, limits, None)
+    profile = _apply(base, shapers)
+    for m in modes:
+        if m.is_nominal:
+            continue
+        zv = zv_impulses(m.natural_frequency, m.damping_ratio)
+        for _ in range(_MAX_ZV_STACK):
+            if not _band_excess(profile, [m], a_max)[0].size:
+                break
+            shapers.append(zv)
+            profile = convolve_impulses(*profile, *zv)
+    if duration is None:
+        return profile
+    delay = float(sum(times[-1] for _, times in shapers))
+    base = _base_profile(distance, limits, duration - delay)
+    return _apply(base, shapers)
+
+
+def _apply(profile: Profile, shapers: Sequence[tuple[FloatArray, FloatArray]]) -> Profile:
+    for amplitudes, times in shapers:
+        profile = convolve_impulses(*profile, amplitudes, times)
+    return profile
+
+
+def _add_worst(
+    rows: list[ModeRows],
+    profile: Profile,
+    modes: Sequence[Mode],
+    excess: list[FloatArray],
+    a_max: float,
+) -> list[ModeRows]:
+    """Rows for the worst violating check frequencies of each band (the exchange)."""
+    band_modes = [m for m in modes if not m.is_nominal]
+    out = list(rows)
+    for m, freqs in zip(band_modes, excess, strict=True):
+        if freqs.size:
+            dense = m.band_frequencies(BAND_CHECK_POINTS)
+            r = residual_amplitude(*profile, dense, m.damping_ratio)
+            bound = m.residual_bound(a_max)
+            peak = np.r_[False, (r[1:-1] >= r[:-2]) & (r[1:-1] >= r[2:]), False]
+            peak[[0, -1]] = [r[0] >= r[1], r[-1] >= r[-2]]
+            worst = dense[peak & (r > bound * (1.0 - _EXCHANGE_NEAR))]
+            out.append(ModeRows(poles(worst, m.damping_ratio), bound))
+    return out
+
+
+def _grid_solution(
+    distance: float,
+    limits: Sequence[float],
+    modes: Sequence[Mode],
+    lower: float,
+    upper: float,
+    duration: float | None,
+) -> tuple[Profile, GridProfile, list[ModeRows]] | None:
+    """Step 2: the LP (bisected unless ``duration``), its grid profile made exact.
+
+    A band is checked on the dense set; the worst frequencies join the LP and the
+    bisection resumes above the last infeasible duration (the exchange).
+    """
+    a_max = limits[1]
+    rows = _mode_rows(modes, a_max, BAND_POINTS)
+    for _ in range(_EXCHANGE_ROUNDS + 1):
+        if duration is None:
+            grid = minimal_grid_duration(
+                distance, limits, rows, lower, upper, LP_INTERVALS, _BISECTION_RTOL
+            )
+        else:
+            found = grid_lp(distance, limits, rows, duration, LP_INTERVALS, "velocity")
+            if found is None:
+                return None
+            grid = found
+        profile = exact_grid_profile(grid, distance, limits, rows, a_max)
+        excess = _band_excess(profile, modes, a_max)
+        if not any(x.size for x in excess):
+            return profile, grid, rows
+        rows = _add_worst(rows, profile, modes, excess, a_max)
+        lower = max(lower, grid.duration * (1.0 - 2.0 * _BISECTION_RTOL))
+        step_up = grid.duration * (1.0 + _EXCHANGE_STEP)
+        if step_up < upper and grid_lp(distance, limits, rows, step_up, LP_INTERVALS, "none"):
+            upper = step_up
+    return None
+
+
+def _switch_time_solution(
+    distance: float,
+    limits: Sequence[float],
+    modes: Sequence[Mode],
+    grid: GridProfile,
+    rows: list[ModeRows],
+    duration: float | None,
+) -> Profile | None:
+    """Step 3: the structure of the LP near its optimum, exact switch times (with exchange)."""
+    a_max = limits[1]
+    control_limit = limits[-1]
+    if duration is None:
+        near = grid_lp(
+            distance,
+            limits,
+            rows,
+            grid.duration * (1.0 + _STRUCTURE_SLACK),
+            LP_INTERVALS,
+            "effort",
+        )
+        grid = near if near is not None else grid
+    structure = levels_from_grid(grid, control_limit)
+    if structure.levels.size > _MAX_STRUCTURE_SEGMENTS:
+        return None
+    for _ in range(_EXCHANGE_ROUNDS + 1):
+        profile = solve_switch_times(structure, distance, limits, rows, a_max, duration)
+        excess = _band_excess(profile, modes, a_max)
+        if not any(x.size for x in excess):
+            return profile
+        rows = _add_worst(rows, profile, modes, excess, a_max)
+        h, j0, s = profile
+        levels = (s if len(limits) == 4 else j0) / control_limit
+        structure = Structure(np.round(levels), h, len(limits))
+    return None
+
+
+def _padded(profile: Profile, duration: float) -> Profile:
+    """Rest after the profile until ``duration`` (the residual then only decays)."""
+    h, j0, s = profile
+    rest = duration - float(np.sum(h))
+    if rest <= 0.0:
+        return profile
+    return np.append(h, rest), np.append(j0, 0.0), np.append(s, 0.0)
+
+
+def solve_joint_detailed(
+    distance: float,
+    max_velocity: float,
+    max_acceleration: float,
+    max_jerk: float,
+    max_snap: float | None = None,
+    modes: Sequence[Mode] = (),
+    duration: float | None = None,
+) -> JointSolution:
+    """:func:`solve_joint` with the method that produced the profile.
+
+    Parameters and returns as :func:`solve_joint`, the profile wrapped in a
+    :class:`JointSolution`.
+    """
+    limits: tuple[float, ...] = (max_velocity, max_acceleration, max_jerk)
+    if max_snap is not None:
+        limits += (max_snap,)
+    if distance == 0.0:
+        rest = [0.0] if duration is None else [duration]
+        seg = Segments.from_arrays(rest, [0.0], [0.0])
+        return JointSolution(seg, "seven-segment")
+    if max_snap is None and not modes:
+        return JointSolution(
+            Segments.from_arrays(*_base_profile(distance, limits, duration)), "seven-segment"
+        )
+    fallback = _shaped_fallback(distance, limits, modes)
+    fallback_time = float(np.sum(fallback[0]))
+    lower = float(np.sum(_base_profile(distance, limits[:3], None)[0]))
+    own_duration = duration
+    if duration is not None:
+        own = solve_joint_detailed(
+            distance, max_velocity, max_acceleration, max_jerk, max_snap, modes, None
+        )
+        if duration <= own.segments.duration:
+            return own
+    best: Profile = fallback
+    method = "shaped"
+    best_time = fallback_time
+    try:
+        found = _grid_solution(distance, limits, modes, lower, fallback_time, own_duration)
+    except (ArithmeticError, np.linalg.LinAlgError, ValueError):
+        found = None
+    if found is not None:
+        grid_profile, grid, rows = found
+        if _certified(grid_profile, distance, limits, modes, duration) and (
+            duration is not None or float(np.sum(grid_profile[0])) <= best_time
+        ):
+            best, method, best_time = grid_profile, "grid", float(np.sum(grid_profile[0]))
+        if RECOVER_SWITCH_TIMES:
+            try:
+                exact = _switch_time_solution(distance, limits, modes, grid, rows, own_duration)
+            except (ArithmeticError, np.linalg.LinAlgError, ValueError):
+                exact = None
+            if (
+                exact is not None
+                and _certified(exact, distance, limits, modes, duration)
+                and (duration is not None or float(np.sum(exact[0])) < best_time)
+            ):
+                best, method = exact, "exact"
+    if method != "shaped":
+        return JointSolution(Segments.from_arrays(*best), method)
+    if duration is None:
+        return JointSolution(Segments.from_arrays(*fallback), "shaped")
+    if duration >= fallback_time:
+        shaped = _shaped_fallback(distance, limits, modes, duration)
+        if _certified(shaped, distance, limits, modes, duration):
+            return JointSolution(Segments.from_arrays(*shaped), "shaped")
+    padded = _padded((own.segments.h, own.segments.jerk0, own.segments.snap), duration)
+    return JointSolution(Segments.from_arrays(*padded), "padded")
+
+
+def solve_joint(
+    distance: float,
+    max_velocity: float,
+    max_acceleration: float,
+    max_jerk: float,
+    max_snap: float | None = None,
+    modes: Sequence[Mode] = (),
+    duration: float | None = None,
+) -> Segments:
+    """One joint's time-optimal profile under v/a/j (and snap) limits and vibration modes.
+
+    Parameters
+    ----------
+    distance : float
+        ``|D| >= 0``, position units (the sign is applied by the caller).
+    max_velocity, max_acceleration, max_jerk : float
+        Limits ``> 0``, units/s, units/s², units/s³.
+    max_snap : float, optional
+        Snap limit, units/s⁴: the jerk is then continuous.
+    modes : sequence of Mode
+        The modes that apply to this joint.
+    duration : float, optional
+        ``None``: the minimal time. Else the profile of this duration (time
+        synchronization): re-solved at it when the LP finds one, else the shaped
+        profile of that duration, else the own optimum followed by rest. A duration
+        below the own minimal time returns the own optimum.
+
+    Returns
+    -------
+    Segments
+        The profile; certified (see the module docstring), never infeasible.
+
+    Examples
+    --------
+    >>> from beztraj.modes import Mode
+    >>> seg = solve_joint(0.8, 1.24, 6.0, 80.0, modes=[Mode(150.8, 0.03)])
+    >>> bool(0.92683 < seg.duration < 0.9275)
+    True
+    """
+    return solve_joint_detailed(
+        distance, max_velocity, max_acceleration, max_jerk, max_snap, modes, duration
+    ).segments

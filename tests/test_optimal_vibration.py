@@ -1,0 +1,149 @@
+"""The vibration-constrained joint solver: every residual claim by an independent simulation.
+
+The oracle is scipy's solve_ivp on the mode's ODE driven by the profile's acceleration
+(sampled from the segments' own polynomials, not from the residual functional under
+test), integrated piece by piece from rest and then through the free ringing.
+"""
+
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from beztraj.modes import Mode
+from beztraj.optimal.residual import mode_end_state, residual_amplitude
+from beztraj.optimal.segments import certified_peaks, evaluate, knot_states, knot_times
+from beztraj.optimal.seven_segment import seven_segment
+from beztraj.optimal.shaped import convolve_impulses, moving_average, zv_impulses
+from beztraj.optimal.vibration import solve_joint, solve_joint_detailed
+
+# The paper's Table 4 stage.
+D, V, A, J = 0.8, 1.24, 6.0, 80.0
+WN, XI, MASS_RATIO = 150.8, 0.03, 0.1
+SNAP = 5287.0
+#: solve_ivp tolerances: the mode's deflection is ~3e-5 m during the move, so 1e-12
+#: relative and 1e-18 absolute put the simulated residual's error near 1e-16 m, far
+#: below every bound checked here (>= 3e-9 m).
+RTOL, ATOL = 1e-12, 1e-18
+
+
+def simulate(h, jerk0, snap, wn, xi, gain=1.0, window=0.0, samples=4000):
+    """End state (y, y') of y'' + 2 xi wn y' + wn^2 y = gain a(t) and the ringing's p2p."""
+
+    def rhs(t, y):
+        acc = evaluate(h, jerk0, snap, [t])[2][0]
+        return [y[1], gain * acc - 2.0 * xi * wn * y[1] - wn * wn * y[0]]
+
+    state = np.zeros(2)
+    knots = knot_times(h)
+    for lo, hi in zip(knots[:-1], knots[1:], strict=True):
+        if hi > lo:
+            sol = solve_ivp(rhs, (lo, hi), state, method="DOP853", rtol=RTOL, atol=ATOL)
+            state = sol.y[:, -1]
+    if window <= 0.0:
+        return state, 0.0
+    t_end = knots[-1]
+    t = np.linspace(t_end, t_end + window, samples * int(math.ceil(window * wn / 2 / math.pi)))
+    free = solve_ivp(
+        lambda t, y: [y[1], -2.0 * xi * wn * y[1] - wn * wn * y[0]],
+        (t_end, t_end + window),
+        state,
+        method="DOP853",
+        rtol=RTOL,
+        atol=ATOL,
+        t_eval=t,
+    )
+    return state, float(np.ptp(free.y[0]))
+
+
+def check_profile(seg, distance, limits, duration=None):
+    """End state, certified peaks within limits, and the peaks against dense sampling."""
+    p, v, a, j = knot_states(seg.h, seg.jerk0, seg.snap)
+    assert abs(p[-1] - distance) <= 1e-12 * distance
+    assert abs(v[-1]) <= 1e-12 * limits[0] and abs(a[-1]) <= 1e-12 * limits[1]
+    if duration is not None:
+        assert seg.duration == pytest.approx(duration, rel=1e-12)
+    pk = certified_peaks(seg.h, seg.jerk0, seg.snap)
+    peaks = [pk.velocity, pk.acceleration, pk.jerk, pk.snap]
+    for peak, limit in zip(peaks, limits, strict=False):
+        assert peak <= limit * (1.0 + 1e-12)
+    # Oracle: dense sampling (the supremum is never below a sample).
+    t = np.linspace(0.0, seg.duration, 200_001)
+    sampled = np.abs(evaluate(seg.h, seg.jerk0, seg.snap, t))
+    for row, peak in zip((1, 2, 3), peaks, strict=False):
+        assert sampled[row].max() <= peak * (1.0 + 1e-12)
+        assert sampled[row].max() >= peak * (1.0 - 1e-6)
+    return pk
+
+
+def test_end_state_functional_matches_simulation():
+    rng = np.random.default_rng(12)
+    for _ in range(3):
+        n = 6
+        h = rng.uniform(0.01, 0.1, n)
+        jerk0 = rng.uniform(-50.0, 50.0, n)
+        snap = rng.uniform(-800.0, 800.0, n)
+        wn, xi = rng.uniform(20.0, 200.0), rng.uniform(0.0, 0.1)
+        y, yd = mode_end_state(h, jerk0, snap, wn, xi)
+        sim, _ = simulate(h, jerk0, snap, wn, xi)
+        scale = np.max(np.abs(sim))
+        assert abs(y - sim[0]) <= 1e-8 * scale / wn + 1e-15
+        assert abs(yd - sim[1]) <= 1e-8 * scale + 1e-15
+        # The amplitude is sqrt(y^2 + ((y' + xi wn y) / wd)^2).
+        wd = wn * math.sqrt(1 - xi * xi)
+        amp = residual_amplitude(h, jerk0, snap, [wn], xi)[0]
+        assert amp == pytest.approx(math.hypot(y, (yd + xi * wn * y) / wd), rel=1e-12)
+
+
+def test_zv_fallback_cancels_the_damped_mode():
+    h, j0, s = seven_segment(D, V, A, J)
+    shaped = convolve_impulses(h, j0, s, *zv_impulses(WN, XI))
+    unshaped, _ = simulate(h, j0, s, WN, XI)
+    state, _ = simulate(*shaped, WN, XI)
+    assert np.max(np.abs(state)) <= 1e-9 * np.max(np.abs(unshaped))
+    pk = certified_peaks(*shaped)
+    assert pk.velocity <= V * (1 + 1e-12) and pk.acceleration <= A * (1 + 1e-12)
+    assert pk.jerk <= J * (1 + 1e-12)
+
+
+def test_moving_average_is_jerk_continuous_and_snap_limited():
+    h, j0, _ = seven_segment(D, V, A, J)
+    out = moving_average(h, j0, J / SNAP)
+    _, _, _, jerk = knot_states(*out)
+    jerk_end = out[1] + out[2] * out[0]
+    assert np.max(np.abs(jerk_end[:-1] - out[1][1:])) <= 1e-12 * J
+    assert np.max(np.abs(out[2])) <= SNAP * (1 + 1e-12)
+    assert sum(out[0]) == pytest.approx(sum(h) + J / SNAP, rel=1e-14)
+
+
+@pytest.fixture(scope="module")
+def nominal():
+    return solve_joint_detailed(D, V, A, J, modes=[Mode(WN, XI)])
+
+
+def test_nominal_mode_table4(nominal):
+    seg = nominal.segments
+    assert nominal.method in ("exact", "grid")
+    # Issue 12 target: <= 0.9275 s, above the unconstrained time-optimal 0.92683 s.
+    assert 0.926827 < seg.duration <= 0.9275
+    check_profile(seg, D, (V, A, J))
+    state, p2p = simulate(seg.h, seg.jerk0, seg.snap, WN, XI, gain=MASS_RATIO, window=1.0)
+    assert p2p <= 0.003e-6  # the issue's target, um -> m
+    # And far below it: the switch times are exact.
+    unshaped = seven_segment(D, V, A, J)
+    _, p2p_unshaped = simulate(*unshaped, WN, XI, gain=MASS_RATIO, window=1.0)
+    assert p2p <= 1e-8 * p2p_unshaped
+
+
+def test_nominal_mode_at_a_longer_duration(nominal):
+    target = nominal.segments.duration * 1.03
+    seg = solve_joint(D, V, A, J, modes=[Mode(WN, XI)], duration=target)
+    check_profile(seg, D, (V, A, J), duration=target)
+    state, _ = simulate(seg.h, seg.jerk0, seg.snap, WN, XI, gain=MASS_RATIO)
+    assert np.max(np.abs(state[0])) <= 1e-15
+
+
+def test_zero_distance_rests():
+    seg = solve_joint(0.0, V, A, J, modes=[Mode(WN)], duration=0.5)
+    assert seg.duration == 0.5 and not np.any(seg.jerk0)
