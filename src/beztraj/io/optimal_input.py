@@ -25,6 +25,7 @@ from typing import Any
 
 from beztraj.errors import InputError
 from beztraj.modes import Mode
+from beztraj.optimal.planner import PROFILES, check_profile
 
 __all__ = [
     "MODE_KEYS",
@@ -35,27 +36,8 @@ __all__ = [
     "modes_from_tables",
 ]
 
-#: Profile families: the paper's Bezier (default) and the time-optimal segments.
-PROFILES = ("bezier", "optimal")
 #: Keys of one ``[[modes]]`` table.
 MODE_KEYS = ("natural_frequency", "damping_ratio", "tolerance", "max_residual", "joints")
-
-
-def check_profile(value: object, field: str = "profile") -> str:
-    """Validate a profile name.
-
-    Examples
-    --------
-    >>> check_profile("optimal")
-    'optimal'
-    >>> check_profile("fast")
-    Traceback (most recent call last):
-    ...
-    beztraj.errors.InputError: profile: must be one of bezier, optimal, got 'fast'
-    """
-    if not isinstance(value, str) or value not in PROFILES:
-        raise InputError(f"{field}: must be one of {', '.join(PROFILES)}, got {value!r}")
-    return value
 
 
 def _with_field(field: str, err: InputError) -> InputError:

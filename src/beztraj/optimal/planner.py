@@ -40,13 +40,16 @@ from beztraj.optimal.seven_segment import (
 from beztraj.optimal.trajectory import OptimalMotion, pad_segments
 from beztraj.problem import Problem, as_limit
 
-__all__ = ["OPTIMAL_SYNC_MODES", "plan_optimal", "joint_modes"]
+__all__ = ["OPTIMAL_SYNC_MODES", "PROFILES", "check_profile", "joint_modes", "plan_optimal"]
 
 FloatArray = NDArray[np.float64]
 
 #: Up to this many joints a single 7-segment plan runs in float arithmetic (numpy's
 #: per-call overhead exceeds the arithmetic below about a dozen joints).
 _FEW_JOINTS = 8
+#: Profile families of ``plan(..., profile=...)``: the paper's Bezier (default) and
+#: this family.
+PROFILES = ("bezier", "optimal")
 #: Synchronization modes of this family.
 OPTIMAL_SYNC_MODES = ("time", "phase")
 
@@ -76,6 +79,23 @@ def joint_modes(problem: Problem, modes: Iterable[Mode]) -> tuple[tuple[Mode, ..
             if mode.applies_to(k, names[k]):
                 out[k].append(mode)
     return tuple(tuple(m) for m in out)
+
+
+def check_profile(value: object, field: str = "profile") -> str:
+    """Validate a profile family name (one of :data:`PROFILES`).
+
+    Examples
+    --------
+    >>> check_profile("optimal")
+    'optimal'
+    >>> check_profile("fast")
+    Traceback (most recent call last):
+    ...
+    beztraj.errors.InputError: profile: must be one of bezier, optimal, got 'fast'
+    """
+    if not isinstance(value, str) or value not in PROFILES:
+        raise InputError(f"{field}: must be one of {', '.join(PROFILES)}, got {value!r}")
+    return value
 
 
 def _check_sync(sync: object) -> str:
@@ -123,14 +143,13 @@ def plan_optimal(
     (1.9, [1.9, 1.085767])
     """
     sync = _check_sync(sync)
+    if max_snap is None and (modes is None or modes == ()):
+        return _plan_seven_segment(problem, sync)
     n = problem.n_dof
-    snap = (
-        None
-        if max_snap is None
-        else as_limit(
-            "max_snap", np.broadcast_to(max_snap, (n,)) if np.ndim(max_snap) == 0 else max_snap, n
-        )
-    )
+    snap = None
+    if max_snap is not None:
+        per_joint_snap = np.broadcast_to(max_snap, (n,)) if np.ndim(max_snap) == 0 else max_snap
+        snap = as_limit("max_snap", per_joint_snap, n)
     mode_tuple = as_modes(modes)
     per_joint = joint_modes(problem, mode_tuple)
     if snap is None and not mode_tuple:
