@@ -227,3 +227,12 @@ def test_phase_sync_with_a_mode_is_a_straight_line_at_rest() -> None:
         assert _residual_by_simulation(m, joint, mode) <= 1e-4 * _residual_by_simulation(
             plain, joint, mode
         )
+
+
+def test_plot_writes_an_image(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    pytest.importorskip("matplotlib")
+    m = plan_optimal(make_problem([0.0, 0.1], [0.8, -0.2], [1.24, 1.0], [6.0, 5.0], [80.0, 60.0]))
+    path = tmp_path / "optimal.png"
+    fig = m.plot(str(path))
+    assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert len(fig.axes) >= 4
