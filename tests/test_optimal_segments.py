@@ -14,6 +14,7 @@ from scipy.optimize import minimize_scalar
 
 from beztraj.optimal import segments as sg
 from beztraj.optimal.seven_segment import (
+    joint_timing_of_duration,
     seven_segment,
     time_optimal_timing,
     timing_of_duration,
@@ -219,3 +220,24 @@ def test_zero_distance_is_at_rest() -> None:
     h, jerk0, rate = seven_segment(0.0, 1.0, 1.0, 1.0, duration=2.0)
     assert not np.any(jerk0)
     assert float(sg.knot_states(h, jerk0, rate)[0][-1]) == 0.0
+
+
+def test_profile_of_a_long_duration_over_wide_ranges() -> None:
+    """Limits over twelve decades and durations up to 1e9 times the optimum.
+
+    A very long duration makes the cruise velocity tiny: the cubic's small root
+    must come without cancellation (it once lost every digit here).
+    """
+    rng = np.random.default_rng(404)
+    n = 20000
+    limits = tuple(10 ** rng.uniform(-6, 6, n) for _ in range(4))
+    own = time_optimal_timing(*limits)
+    own_duration = 4 * own[0] + 2 * own[1] + own[2]
+    target = own_duration * 10 ** rng.uniform(0, 9, n)
+    h, jerk0, rate = seven_segment(*limits, duration=target)
+    _check_profile(h, jerk0, rate, limits)
+    np.testing.assert_allclose(h.sum(axis=-1), target, rtol=1e-13, atol=0.0)
+    for i in range(0, n, 97):
+        one = joint_timing_of_duration(*(float(x[i]) for x in limits), float(target[i]))
+        arrays = [float(x[i]) for x in timing_of_duration(*limits, target)]
+        np.testing.assert_allclose(one, arrays, rtol=1e-13, atol=1e-15 * float(target[i]))

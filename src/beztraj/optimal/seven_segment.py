@@ -127,23 +127,33 @@ def time_optimal_timing(
 def _smaller_cubic_root(b: FloatArray, d: FloatArray) -> FloatArray:
     r"""The smaller positive root of :math:`x^3 + b x^2 + d` for ``b < 0 < d`` (when real).
 
-    Trigonometric form of the three real roots (Viete); the middle one is the
-    smaller positive root. Where the two positive roots do not exist (the
-    discriminant is negative, only from rounding at a double root) the double
-    root ``-2b/3`` is returned.
+    With :math:`\beta = -b` and :math:`u = 1/x` the cubic becomes
+    :math:`u^3 - (\beta/d) u + 1/d = 0`, whose *largest* root the trigonometric form
+    gives without cancellation (Viete):
+
+    .. math::
+
+        x = \frac{\sqrt{3d/\beta}}{2\cos(\varphi/3)},\qquad
+        \cos\varphi = -\frac{3}{2\beta}\sqrt{3d/\beta},
+
+    accurate from a tiny root :math:`\sqrt{d/\beta}` (a very long duration) to the
+    double root :math:`2\beta/3`; where rounding puts :math:`\cos\varphi` below
+    -1 the double root is returned. Newton steps that do not reduce the residual are
+    refused.
     """
-    p = -b * b / 3.0
-    q = 2.0 * b**3 / 27.0 + d
-    with np.errstate(divide="ignore", invalid="ignore"):
-        arg = np.clip(1.5 * q / p * np.sqrt(-3.0 / p), -1.0, 1.0)
-    phi = np.arccos(arg)
-    root = 2.0 * np.sqrt(-p / 3.0) * np.cos(phi / 3.0 - 2.0 * math.pi / 3.0) - b / 3.0
+    beta = -b
+    scale = np.sqrt(3.0 * d / beta)
+    phi = np.arccos(np.clip(-1.5 * scale / beta, -1.0, 1.0))
+    root = scale / (2.0 * np.cos(phi / 3.0))
+    residual = root * root * (root - beta) + d
     for _ in range(_NEWTON_POLISH):
-        f = root * root * (root + b) + d
-        slope = root * (3.0 * root + 2.0 * b)
+        slope = root * (3.0 * root - 2.0 * beta)
         with np.errstate(divide="ignore", invalid="ignore"):
-            step = np.where(slope != 0.0, f / slope, 0.0)
-        root = np.where(np.isfinite(step), root - step, root)
+            trial = root - residual / slope
+        trial_residual = trial * trial * (trial - beta) + d
+        better = np.isfinite(trial) & (np.abs(trial_residual) < np.abs(residual))
+        root = np.where(better, trial, root)
+        residual = np.where(better, trial_residual, residual)
     return root
 
 
@@ -290,19 +300,20 @@ def joint_timing_of_duration(
 
 def _smaller_cubic_root_one(b: float, d: float) -> float:
     """:func:`_smaller_cubic_root` of floats (the few-joint path)."""
-    p = -b * b / 3.0
-    q = 2.0 * b**3 / 27.0 + d
-    arg = min(max(1.5 * q / p * math.sqrt(-3.0 / p), -1.0), 1.0) if p < 0.0 else 1.0
-    root = (
-        2.0 * math.sqrt(-p / 3.0) * math.cos(math.acos(arg) / 3.0 - 2.0 * math.pi / 3.0) - b / 3.0
-    )
+    beta = -b
+    scale = math.sqrt(3.0 * d / beta)
+    phi = math.acos(min(max(-1.5 * scale / beta, -1.0), 1.0))
+    root = scale / (2.0 * math.cos(phi / 3.0))
+    residual = root * root * (root - beta) + d
     for _ in range(_NEWTON_POLISH):
-        slope = root * (3.0 * root + 2.0 * b)
+        slope = root * (3.0 * root - 2.0 * beta)
         if slope == 0.0:
             break
-        step = (root * root * (root + b) + d) / slope
-        if math.isfinite(step):
-            root -= step
+        trial = root - residual / slope
+        trial_residual = trial * trial * (trial - beta) + d
+        if not (math.isfinite(trial) and abs(trial_residual) < abs(residual)):
+            break
+        root, residual = trial, trial_residual
     return root
 
 
