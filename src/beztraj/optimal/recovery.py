@@ -33,7 +33,7 @@ import scipy.sparse as sp
 from numpy.typing import NDArray
 from scipy.optimize import linprog
 
-from beztraj.optimal.lp import POLYGON_SIDES, GridProfile, ModeRows
+from beztraj.optimal.lp import GridProfile, ModeRows
 from beztraj.optimal.residual import modal_end_state
 from beztraj.optimal.segments import knot_states, knot_times
 from beztraj.vibration import _phi12
@@ -337,14 +337,14 @@ class _Evaluator:
                 eq_vals += [rel.real, rel.imag]
                 eq_jacs += [drel.real, drel.imag]
             else:
-                # The 16-gon inscribed in |z| <= bound * omega_d: linear in z, so the
-                # linearized steps stay accurate far from the bound.
-                apothem = c.bound * c.poles.imag * np.cos(np.pi / POLYGON_SIDES)
-                turn = np.exp(-2j * np.pi * np.arange(POLYGON_SIDES) / POLYGON_SIDES)
-                side = (turn[None, :] * z[:, None]).real / apothem[:, None]
-                d_side = (turn[None, :, None] * dz[:, None, :]).real / apothem[:, None, None]
-                in_vals.append(1.0 - side.ravel())
-                in_jacs.append(-d_side.reshape(-1, n))
+                # |z| <= bound * omega_d, as 1 - |z| / radius >= 0: convex in z, and
+                # its linearization is the supporting half-plane at z (one row per
+                # frequency), accurate far from the bound unlike a squared form.
+                radius = c.bound * c.poles.imag
+                size = np.abs(z)
+                unit = np.where(size > 0.0, np.conj(z) / np.where(size > 0.0, size, 1.0), 0.0)
+                in_vals.append(1.0 - size / radius)
+                in_jacs.append(-(unit[:, None] * dz).real / radius[:, None])
         if self.duration is not None:
             eq_vals.append(np.array([float(np.sum(h)) / self.duration - 1.0]))
             eq_jacs.append(np.full((1, n), self.scale_t / self.duration))

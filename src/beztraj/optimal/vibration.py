@@ -49,7 +49,7 @@ from beztraj.optimal.segments import Segments, certified_peaks, knot_states
 from beztraj.optimal.seven_segment import seven_segment
 from beztraj.optimal.shaped import convolve_impulses, moving_average, zv_impulses
 
-__all__ = ["JointSolution", "solve_joint", "solve_joint_detailed"]
+__all__ = ["DurationTooShortError", "JointSolution", "solve_joint", "solve_joint_detailed"]
 
 FloatArray = NDArray[np.float64]
 Profile = tuple[FloatArray, FloatArray, FloatArray]
@@ -79,6 +79,9 @@ _EXCHANGE_STEP = 1e-3
 _MAX_STRUCTURE_SEGMENTS = 80
 #: Whether step 3 (exact switch times from the LP's structure) runs after the grid
 #: profile; its result replaces the grid profile when it is certified and faster.
+#: Not for bands: there the LP's structure is far from feasible once made
+#: bang-bang (the residual bound is 1e-4 of the static deflection) and the program
+#: costs seconds for about 0.03 % of duration (Table 4: 0.93961 s against 0.93993 s).
 RECOVER_SWITCH_TIMES = True
 #: Certified peaks may exceed a limit by this relative amount (rounding only: the
 #: recovery aims active limits at ``1 - 1e-12`` of the limit).
@@ -88,6 +91,10 @@ _BAND_RTOL = 1e-9
 #: Most ZV shapers a band fallback stacks; each divides the band-edge residual by
 #: at least ``1 / cos(pi (1 - tau) / 2) > 1.4`` for ``tau < 0.5``.
 _MAX_ZV_STACK = 80
+
+
+class DurationTooShortError(ArithmeticError):
+    """A duration below the joint's own minimal duration was asked for (a caller's bug)."""
 
 
 @dataclass(frozen=True)
@@ -358,11 +365,29 @@ def solve_joint_detailed(
         own = solve_joint_detailed(
             distance, max_velocity, max_acceleration, max_jerk, max_snap, modes, None
         )
-        if duration <= own.segments.duration:
+        if duration < own.segments.duration:
+            raise DurationTooShortError(
+                f"duration {duration!r} s is below the joint's minimal {own.segments.duration!r} s"
+            )
+        if duration == own.segments.duration:
             return own
     best: Profile = fallback
     method = "shaped"
     best_time = fallback_time
+    has_band = any(not m.is_nominal for m in modes)
+    if not modes and duration is None:
+        # Snap limit only: the cascade is bang-bang in the snap; its switch times are
+        # the start of the exact program (a local optimum no slower than the cascade).
+        h, j0, s = fallback
+        structure = Structure(np.round(s / limits[3]), h, 4)
+        try:
+            exact = solve_switch_times(structure, distance, limits, [], limits[1], None)
+        except (ArithmeticError, np.linalg.LinAlgError, ValueError):
+            exact = None
+        if exact is not None and _certified(exact, distance, limits, modes, None):
+            if float(np.sum(exact[0])) < fallback_time:
+                return JointSolution(Segments.from_arrays(*exact), "exact")
+        return JointSolution(Segments.from_arrays(*fallback), "shaped")
     try:
         found = _grid_solution(distance, limits, modes, lower, fallback_time, own_duration)
     except (ArithmeticError, np.linalg.LinAlgError, ValueError):
@@ -373,7 +398,7 @@ def solve_joint_detailed(
             duration is not None or float(np.sum(grid_profile[0])) <= best_time
         ):
             best, method, best_time = grid_profile, "grid", float(np.sum(grid_profile[0]))
-        if RECOVER_SWITCH_TIMES:
+        if RECOVER_SWITCH_TIMES and not has_band:
             try:
                 exact = _switch_time_solution(distance, limits, modes, grid, rows, own_duration)
             except (ArithmeticError, np.linalg.LinAlgError, ValueError):
