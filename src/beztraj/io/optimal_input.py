@@ -68,8 +68,9 @@ def mode_from_spec(text: str, field: str = "--mode") -> Mode:
             raise InputError(
                 f"{field}: {name} {part!r} is not a number (FREQ[:DAMPING[:TOL]])"
             ) from None
+    frequency, damping, tolerance = (values + [0.0, 0.0])[:3]
     try:
-        return Mode(*values)
+        return Mode(frequency, damping, tolerance)
     except InputError as err:
         raise InputError(f"{field}: {err}") from None
 
