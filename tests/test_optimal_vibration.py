@@ -17,6 +17,7 @@ from beztraj.optimal.segments import certified_peaks, evaluate, knot_states, kno
 from beztraj.optimal.seven_segment import seven_segment
 from beztraj.optimal.shaped import convolve_impulses, moving_average, zv_impulses
 from beztraj.optimal.vibration import solve_joint, solve_joint_detailed
+from beztraj.vibration import free_peak_to_peak
 
 # The paper's Table 4 stage.
 D, V, A, J = 0.8, 1.24, 6.0, 80.0
@@ -28,33 +29,37 @@ SNAP = 5287.0
 RTOL, ATOL = 1e-12, 1e-18
 
 
-def simulate(h, jerk0, snap, wn, xi, gain=1.0, window=0.0, samples=4000):
-    """End state (y, y') of y'' + 2 xi wn y' + wn^2 y = gain a(t) and the ringing's p2p."""
+def simulate(h, jerk0, snap, wn, xi, gain=1.0, window=0.0):
+    """End state (y, y') of y'' + 2 xi wn y' + wn^2 y = gain a(t) from rest, by solve_ivp.
 
-    def rhs(t, y):
-        acc = evaluate(h, jerk0, snap, [t])[2][0]
-        return [y[1], gain * acc - 2.0 * xi * wn * y[1] - wn * wn * y[0]]
-
-    state = np.zeros(2)
+    The acceleration on each segment is its own polynomial ``a_k + j0 tau + s tau^2 / 2``
+    (not the residual functional under test); the ringing's peak-to-peak over
+    ``window`` s after the move is the exact free response from that end state
+    (vibration.free_peak_to_peak).
+    """
+    _, _, acc, _ = knot_states(h, jerk0, snap)
     knots = knot_times(h)
-    for lo, hi in zip(knots[:-1], knots[1:], strict=True):
-        if hi > lo:
-            sol = solve_ivp(rhs, (lo, hi), state, method="DOP853", rtol=RTOL, atol=ATOL)
-            state = sol.y[:, -1]
+    state = np.zeros(2)
+    for k in range(len(h)):
+        if h[k] <= 0.0:
+            continue
+        a0, j0, s0, t0 = acc[k], jerk0[k], snap[k], knots[k]
+
+        def rhs(t, y, a0=a0, j0=j0, s0=s0, t0=t0):
+            tau = t - t0
+            a = a0 + tau * (j0 + tau * s0 / 2.0)
+            return [y[1], gain * a - 2.0 * xi * wn * y[1] - wn * wn * y[0]]
+
+        sol = solve_ivp(rhs, (t0, knots[k + 1]), state, method="DOP853", rtol=RTOL, atol=ATOL)
+        state = sol.y[:, -1]
     if window <= 0.0:
         return state, 0.0
-    t_end = knots[-1]
-    t = np.linspace(t_end, t_end + window, samples * int(math.ceil(window * wn / 2 / math.pi)))
-    free = solve_ivp(
-        lambda t, y: [y[1], -2.0 * xi * wn * y[1] - wn * wn * y[0]],
-        (t_end, t_end + window),
-        state,
-        method="DOP853",
-        rtol=RTOL,
-        atol=ATOL,
-        t_eval=t,
-    )
-    return state, float(np.ptp(free.y[0]))
+    wd = wn * math.sqrt(1.0 - xi * xi)
+    lam = complex(-xi * wn, wd)
+    # Modal variable of vibration.py: y = Im(z) / wd, y' = Im(lam z) / wd.
+    z0 = complex((state[1] + xi * wn * state[0]), wd * state[0])
+    p2p = free_peak_to_peak(np.array([z0]), np.array([lam]), window)[0]
+    return state, float(p2p)
 
 
 def check_profile(seg, distance, limits, duration=None):
@@ -147,3 +152,76 @@ def test_nominal_mode_at_a_longer_duration(nominal):
 def test_zero_distance_rests():
     seg = solve_joint(0.0, V, A, J, modes=[Mode(WN)], duration=0.5)
     assert seg.duration == 0.5 and not np.any(seg.jerk0)
+
+
+def band_residuals_by_simulation(seg, mode, count=1):
+    """Residual p2p of the Table 4 base by simulation at the band's ends, middle and between."""
+    low, high = mode.band
+    rng = np.random.default_rng(4)
+    freqs = np.concatenate([[low, mode.natural_frequency, high], rng.uniform(low, high, count)])
+    out = []
+    for w in freqs:
+        _, p2p = simulate(seg.h, seg.jerk0, seg.snap, w, mode.damping_ratio, MASS_RATIO, 1.0)
+        out.append(p2p)
+    return np.array(out)
+
+
+@pytest.fixture(scope="module")
+def band():
+    mode = Mode(WN, XI, tolerance=0.1)
+    return mode, solve_joint_detailed(D, V, A, J, modes=[mode])
+
+
+def test_band_table4(band):
+    mode, sol = band
+    seg = sol.segments
+    assert sol.method != "shaped"
+    # Issue 12 targets: <= 0.940 s, <= 0.01 um over the whole +-10 % band.
+    assert seg.duration <= 0.940
+    check_profile(seg, D, (V, A, J))
+    p2p = band_residuals_by_simulation(seg, mode)
+    assert np.all(p2p <= 0.01e-6)
+    # The chosen bound: amplitude <= 1e-4 a_max / wn^2 at every frequency of the band,
+    # so p2p <= 2 * mass_ratio * bound (the ringing decays inside the window).
+    assert np.all(p2p <= 2.0 * MASS_RATIO * mode.residual_bound(A) * (1 + 1e-6))
+    # Ten times denser than the solver's own check (4001 points): the residual
+    # between its points exceeds them by ~1e-6 relative, inside the LP's 1e-5 margin.
+    dense = residual_amplitude(seg.h, seg.jerk0, seg.snap, mode.band_frequencies(40001), XI)
+    assert dense.max() <= mode.residual_bound(A) * (1 + 1e-6)
+
+
+def test_snap_limit_alone_is_no_slower_than_the_cascade():
+    seg = solve_joint(D, V, A, J, max_snap=SNAP)
+    cascade = seven_segment(D, V, A, J)[0].sum() + J / SNAP
+    assert seg.duration <= cascade * (1 + 1e-12)
+    pk = check_profile(seg, D, (V, A, J, SNAP))
+    assert pk.snap <= SNAP * (1 + 1e-12)
+    # Jerk continuous: each segment ends at the next one's start jerk.
+    jerk_end = seg.jerk0 + seg.snap * seg.h
+    assert np.max(np.abs(jerk_end[:-1] - seg.jerk0[1:])) <= 1e-12 * J
+    assert seg.jerk0[0] == 0.0 and abs(jerk_end[-1]) <= 1e-12 * J
+
+
+def test_smooth_band_table4():
+    mode = Mode(WN, XI, tolerance=0.1)
+    sol = solve_joint_detailed(D, V, A, J, max_snap=SNAP, modes=[mode])
+    seg = sol.segments
+    # Issue 12 targets: jerk continuous, snap <= 5287, band residual <= 0.01 um, <= 0.955 s.
+    assert seg.duration <= 0.955
+    pk = check_profile(seg, D, (V, A, J, SNAP))
+    assert pk.snap <= SNAP * (1 + 1e-12)
+    jerk_end = seg.jerk0 + seg.snap * seg.h
+    assert np.max(np.abs(jerk_end[:-1] - seg.jerk0[1:])) <= 1e-12 * J
+    assert np.all(band_residuals_by_simulation(seg, mode, count=0) <= 0.01e-6)
+
+
+def test_band_fallback_is_feasible():
+    # The always-feasible upper bound: ZV shapers stacked until the band holds.
+    from beztraj.optimal.vibration import _shaped_fallback
+
+    mode = Mode(WN, XI, tolerance=0.1)
+    profile = _shaped_fallback(D, (V, A, J), [mode])
+    r = residual_amplitude(*profile, mode.band_frequencies(2001), XI)
+    assert r.max() <= mode.residual_bound(A)
+    pk = certified_peaks(*profile)
+    assert pk.velocity <= V * (1 + 1e-12) and pk.acceleration <= A * (1 + 1e-12)

@@ -326,32 +326,34 @@ def minimal_grid_duration(
 ) -> GridProfile:
     """Bisect the duration between an infeasible ``lower`` and a feasible ``upper``.
 
-    Returns the "time" solution at the smallest feasible duration found (to ``rtol``
-    relative); at ``upper`` itself if every trial fails (``upper`` must be feasible
-    in continuous time, as the shaped profile that gives it is).
+    Returns the LP's solution at the smallest feasible duration found (to ``rtol``
+    relative); ``upper`` must be feasible in continuous time (as the shaped profile
+    that gives it is) and is stretched a little if the grid misses it.
     """
     lo, hi = lower, upper
+    best: GridProfile | None = None
     # Bracket first: the optimum is usually close above the lower bound.
     for factor in PROBE_FACTORS:
         trial = lower * (1.0 + factor)
         if trial >= hi:
             break
-        if grid_lp(distance, limits, constraints, trial, intervals, "none") is None:
+        found = grid_lp(distance, limits, constraints, trial, intervals, "none")
+        if found is None:
             lo = trial
         else:
-            hi = trial
+            hi, best = trial, found
             break
-    while (hi - lo) > rtol * hi:
-        mid = 0.5 * (lo + hi)
-        if grid_lp(distance, limits, constraints, mid, intervals, "none") is None:
-            lo = mid
-        else:
-            hi = mid
-    best = grid_lp(distance, limits, constraints, hi, intervals, "time")
-    grow = 1.0
-    while best is None and grow < 1.5:
-        grow *= 1.0 + 10.0 * rtol
-        best = grid_lp(distance, limits, constraints, hi * grow, intervals, "time")
+    while best is None and hi < 1.5 * upper:
+        best = grid_lp(distance, limits, constraints, hi, intervals, "none")
+        if best is None:
+            lo, hi = hi, hi * (1.0 + 10.0 * rtol)
     if best is None:
         raise ArithmeticError("the grid LP found no feasible duration")
+    while (hi - lo) > rtol * hi:
+        mid = 0.5 * (lo + hi)
+        found = grid_lp(distance, limits, constraints, mid, intervals, "none")
+        if found is None:
+            lo = mid
+        else:
+            hi, best = mid, found
     return best

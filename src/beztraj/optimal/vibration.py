@@ -18,7 +18,7 @@ modes are given (the plain 7-segment case is closed form,
    limits, then Newton polishing to ``1e-12``.
 4. **Certification.** Peaks by :func:`~beztraj.optimal.segments.certified_peaks`;
    end state and nominal residual to ``1e-12`` relative; a band's residual on a
-   frequency set ten times denser than the one the program used (the worst
+   frequency set a hundred times denser than the one the program used (the worst
    frequencies are added and step 3 repeated when it fails). If anything fails, or
    the result is not faster, the shaped profile of step 1 is returned: "infeasible"
    never happens.
@@ -57,14 +57,19 @@ Profile = tuple[FloatArray, FloatArray, FloatArray]
 #: Grid intervals of the structure LP. 200 resolves the Table 4 structure (the
 #: recovered switch times do not depend on it; only the guess does).
 LP_INTERVALS = 200
-#: Relative width at which the duration bisection of the LP stops.
-_BISECTION_RTOL = 1e-5
+#: Relative width at which the duration bisection of the LP stops (the grid's own
+#: error is larger; the switch-time program removes both).
+_BISECTION_RTOL = 1e-4
 #: The structure LP is solved this far (relative) above the bisected duration.
 _STRUCTURE_SLACK = 1e-5
 #: Frequencies per band in the LP and the nonlinear program.
 BAND_POINTS = 41
-#: Frequencies per band in the certification (10x denser).
-BAND_CHECK_POINTS = 401
+#: Frequencies per band in the certification (100x denser than the program's set;
+#: spacing 5e-5 of the band for +-10 %). The residual is smooth in the frequency on
+#: the scale 1/T, so between these points it exceeds the larger neighbour by about
+#: 1e-6 relative (measured on Table 4: 6.5e-5 between 401 points, shrinking as the
+#: square of the spacing); the LP's bound carries a 1e-5 margin for it.
+BAND_CHECK_POINTS = 4001
 #: Rounds of adding the worst band frequencies when the dense check fails, and
 #: frequencies added per band and round.
 _EXCHANGE_ROUNDS = 4
