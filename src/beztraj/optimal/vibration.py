@@ -59,7 +59,7 @@ Profile = tuple[FloatArray, FloatArray, FloatArray]
 LP_INTERVALS = 200
 #: Relative width at which the duration bisection of the LP stops (the grid's own
 #: error is larger; the switch-time program removes both).
-_BISECTION_RTOL = 1e-4
+_BISECTION_RTOL = 2e-5
 #: The structure LP is solved this far (relative) above the bisected duration.
 _STRUCTURE_SLACK = 1e-5
 #: Frequencies per band in the LP and the nonlinear program.
