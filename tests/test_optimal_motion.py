@@ -192,9 +192,9 @@ def _residual_by_simulation(motion: OptimalMotion, joint: int, mode: Mode) -> fl
     piecewise-linear acceleration of bang-bang jerk) and also gives the amplitude by
     Gauss-Legendre quadrature of the Duhamel integral; both must agree.
     """
-    from beztraj.vibration import BaseModel, residual_vibration
+    from beztraj.vibration import FlexibleBase, residual_vibration
 
-    base = BaseModel(1.0, mode.natural_frequency, mode.damping_ratio)
+    base = FlexibleBase(1.0, mode.natural_frequency, mode.damping_ratio)
     result = residual_vibration(motion, base, joint=joint)
     return max(result.peak_to_peak, result.peak_to_peak_closed_form)
 

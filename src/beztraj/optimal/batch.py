@@ -12,8 +12,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.typing import NDArray
 
+from beztraj._types import FloatArray
 from beztraj.errors import InputError
 from beztraj.motion import frozen_array
 from beztraj.optimal.seven_segment import (
@@ -25,8 +25,6 @@ from beztraj.optimal.trajectory import OptimalMotion
 from beztraj.problem import make_problem
 
 __all__ = ["OptimalBatchResult", "plan_seven_segment_batch"]
-
-FloatArray = NDArray[np.float64]
 
 
 @dataclass(frozen=True, eq=False)

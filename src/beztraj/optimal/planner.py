@@ -25,8 +25,9 @@ import math
 from collections.abc import Iterable
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
+from beztraj._types import FloatArray
 from beztraj.errors import InputError
 from beztraj.modes import Mode, as_modes
 from beztraj.optimal.segments import Segments
@@ -42,7 +43,6 @@ from beztraj.problem import Problem, as_limit
 
 __all__ = ["OPTIMAL_SYNC_MODES", "PROFILES", "check_profile", "joint_modes", "plan_optimal"]
 
-FloatArray = NDArray[np.float64]
 
 #: Up to this many joints a single 7-segment plan runs in float arithmetic (numpy's
 #: per-call overhead exceeds the arithmetic below about a dozen joints).

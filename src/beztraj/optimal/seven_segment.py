@@ -23,9 +23,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
 from beztraj._compat import cbrt
+from beztraj._types import FloatArray
 
 __all__ = [
     "SEGMENT_COUNT",
@@ -37,7 +38,6 @@ __all__ = [
     "timing_of_duration",
 ]
 
-FloatArray = NDArray[np.float64]
 Timing = tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]
 
 #: Segments of the profile: pulse, plateau, pulse, cruise, pulse, plateau, pulse.

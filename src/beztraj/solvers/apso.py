@@ -24,9 +24,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from beztraj import profile
+from beztraj import bezier_profile
 from beztraj.errors import InputError
-from beztraj.solvers.base import STATIONARY_SHAPE, JointLimits, ShapeSolution, joint_durations
+from beztraj.solvers.solution import (
+    STATIONARY_SHAPE,
+    ShapeSolution,
+    joint_durations,
+    regimes_from_terms,
+)
+from beztraj.timing import JointMoves, limit_terms
 
 __all__ = ["APSOSettings", "solve_apso"]
 
@@ -71,18 +77,18 @@ class APSOSettings:
                 raise InputError(f"{name}: must be in [{lo}, {hi}], got {value!r}")
 
 
-_LOWER = np.array([profile.M_T_BOUNDS[0], profile.M_P_BOUNDS[0]])
-_UPPER = np.array([profile.M_T_BOUNDS[1], profile.M_P_BOUNDS[1]])
+_LOWER = np.array([bezier_profile.M_T_BOUNDS[0], bezier_profile.M_P_BOUNDS[0]])
+_UPPER = np.array([bezier_profile.M_T_BOUNDS[1], bezier_profile.M_P_BOUNDS[1]])
 
 
 def solve_apso(
-    limits: JointLimits, rng: np.random.Generator, settings: APSOSettings | None = None
+    limits: JointMoves, rng: np.random.Generator, settings: APSOSettings | None = None
 ) -> ShapeSolution:
     """Optimize every joint's shape with the accelerated PSO of eq 17.
 
     Parameters
     ----------
-    limits : JointLimits
+    limits : JointMoves
         ``|D|`` and limits, shape (n,).
     rng : numpy.random.Generator
         Source of all randomness (the global state is never used).
@@ -98,7 +104,7 @@ def solve_apso(
     --------
     >>> import numpy as np
     >>> one = np.ones(1)
-    >>> sol = solve_apso(JointLimits(one, one, one, one), np.random.default_rng(0))
+    >>> sol = solve_apso(JointMoves(one, one, one, one), np.random.default_rng(0))
     >>> sol.cost_history.shape, bool(sol.durations[0] <= sol.cost_history[0, 0])
     ((31, 1), True)
     """
@@ -131,12 +137,17 @@ def solve_apso(
     moving = limits.distance > 0.0
     m_t = np.where(moving, g[:, 0], STATIONARY_SHAPE[0])
     m_p = np.where(moving, g[:, 1], STATIONARY_SHAPE[1])
+    peaks = bezier_profile.normalized_peaks(m_t, m_p)
+    terms = limit_terms(
+        peaks, limits.distance, limits.max_velocity, limits.max_acceleration, limits.max_jerk
+    )
     return ShapeSolution(
         m_t=m_t,
         m_p=m_p,
         durations=np.where(moving, g_cost, 0.0),
-        normalized_peaks=profile.normalized_peaks(m_t, m_p),
+        normalized_peaks=peaks,
         evaluations=p * (settings.n_iterations + 1),
+        regimes=regimes_from_terms(terms),
         cost_history=np.array(history),
         best_path=np.array(path),
     )
