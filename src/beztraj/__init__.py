@@ -18,7 +18,9 @@ __version__ = "0.1.0"
 from beztraj.api import plan, plan_problem
 from beztraj.batch import BatchResult, plan_batch
 from beztraj.errors import InputError
+from beztraj.modes import Mode
 from beztraj.motion import Motion
+from beztraj.optimal import OptimalMotion
 from beztraj.problem import Problem, make_problem
 from beztraj.solvers import APSOSettings
 from beztraj.trajectory import Trajectory
@@ -27,7 +29,9 @@ __all__ = [
     "APSOSettings",
     "BatchResult",
     "InputError",
+    "Mode",
     "Motion",
+    "OptimalMotion",
     "Problem",
     "Trajectory",
     "__version__",

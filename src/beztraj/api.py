@@ -1,20 +1,26 @@
 """The public entry points: :func:`plan` and :func:`plan_problem`.
 
 This module sits above everything it calls: the planner (problem -> shape solver
--> synchronization -> trajectory, :mod:`beztraj.planner`) and input shaping
-(:mod:`beztraj.shaping`); nothing in the package imports it back.
+-> synchronization -> trajectory, :mod:`beztraj.planner`), input shaping
+(:mod:`beztraj.shaping`) and the ``optimal`` profile family
+(:mod:`beztraj.optimal`); nothing in the package imports it back.
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
+from typing import Literal, overload
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from beztraj.errors import InputError
-from beztraj.planner import DEFAULT_SOLVER, plan_problem
-from beztraj.problem import make_problem
+from beztraj.modes import Mode, as_modes
+from beztraj.optimal.planner import check_profile, plan_optimal
+from beztraj.optimal.trajectory import OptimalMotion
+from beztraj.planner import DEFAULT_SOLVER
+from beztraj.planner import plan_problem as plan_bezier
+from beztraj.problem import Problem, make_problem
 from beztraj.shaping import ShapedTrajectory, plan_shaped
 from beztraj.solvers import APSOSettings
 from beztraj.trajectory import Trajectory
@@ -38,7 +44,10 @@ def plan(
     shaper: str | None = None,
     natural_frequency: float | None = None,
     damping_ratio: float = 0.0,
-) -> Trajectory | ShapedTrajectory:
+    profile: str = "bezier",
+    max_snap: ArrayLike | None = None,
+    modes: Iterable[Mode] | Mode | None = (),
+) -> Trajectory | ShapedTrajectory | OptimalMotion:
     """Plan a smooth, time-optimal, time-synchronized rest-to-rest trajectory.
 
     Parameters
@@ -74,13 +83,26 @@ def plan(
         The mode's undamped natural frequency, rad/s; required with ``shaper``.
     damping_ratio : float
         The mode's damping ratio, ``0 <= xi < 1``.
+    profile : {"bezier", "optimal"}
+        ``"bezier"`` (default): the paper's 10th-order Bezier profile.
+        ``"optimal"`` (beyond the paper): the time-optimal motion of linear-jerk
+        segments, the 7-segment profile without ``max_snap`` and ``modes``
+        (Ruckig's duration), see :func:`beztraj.optimal.plan_optimal`.
+    max_snap : array_like, shape (n_dof,) or scalar, optional
+        With ``profile="optimal"``: a snap limit (units/s⁴), so the jerk is continuous.
+    modes : sequence of Mode, optional
+        Vibration modes the motion must leave at rest (:class:`beztraj.Mode`). With
+        ``profile="optimal"`` any number, each with its frequency band; with the
+        Bezier profile one mode, given to ``shaper`` (instead of
+        ``natural_frequency`` and ``damping_ratio``).
 
     Returns
     -------
-    Trajectory or ShapedTrajectory
+    Trajectory or ShapedTrajectory or OptimalMotion
         Certified: every reported peak is the supremum over the continuous motion
         and is within the limits. With ``shaper``, a
-        :class:`~beztraj.shaping.ShapedTrajectory`.
+        :class:`~beztraj.shaping.ShapedTrajectory`; with ``profile="optimal"``, an
+        :class:`~beztraj.optimal.trajectory.OptimalMotion`.
 
     Raises
     ------
@@ -95,7 +117,23 @@ def plan(
     >>> q, qd, qdd, qddd = traj.at_time(traj.duration)
     >>> q.tolist(), qd.tolist()
     ([1.0], [0.0])
+    >>> round(plan([0.0], [0.8], [1.24], [6.0], [80.0], profile="optimal").duration, 6)
+    0.926828
     """
+    if check_profile(profile) == "optimal":
+        if shaper is not None:
+            raise InputError("shaper: not used with profile 'optimal' (give the mode in modes=)")
+        if natural_frequency is not None:
+            raise InputError(
+                "natural_frequency: not used with profile 'optimal' (give modes=[Mode(...)])"
+            )
+        problem = make_problem(start, goal, max_velocity, max_acceleration, max_jerk, joint_names)
+        return plan_optimal(problem, max_snap=max_snap, modes=modes, sync=sync)
+    if max_snap is not None:
+        raise InputError("max_snap: only with profile 'optimal'")
+    mode = _shaper_mode(modes, shaper, natural_frequency)
+    if mode is not None:
+        natural_frequency, damping_ratio = mode.natural_frequency, mode.damping_ratio
     if shaper is not None:
         if natural_frequency is None:
             raise InputError("natural_frequency: required with shaper (rad/s)")
@@ -110,4 +148,88 @@ def plan(
             damping_ratio=damping_ratio,
         )
     problem = make_problem(start, goal, max_velocity, max_acceleration, max_jerk, joint_names)
-    return plan_problem(problem, solver=solver, seed=seed, rng=rng, apso=apso, sync=sync)
+    return plan_bezier(problem, solver=solver, seed=seed, rng=rng, apso=apso, sync=sync)
+
+
+def _shaper_mode(
+    modes: Iterable[Mode] | Mode | None, shaper: str | None, natural_frequency: float | None
+) -> Mode | None:
+    """The one mode a Bezier plan's shaper takes from ``modes``, or ``None`` if none is given."""
+    if modes is None or modes == ():
+        return None
+    given = as_modes(modes)
+    if not given:
+        return None
+    if shaper is None:
+        raise InputError("modes: need profile='optimal' or a shaper ('zv', 'zvd') for 'bezier'")
+    if len(given) != 1:
+        raise InputError(f"modes: a shaper takes one mode, got {len(given)}")
+    if natural_frequency is not None:
+        raise InputError("natural_frequency: give the mode once (modes or natural_frequency)")
+    if given[0].tolerance != 0.0 or given[0].joints is not None:
+        raise InputError(
+            "modes[0]: a shaper takes a nominal mode for every joint (no tolerance, no joints);"
+            " use profile='optimal'"
+        )
+    return given[0]
+
+
+@overload
+def plan_problem(
+    problem: Problem,
+    *,
+    solver: str = ...,
+    seed: int | None = ...,
+    rng: np.random.Generator | None = ...,
+    apso: APSOSettings | None = ...,
+    sync: str = ...,
+    profile: Literal["bezier"] = ...,
+) -> Trajectory: ...
+
+
+@overload
+def plan_problem(
+    problem: Problem,
+    *,
+    solver: str = ...,
+    seed: int | None = ...,
+    rng: np.random.Generator | None = ...,
+    apso: APSOSettings | None = ...,
+    sync: str = ...,
+    profile: str,
+    max_snap: ArrayLike | None = ...,
+    modes: Iterable[Mode] | Mode | None = ...,
+) -> Trajectory | OptimalMotion: ...
+
+
+def plan_problem(
+    problem: Problem,
+    *,
+    solver: str = DEFAULT_SOLVER,
+    seed: int | None = 0,
+    rng: np.random.Generator | None = None,
+    apso: APSOSettings | None = None,
+    sync: str = "time",
+    profile: str = "bezier",
+    max_snap: ArrayLike | None = None,
+    modes: Iterable[Mode] | Mode | None = (),
+) -> Trajectory | OptimalMotion:
+    """:func:`plan` for an already validated :class:`~beztraj.problem.Problem` (no shaper).
+
+    ``solver``, ``seed``, ``rng`` and ``apso`` apply to the Bezier profile;
+    ``max_snap`` and ``modes`` to ``profile="optimal"`` only.
+
+    Examples
+    --------
+    >>> from beztraj.problem import make_problem
+    >>> p = make_problem([0.0], [0.8], [1.24], [6.0], [80.0])
+    >>> round(plan_problem(p).duration, 5), round(plan_problem(p, profile="optimal").duration, 5)
+    (0.97799, 0.92683)
+    """
+    if check_profile(profile) == "optimal":
+        return plan_optimal(problem, max_snap=max_snap, modes=modes, sync=sync)
+    if max_snap is not None:
+        raise InputError("max_snap: only with profile 'optimal'")
+    if modes is not None and modes != () and as_modes(modes):
+        raise InputError("modes: need profile='optimal' (plan_problem has no shaper)")
+    return plan_bezier(problem, solver=solver, seed=seed, rng=rng, apso=apso, sync=sync)

@@ -4,12 +4,14 @@ Every joint of every problem goes through the same exact solver as
 :func:`beztraj.plan` (:mod:`beztraj.solvers.exact`), on one flat array of
 ``N * n_dof`` joints, followed by the time synchronization of eq 18-19 along the
 joint axis. There is no Python loop over problems; the solver works in chunks, so
-memory is O(N * n_dof).
+memory is O(N * n_dof). ``profile="optimal"`` gives the 7-segment profile of every
+joint in closed form instead (:mod:`beztraj.optimal.batch`).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Literal, overload
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -17,6 +19,8 @@ from numpy.typing import ArrayLike, NDArray
 from beztraj._types import FloatArray
 from beztraj.errors import InputError
 from beztraj.motion import frozen_array
+from beztraj.optimal.batch import OptimalBatchResult, plan_seven_segment_batch
+from beztraj.optimal.planner import check_profile
 from beztraj.problem import MAX_DOF, check_numerical_range, make_problem
 from beztraj.solvers import ShapeSolution, solve_exact
 from beztraj.sync import time_synchronize
@@ -110,17 +114,43 @@ def _array(name: str, value: ArrayLike) -> FloatArray:
     return out
 
 
+@overload
 def plan_batch(
     start: ArrayLike,
     goal: ArrayLike,
     max_velocity: ArrayLike,
     max_acceleration: ArrayLike,
     max_jerk: ArrayLike,
-) -> BatchResult:
+    *,
+    profile: Literal["bezier"] = ...,
+) -> BatchResult: ...
+
+
+@overload
+def plan_batch(
+    start: ArrayLike,
+    goal: ArrayLike,
+    max_velocity: ArrayLike,
+    max_acceleration: ArrayLike,
+    max_jerk: ArrayLike,
+    *,
+    profile: str,
+) -> BatchResult | OptimalBatchResult: ...
+
+
+def plan_batch(
+    start: ArrayLike,
+    goal: ArrayLike,
+    max_velocity: ArrayLike,
+    max_acceleration: ArrayLike,
+    max_jerk: ArrayLike,
+    *,
+    profile: str = "bezier",
+) -> BatchResult | OptimalBatchResult:
     """Plan ``N`` problems with the exact solver and time synchronization, vectorized.
 
-    Equal, problem by problem, to ``plan(start[i], goal[i], ...)`` (solver
-    ``"exact"``, ``sync="time"``).
+    Equal, problem by problem, to ``plan(start[i], goal[i], ..., profile=profile)``
+    (solver ``"exact"``, ``sync="time"``).
 
     Parameters
     ----------
@@ -128,16 +158,21 @@ def plan_batch(
         Joint positions.
     max_velocity, max_acceleration, max_jerk : array_like, shape (N, n_dof) or (n_dof,)
         Limits > 0 (units/s, units/s², units/s³); a single row applies to all.
+    profile : {"bezier", "optimal"}
+        The profile family: the paper's Bezier (default), or the time-optimal
+        7-segment profile in closed form
+        (:func:`beztraj.optimal.batch.plan_seven_segment_batch`).
 
     Returns
     -------
-    BatchResult
+    BatchResult or OptimalBatchResult
 
     Raises
     ------
     ValueError
         (:class:`~beztraj.errors.InputError`) naming the bad field.
     """
+    check_profile(profile)
     q0 = _array("start", start)
     if q0.ndim != 2 or q0.shape[0] == 0 or not 0 < q0.shape[1] <= MAX_DOF:
         raise InputError(f"start: must have shape (N, n_dof) with N, n_dof >= 1, got {q0.shape}")
@@ -160,6 +195,8 @@ def plan_batch(
         limits.append(np.broadcast_to(arr, q0.shape))
     v, a, j = limits
     check_numerical_range(q0, q1, v, a, j)  # the range make_problem enforces for plan()
+    if profile == "optimal":
+        return plan_seven_segment_batch(q0, q1, v, a, j)
     distance = np.abs(q1 - q0)
     sol = solve_exact(
         JointMoves(distance.ravel(), v.ravel().copy(), a.ravel().copy(), j.ravel().copy())

@@ -17,10 +17,13 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from beztraj.api import DEFAULT_SOLVER, plan_problem
+from beztraj.cli.optimal_output import format_optimal_table, optimal_summary
 from beztraj.errors import InputError
 from beztraj.io.atomic import write_files
 from beztraj.io.export import SAMPLE_SUFFIXES, check_output_path, encode_samples, sample_motion
 from beztraj.io.moveit import LimitsFile, load_joint_limits, merge_limits
+from beztraj.io.optimal_input import PROFILES, mode_from_spec
 from beztraj.io.problem_file import (
     ProblemFile,
     load_problem_file,
@@ -30,7 +33,7 @@ from beztraj.io.problem_file import (
 from beztraj.io.ros import ROS_SUFFIXES, encode_joint_trajectory, joint_trajectory_from_samples
 from beztraj.io.urdf import load_urdf_limits
 from beztraj.motion import sample_times
-from beztraj.planner import DEFAULT_SOLVER, plan_problem
+from beztraj.optimal.trajectory import OptimalMotion
 from beztraj.problem import as_seed
 from beztraj.solvers import SOLVERS
 from beztraj.solvers.solution import Regime
@@ -67,9 +70,10 @@ def _positive_float(text: str) -> float:
 
 
 def add_problem_arguments(p: argparse.ArgumentParser) -> None:
-    """Add PROBLEM, ``--solver``, ``--seed``, ``--joint-limits`` and ``--urdf`` to ``p``.
+    """Add PROBLEM and the options :func:`plan_from_args` reads to ``p``.
 
-    These are the inputs :func:`plan_from_args` reads; ``plan`` and ``plot`` share them.
+    ``--solver``, ``--seed``, ``--joint-limits``, ``--urdf``, ``--profile``, ``--mode``
+    and ``--max-snap``; ``plan`` and ``plot`` share them.
     """
     p.add_argument("problem", metavar="PROBLEM", help="problem file, .toml or .json")
     p.add_argument("--solver", choices=SOLVERS, help="shape solver (overrides the file)")
@@ -84,6 +88,26 @@ def add_problem_arguments(p: argparse.ArgumentParser) -> None:
         metavar="URDF",
         help="URDF: velocity limits and joint names (acceleration and jerk from "
         "PROBLEM or --joint-limits)",
+    )
+    p.add_argument(
+        "--profile",
+        choices=PROFILES,
+        help="profile family: bezier (the paper's, default) or optimal (time-optimal "
+        "jerk segments; overrides the file)",
+    )
+    p.add_argument(
+        "--mode",
+        action="append",
+        metavar="FREQ[:DAMPING[:TOL]]",
+        help="with --profile optimal: a vibration mode to leave at rest, rad/s, damping "
+        "ratio, relative band (repeatable; replaces the file's modes)",
+    )
+    p.add_argument(
+        "--max-snap",
+        nargs="+",
+        type=_positive_float,
+        metavar="S",
+        help="with --profile optimal: snap limit, one or one per joint, units/s^4",
     )
 
 
@@ -133,7 +157,7 @@ def trajectory_summary(traj: Trajectory) -> dict[str, Any]:
                 "peak_jerk": float(traj.peak_jerk[k]),
             }
         )
-    return {"duration": traj.duration, "solver": traj.solver, "joints": joints}
+    return {"profile": "bezier", "duration": traj.duration, "solver": traj.solver, "joints": joints}
 
 
 def format_table(traj: Trajectory) -> str:
@@ -227,15 +251,37 @@ def _write_all(outputs: dict[str, tuple[str, bytes]]) -> None:
         raise InputError(f"{fields}: cannot write {names}: {err.strerror or err}") from None
 
 
-def plan_from_args(args: argparse.Namespace) -> Trajectory:
+def plan_from_args(args: argparse.Namespace) -> Trajectory | OptimalMotion:
     """Load ``args.problem`` (with any limit files) and plan it.
 
-    ``--solver`` and ``--seed`` override the file's ``solver`` and ``seed``.
+    ``--solver``, ``--seed``, ``--profile``, ``--mode`` and ``--max-snap`` override
+    the file's ``solver``, ``seed``, ``profile``, ``modes`` and ``max_snap``.
     """
+    modes = [mode_from_spec(text) for text in args.mode or ()]
     loaded = load_problem_with_limits(args.problem, args.joint_limits, args.urdf)
     solver = args.solver or loaded.solver or DEFAULT_SOLVER
     seed = as_seed(args.seed if args.seed is not None else loaded.seed)
-    return plan_problem(loaded.problem, solver=solver, seed=0 if seed is None else seed)
+    profile = args.profile or loaded.profile or "bezier"
+    max_snap = loaded.max_snap if args.max_snap is None else args.max_snap
+    if profile != "optimal":
+        for flag, given in (("--mode", args.mode), ("--max-snap", args.max_snap)):
+            if given:
+                raise InputError(f"{flag}: needs --profile optimal")
+    return plan_problem(
+        loaded.problem,
+        solver=solver,
+        seed=0 if seed is None else seed,
+        profile=profile,
+        max_snap=None if max_snap is None else _one_or_per_joint(max_snap),
+        modes=tuple(modes) if args.mode else loaded.modes,
+    )
+
+
+def _one_or_per_joint(values: float | list[float]) -> float | list[float]:
+    """A snap limit given once applies to every joint."""
+    if isinstance(values, list) and len(values) == 1:
+        return values[0]
+    return values
 
 
 def run(args: argparse.Namespace) -> int:
@@ -252,8 +298,11 @@ def run(args: argparse.Namespace) -> int:
             doc = joint_trajectory_from_samples(samples)
             outputs["--ros"] = (args.ros, encode_joint_trajectory(doc, suffixes["--ros"], "--ros"))
         _write_all(outputs)
-    if args.json:
-        sys.stdout.write(json.dumps(trajectory_summary(traj), allow_nan=False) + "\n")
+    if isinstance(traj, OptimalMotion):
+        summary, text = optimal_summary, format_optimal_table
+        out = json.dumps(summary(traj), allow_nan=False) if args.json else text(traj)
     else:
-        sys.stdout.write(format_table(traj) + "\n")
+        out = json.dumps(trajectory_summary(traj), allow_nan=False) if args.json else ""
+        out = out or format_table(traj)
+    sys.stdout.write(out + "\n")
     return 0

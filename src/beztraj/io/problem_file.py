@@ -1,8 +1,10 @@
 """Read a planning problem from a TOML or JSON file.
 
 Keys: ``start``, ``goal``, ``max_velocity``, ``max_acceleration``, ``max_jerk``
-(equal-length lists of numbers), optional ``joint_names``, ``solver``, ``seed``.
-Unknown keys are an error, so a typo is never ignored silently.
+(equal-length lists of numbers), optional ``joint_names``, ``solver``, ``seed``, and
+for the ``optimal`` family ``profile``, ``max_snap`` and ``[[modes]]`` tables (see
+:mod:`beztraj.io.optimal_input`). Unknown keys are an error, so a typo is never
+ignored silently.
 """
 
 from __future__ import annotations
@@ -15,6 +17,8 @@ from pathlib import Path
 from typing import Any
 
 from beztraj.errors import InputError
+from beztraj.io.optimal_input import check_profile, max_snap_from_value, modes_from_tables
+from beztraj.modes import Mode
 from beztraj.problem import Problem, as_seed, make_problem
 
 if sys.version_info >= (3, 11):
@@ -35,7 +39,7 @@ __all__ = [
 MAX_FILE_BYTES = 1 << 20
 
 _REQUIRED = ("start", "goal", "max_velocity", "max_acceleration", "max_jerk")
-_OPTIONAL = ("joint_names", "solver", "seed")
+_OPTIONAL = ("joint_names", "solver", "seed", "profile", "max_snap", "modes")
 
 
 @dataclass(frozen=True)
@@ -45,6 +49,11 @@ class ProblemFile:
     problem: Problem
     solver: str | None
     seed: int | None
+    #: The profile family (``"bezier"`` or ``"optimal"``), its snap limit and modes
+    #: (:mod:`beztraj.io.optimal_input`).
+    profile: str | None = None
+    max_snap: float | list[float] | None = None
+    modes: tuple[Mode, ...] = ()
 
 
 def read_text_bounded(path: str | Path, field: str = "PROBLEM") -> str:
@@ -136,4 +145,7 @@ def problem_from_mapping(data: Any) -> ProblemFile:
     solver = data.get("solver")
     if solver is not None and not isinstance(solver, str):
         raise InputError(f"solver: must be a string, got {type(solver).__name__}")
-    return ProblemFile(problem, solver, as_seed(data.get("seed")))
+    profile = None if data.get("profile") is None else check_profile(data["profile"])
+    max_snap = None if data.get("max_snap") is None else max_snap_from_value(data["max_snap"])
+    modes = modes_from_tables(data["modes"]) if "modes" in data else ()
+    return ProblemFile(problem, solver, as_seed(data.get("seed")), profile, max_snap, modes)
