@@ -136,7 +136,7 @@ def plan_seven_segment_batch(
     own = time_optimal_timing(distance, v, a, j)
     joint_durations = 4.0 * own[0] + 2.0 * own[1] + own[2]
     duration = joint_durations.max(axis=1)
-    t_j, t_a, t_c, v_p, a_p = timing_of_duration(distance, v, a, j, duration[:, None])
+    t_j, t_a, t_c, v_p, a_p = timing_of_duration(distance, v, a, j, duration[:, None], own)
     with np.errstate(divide="ignore", invalid="ignore"):
         factors = np.where(duration[:, None] > 0.0, joint_durations / duration[:, None], 0.0)
     return OptimalBatchResult(

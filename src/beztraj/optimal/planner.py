@@ -180,7 +180,9 @@ def _plan_seven_segment_few(problem: Problem) -> OptimalMotion:
     table = []
     for (d, v, a, j), mine, own_duration in zip(joints, own, own_durations, strict=True):
         timing = (
-            mine if own_duration >= duration else joint_timing_of_duration(d, v, a, j, duration)
+            mine
+            if own_duration >= duration
+            else joint_timing_of_duration(d, v, a, j, duration, mine)
         )
         t_j, t_a, t_c, v_p, a_p = timing
         jk = j if t_j > 0.0 else 0.0
@@ -228,7 +230,7 @@ def _plan_seven_segment_arrays(problem: Problem, sync: str) -> OptimalMotion:
         )
         return _seven_segment_motion(problem, timing, dist * limits[2], own_durations, sync)
     duration = float(own_durations.max())
-    timing = timing_of_duration(dist, v, a, j, duration)
+    timing = timing_of_duration(dist, v, a, j, duration, own)
     return _seven_segment_motion(problem, timing, j, own_durations, sync, duration)
 
 

@@ -163,6 +163,7 @@ def timing_of_duration(
     max_acceleration: ArrayLike,
     max_jerk: ArrayLike,
     duration: ArrayLike,
+    own: Timing | None = None,
 ) -> Timing:
     r"""Phase durations of the 7-segment profile of a given duration ``T >= T_min``.
 
@@ -186,6 +187,8 @@ def timing_of_duration(
         ``V, A, J > 0``.
     duration : array_like
         ``T``, s.
+    own : tuple of ndarray, optional
+        :func:`time_optimal_timing` of the same joints, if the caller has it.
 
     Returns
     -------
@@ -204,7 +207,8 @@ def timing_of_duration(
             for x in (distance, max_velocity, max_acceleration, max_jerk, duration)
         )
     )
-    own = time_optimal_timing(d, v, a, j)
+    if own is None:
+        own = time_optimal_timing(d, v, a, j)
     own_duration = 4.0 * own[0] + 2.0 * own[1] + own[2]
     slower = (duration_t > own_duration) & (d > 0.0)
     span = duration_t - a / j
@@ -269,6 +273,7 @@ def joint_timing_of_duration(
     max_acceleration: float,
     max_jerk: float,
     duration: float,
+    own: tuple[float, float, float, float, float] | None = None,
 ) -> tuple[float, float, float, float, float]:
     """:func:`timing_of_duration` for one joint in float arithmetic (the few-joint path).
 
@@ -279,7 +284,8 @@ def joint_timing_of_duration(
     (1.2, 0.807779)
     """
     d, v, a, j, big_t = distance, max_velocity, max_acceleration, max_jerk, duration
-    own = joint_timing(d, v, a, j)
+    if own is None:
+        own = joint_timing(d, v, a, j)
     if d <= 0.0 or big_t <= 4.0 * own[0] + 2.0 * own[1] + own[2]:
         return own
     use_plateau = own[3] >= a * a / j and big_t < d * j / (a * a) + 2.0 * a / j
