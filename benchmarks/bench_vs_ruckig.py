@@ -17,8 +17,9 @@ import ruckig
 from _common import PI, T1, machine, median_time
 
 import beztraj
-from beztraj import profile
-from beztraj.solvers import JointLimits, exact, solve_apso, solve_exact
+from beztraj import bezier_profile
+from beztraj.solvers import exact, solve_apso, solve_exact
+from beztraj.timing import JointMoves
 
 
 def ruckig_duration(otg, inp, out, s, g, v, a, j) -> float:
@@ -139,7 +140,7 @@ def main() -> None:
         t0 = time.perf_counter()
         for c in range(calls):
             part = shapes[c * size : (c + 1) * size]
-            profile.normalized_peaks(part[:, 0], part[:, 1])
+            bezier_profile.normalized_peaks(part[:, 0], part[:, 1])
         costs[size] = (time.perf_counter() - t0) / (calls * size)
     best = min(costs, key=costs.__getitem__)
     per_shape = costs[best]
@@ -186,7 +187,7 @@ def main() -> None:
     print(f"{'all':<28}{gap.size:6d}{np.median(gap):9.4f}{gap.min():9.4f}{gap.max():9.4f}")
 
     # --- APSO vs exact -------------------------------------------------------------
-    lim = JointLimits(D, v1[:, 0], a1[:, 0], jj1[:, 0])
+    lim = JointMoves(D, v1[:, 0], a1[:, 0], jj1[:, 0])
     t0 = time.perf_counter()
     ex = solve_exact(lim)
     t_ex = time.perf_counter() - t0
@@ -206,25 +207,23 @@ def main() -> None:
 
     # --- mixed-regime joints: table starts vs the full direct solve ----------------
     coeffs = exact.joint_coefficients(lim)
-    c = coeffs / coeffs.max(axis=0)
-    terms = exact._single_term_powers()[:, :, None] * c[None]
-    certified = ((terms <= terms[[0, 1, 2], [0, 1, 2]][:, None]).all(axis=1) & (c > 0)).any(0)
+    certified, _ = exact.certificate.certify(coeffs / coeffs.max(axis=0))
     mix = coeffs[:, ~certified]
     rows = []
-    pieces = exact._pieces
+    pieces = exact.search.evaluate_pieces
 
     def counting(x, cc):  # type: ignore[no-untyped-def]
         rows.append(x.shape[0])
         return pieces(x, cc)
 
-    exact._pieces = counting
+    exact.search.evaluate_pieces = counting
     stats = {}
     for name, table in (("table", True), ("direct", False)):
         rows.clear()
         t0 = time.perf_counter()
         _, pk = exact.minimize_shapes(mix, table=table)
         stats[name] = (time.perf_counter() - t0, sum(rows), exact.shape_costs(pk, mix).max(0))
-    exact._pieces = pieces
+    exact.search.evaluate_pieces = pieces
     (t_tab, n_tab, T_tab), (t_dir, n_dir, T_dir) = stats["table"], stats["direct"]
     m = mix.shape[1]
     print(f"\n# {m} mixed-regime joints of the {args.gap} (no single-limit certificate)")

@@ -4,25 +4,30 @@ Every joint of every problem goes through the same exact solver as
 :func:`beztraj.plan` (:mod:`beztraj.solvers.exact`), on one flat array of
 ``N * n_dof`` joints, followed by the time synchronization of eq 18-19 along the
 joint axis. There is no Python loop over problems; the solver works in chunks, so
-memory is O(N * n_dof).
+memory is O(N * n_dof). ``profile="optimal"`` gives the 7-segment profile of every
+joint in closed form instead (:mod:`beztraj.optimal.batch`).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Literal, overload
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from beztraj._types import FloatArray
 from beztraj.errors import InputError
 from beztraj.motion import frozen_array
+from beztraj.optimal.batch import OptimalBatchResult, plan_seven_segment_batch
+from beztraj.optimal.planner import check_profile
 from beztraj.problem import MAX_DOF, check_numerical_range, make_problem
-from beztraj.solvers import JointLimits, ShapeSolution, solve_exact
+from beztraj.solvers import ShapeSolution, solve_exact
+from beztraj.sync import time_synchronize
+from beztraj.timing import JointMoves
 from beztraj.trajectory import Trajectory
 
 __all__ = ["BatchResult", "plan_batch"]
-
-FloatArray = NDArray[np.float64]
 
 
 @dataclass(frozen=True, eq=False)
@@ -45,6 +50,8 @@ class BatchResult:
         Optimal shape of each joint.
     normalized_peaks : ndarray, shape (3, N, n_dof)
         Certified ``S_1, S_2, S_3`` of each joint's shape.
+    regimes : ndarray of int8, shape (N, n_dof)
+        :class:`~beztraj.solvers.solution.Regime` of each joint.
 
     Examples
     --------
@@ -66,6 +73,7 @@ class BatchResult:
     m_t: FloatArray
     m_p: FloatArray
     normalized_peaks: FloatArray
+    regimes: NDArray[np.int8]
 
     def __len__(self) -> int:
         return int(self.duration.shape[0])
@@ -88,6 +96,7 @@ class BatchResult:
             durations=self.joint_durations[i],
             normalized_peaks=self.normalized_peaks[:, i],
             evaluations=0,
+            regimes=self.regimes[i],
         )
         return Trajectory(problem, solution, float(self.duration[i]), self.sync_factors[i], "exact")
 
@@ -105,17 +114,43 @@ def _array(name: str, value: ArrayLike) -> FloatArray:
     return out
 
 
+@overload
 def plan_batch(
     start: ArrayLike,
     goal: ArrayLike,
     max_velocity: ArrayLike,
     max_acceleration: ArrayLike,
     max_jerk: ArrayLike,
-) -> BatchResult:
+    *,
+    profile: Literal["bezier"] = ...,
+) -> BatchResult: ...
+
+
+@overload
+def plan_batch(
+    start: ArrayLike,
+    goal: ArrayLike,
+    max_velocity: ArrayLike,
+    max_acceleration: ArrayLike,
+    max_jerk: ArrayLike,
+    *,
+    profile: str,
+) -> BatchResult | OptimalBatchResult: ...
+
+
+def plan_batch(
+    start: ArrayLike,
+    goal: ArrayLike,
+    max_velocity: ArrayLike,
+    max_acceleration: ArrayLike,
+    max_jerk: ArrayLike,
+    *,
+    profile: str = "bezier",
+) -> BatchResult | OptimalBatchResult:
     """Plan ``N`` problems with the exact solver and time synchronization, vectorized.
 
-    Equal, problem by problem, to ``plan(start[i], goal[i], ...)`` (solver
-    ``"exact"``, ``sync="time"``).
+    Equal, problem by problem, to ``plan(start[i], goal[i], ..., profile=profile)``
+    (solver ``"exact"``, ``sync="time"``).
 
     Parameters
     ----------
@@ -123,16 +158,21 @@ def plan_batch(
         Joint positions.
     max_velocity, max_acceleration, max_jerk : array_like, shape (N, n_dof) or (n_dof,)
         Limits > 0 (units/s, units/s², units/s³); a single row applies to all.
+    profile : {"bezier", "optimal"}
+        The profile family: the paper's Bezier (default), or the time-optimal
+        7-segment profile in closed form
+        (:func:`beztraj.optimal.batch.plan_seven_segment_batch`).
 
     Returns
     -------
-    BatchResult
+    BatchResult or OptimalBatchResult
 
     Raises
     ------
     ValueError
         (:class:`~beztraj.errors.InputError`) naming the bad field.
     """
+    check_profile(profile)
     q0 = _array("start", start)
     if q0.ndim != 2 or q0.shape[0] == 0 or not 0 < q0.shape[1] <= MAX_DOF:
         raise InputError(f"start: must have shape (N, n_dof) with N, n_dof >= 1, got {q0.shape}")
@@ -155,15 +195,15 @@ def plan_batch(
         limits.append(np.broadcast_to(arr, q0.shape))
     v, a, j = limits
     check_numerical_range(q0, q1, v, a, j)  # the range make_problem enforces for plan()
+    if profile == "optimal":
+        return plan_seven_segment_batch(q0, q1, v, a, j)
     distance = np.abs(q1 - q0)
     sol = solve_exact(
-        JointLimits(distance.ravel(), v.ravel().copy(), a.ravel().copy(), j.ravel().copy())
+        JointMoves(distance.ravel(), v.ravel().copy(), a.ravel().copy(), j.ravel().copy())
     )
     shape = q0.shape
     joint_durations = sol.durations.reshape(shape)
-    duration = joint_durations.max(axis=1)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        factors = np.where(duration[:, None] > 0.0, joint_durations / duration[:, None], 0.0)
+    duration, factors = time_synchronize(joint_durations, axis=-1)
     return BatchResult(
         start=frozen_array(q0),
         goal=frozen_array(q1),
@@ -176,4 +216,12 @@ def plan_batch(
         m_t=frozen_array(sol.m_t.reshape(shape)),
         m_p=frozen_array(sol.m_p.reshape(shape)),
         normalized_peaks=frozen_array(sol.normalized_peaks.reshape((3,) + shape)),
+        regimes=_regimes(sol).reshape(shape),
     )
+
+
+def _regimes(solution: ShapeSolution) -> NDArray[np.int8]:
+    """The solver's regimes (:func:`~beztraj.solvers.exact.solve_exact` always sets them)."""
+    if solution.regimes is None:
+        raise RuntimeError("solve_exact returned no regimes")
+    return solution.regimes

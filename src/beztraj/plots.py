@@ -20,10 +20,11 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from numpy.typing import NDArray
 
-from beztraj import bezier, profile
+from beztraj import bezier, bezier_profile
+from beztraj._types import FloatArray
 from beztraj.errors import InputError
+from beztraj.io.figure_file import DPI, FIGURE_SUFFIXES, save_figure
 from beztraj.motion import Motion
 
 if TYPE_CHECKING:
@@ -43,14 +44,6 @@ __all__ = [
     "save_figure",
 ]
 
-FloatArray = NDArray[np.float64]
-
-#: File types the figures are saved as, by extension.
-FIGURE_SUFFIXES = (".png", ".svg", ".pdf")
-
-#: Raster resolution, dots per inch: a 10 x 7.5 in figure is 1200 x 900 px, and
-#: 10 pt text is legible at 100 % zoom.
-DPI = 120
 
 _MISSING = "plotting needs the 'plot' extra: pip install 'beztraj[plot]'"
 
@@ -100,34 +93,6 @@ def _new_figure(width: float, height: float) -> Figure:
     fig = Figure(figsize=(width, height), dpi=DPI, layout="constrained")
     FigureCanvasAgg(fig)
     return fig
-
-
-def save_figure(fig: Figure, path: str | Path) -> Path:
-    """Save ``fig`` atomically as ``.png``, ``.svg`` or ``.pdf`` (by extension).
-
-    Raises
-    ------
-    InputError
-        For another extension or a missing folder.
-    """
-    from beztraj.io.export import check_output_path, write_bytes
-
-    suffix = check_output_path(path, FIGURE_SUFFIXES, "output")
-    import io
-
-    buf = io.BytesIO()
-    fig.savefig(buf, format=suffix[1:], dpi=DPI, metadata=_metadata(suffix))
-    write_bytes(path, buf.getvalue(), "output")
-    return Path(path)
-
-
-def _metadata(suffix: str) -> dict[str, Any]:
-    # Reproducible files: no creation date in SVG and PDF, no software stamp in PNG.
-    if suffix == ".svg":
-        return {"Date": None}
-    if suffix == ".pdf":
-        return {"CreationDate": None}
-    return {"Software": None}
 
 
 def _finish(fig: Figure, path: str | Path | None) -> Figure:
@@ -242,8 +207,8 @@ def plot_time_law(
         ax = fig.subplots()
         colors = _colors(len(m_t_values))
         for color, m_t in zip(colors, m_t_values, strict=True):
-            u = bezier.evaluate(profile.time_control_points(m_t), t_r)
-            monotone = m_t <= profile.M_T_BOUNDS[1]
+            u = bezier.evaluate(bezier_profile.time_control_points(m_t), t_r)
+            monotone = m_t <= bezier_profile.M_T_BOUNDS[1]
             label = f"m_t = {m_t:g}"
             if m_t == 0.25:
                 label += " (u = t_r: control points equally spaced)"
@@ -292,12 +257,13 @@ def plot_duration_map(
     resolution : int
         Grid points per axis.
     """
-    from beztraj.solvers.base import JointLimits, joint_durations
+    from beztraj.solvers.solution import joint_durations
+    from beztraj.timing import JointMoves
 
-    m_t = np.linspace(*profile.M_T_BOUNDS, resolution)
-    m_p = np.linspace(*profile.M_P_BOUNDS, resolution)
+    m_t = np.linspace(*bezier_profile.M_T_BOUNDS, resolution)
+    m_p = np.linspace(*bezier_profile.M_P_BOUNDS, resolution)
     mt_grid, mp_grid = np.meshgrid(m_t, m_p)
-    limits = JointLimits(
+    limits = JointMoves(
         distance=np.array([distance]),
         max_velocity=np.array([max_velocity]),
         max_acceleration=np.array([max_acceleration]),
@@ -357,11 +323,15 @@ def _zoom_on_optimum(ax: Any, limits: Any, optimum: tuple[float, float], at: flo
     true one); the inset shows how narrow the valley is and where the star sits in
     it. ``T_min`` is the smaller of the star's duration ``at`` and the inset grid's.
     """
-    from beztraj.solvers.base import joint_durations
+    from beztraj.solvers.solution import joint_durations
 
     half = np.array([0.01, 0.02])  # half-widths in m_t, m_p
-    lo = np.maximum(np.asarray(optimum) - half, [profile.M_T_BOUNDS[0], profile.M_P_BOUNDS[0]])
-    hi = np.minimum(np.asarray(optimum) + half, [profile.M_T_BOUNDS[1], profile.M_P_BOUNDS[1]])
+    lo = np.maximum(
+        np.asarray(optimum) - half, [bezier_profile.M_T_BOUNDS[0], bezier_profile.M_P_BOUNDS[0]]
+    )
+    hi = np.minimum(
+        np.asarray(optimum) + half, [bezier_profile.M_T_BOUNDS[1], bezier_profile.M_P_BOUNDS[1]]
+    )
     m_t = np.linspace(lo[0], hi[0], 101)
     m_p = np.linspace(lo[1], hi[1], 101)
     mt_grid, mp_grid = np.meshgrid(m_t, m_p)

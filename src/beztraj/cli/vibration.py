@@ -13,24 +13,24 @@ import argparse
 import json
 import math
 import sys
-from dataclasses import dataclass
 from typing import Any
 
-from beztraj.baselines import BASELINE_NAMES, TimeScaled, make_baseline
 from beztraj.errors import InputError
 from beztraj.motion import Motion
-from beztraj.planner import plan
-from beztraj.shaping import ShapedTrajectory, plan_shaped
-from beztraj.vibration import BaseModel, residual_vibration
+from beztraj.paper.cases import TABLE4
+from beztraj.paper.comparison import (
+    PAPER_DURATION,
+    PAPER_FIGURES,
+    PROFILE_NAMES,
+    ResidualRow,
+    comparison_motions,
+    residual_rows,
+)
+from beztraj.vibration import FlexibleBase
 
 __all__ = ["register", "run", "PROFILE_NAMES"]
 
-#: Every profile, in table order.
-PROFILE_NAMES = ("bezier", "bezier-zv", "bezier-zvd") + BASELINE_NAMES
-#: The paper's common duration for the comparison (§4.2, Figure 7), s.
-PAPER_DURATION = 1.0
-#: The paper's reported residual peak-to-peak, m (§4.2, Figure 8).
-PAPER_FIGURES = {"bezier": 2.6e-6, "sine-jerk": 4.8e-6}
+#: Micrometres per metre (the tables print µm).
 _MICRO = 1e6
 
 _STATEMENT = """\
@@ -46,14 +46,6 @@ response; they agree to about 1e-5 relative, down to an absolute floor near
 1e-15 m (the simulation's rounding), which is where the shaped profiles sit."""
 
 
-@dataclass(frozen=True)
-class _Row:
-    name: str
-    motion: Motion
-    residual: float
-    residual_closed_form: float
-
-
 def register(sub: Any) -> None:
     """Add the ``vibration`` sub-command."""
     p = sub.add_parser(
@@ -65,25 +57,34 @@ def register(sub: Any) -> None:
     p.add_argument(
         "--natural-frequency",
         type=float,
-        default=150.8,
+        default=TABLE4["natural_frequency"],
         help="base natural frequency omega_n, rad/s (default 150.8 = 24 Hz)",
     )
     p.add_argument(
         "--damping",
         type=float,
-        default=0.03,
+        default=TABLE4["damping_ratio"],
         help="base damping ratio xi, 0 <= xi < 1 (default 0.03)",
     )
     p.add_argument(
         "--mass-ratio",
         type=float,
-        default=0.1,
+        default=TABLE4["mass_ratio"],
         help="moving mass over base mass m2/m1 (default 0.1)",
     )
-    p.add_argument("--distance", type=float, default=0.8, help="move length, m (default 0.8)")
-    p.add_argument("--max-velocity", type=float, default=1.24, help="m/s (default 1.24)")
-    p.add_argument("--max-acceleration", type=float, default=6.0, help="m/s² (default 6)")
-    p.add_argument("--max-jerk", type=float, default=80.0, help="m/s³ (default 80)")
+    p.add_argument(
+        "--distance", type=float, default=TABLE4["distance"], help="move length, m (default 0.8)"
+    )
+    p.add_argument(
+        "--max-velocity", type=float, default=TABLE4["max_velocity"], help="m/s (default 1.24)"
+    )
+    p.add_argument(
+        "--max-acceleration",
+        type=float,
+        default=TABLE4["max_acceleration"],
+        help="m/s² (default 6)",
+    )
+    p.add_argument("--max-jerk", type=float, default=TABLE4["max_jerk"], help="m/s³ (default 80)")
     p.add_argument(
         "--window",
         type=float,
@@ -100,7 +101,7 @@ def _positive(name: str, value: float) -> float:
     return value
 
 
-def _build(args: argparse.Namespace) -> tuple[BaseModel, list[Motion], list[Motion]]:
+def _build(args: argparse.Namespace) -> tuple[FlexibleBase, list[Motion], list[Motion]]:
     """Validate the options; return the base, the own-time and the 1-s motions."""
     distance = _positive("--distance", args.distance)
     v = _positive("--max-velocity", args.max_velocity)
@@ -110,7 +111,7 @@ def _build(args: argparse.Namespace) -> tuple[BaseModel, list[Motion], list[Moti
     if args.window > 1e3:
         raise InputError(f"--window: must be <= 1000 s, got {args.window!r}")
     try:
-        base = BaseModel(args.mass_ratio, args.natural_frequency, args.damping)
+        base = FlexibleBase(args.mass_ratio, args.natural_frequency, args.damping)
     except InputError as err:
         flag = {
             "mass_ratio": "--mass-ratio",
@@ -121,44 +122,17 @@ def _build(args: argparse.Namespace) -> tuple[BaseModel, list[Motion], list[Moti
         for field, option in flag.items():
             message = message.replace(f"{field}:", f"{option}:", 1)
         raise InputError(message) from None
-    move = ([0.0], [distance], [v], [a], [j])
-    own: list[Motion] = [plan(*move)]
-    for shaper in ("zv", "zvd"):
-        own.append(
-            plan_shaped(
-                *move,
-                shaper=shaper,
-                natural_frequency=base.natural_frequency,
-                damping_ratio=base.damping_ratio,
-            )
-        )
-    own += [make_baseline(name, *move) for name in BASELINE_NAMES]
-    common: list[Motion] = []
-    for motion in own:
-        if isinstance(motion, ShapedTrajectory):
-            # Keep the shaper tuned: stretch the unshaped part, then shape.
-            inner = max(PAPER_DURATION - motion.shaper.delay, 1e-6)
-            common.append(ShapedTrajectory(TimeScaled(motion.inner, inner), motion.shaper))
-        else:
-            common.append(TimeScaled(motion, PAPER_DURATION))
+    own, common = comparison_motions(distance, v, a, j, base)
     return base, own, common
 
 
-def _rows(motions: list[Motion], base: BaseModel, window: float) -> list[_Row]:
-    rows = []
-    for name, motion in zip(PROFILE_NAMES, motions, strict=True):
-        r = residual_vibration(motion, base, window=window)
-        rows.append(_Row(name, motion, r.peak_to_peak, r.peak_to_peak_closed_form))
-    return rows
-
-
 def _jerk(motion: Motion) -> float | None:
-    if not getattr(motion, "jerk_is_bounded", True):
+    if not motion.jerk_is_bounded:
         return None
     return float(motion.peak_jerk[0])
 
 
-def _table(rows: list[_Row], limits: tuple[float, float, float], title: str) -> list[str]:
+def _table(rows: list[ResidualRow], limits: tuple[float, float, float], title: str) -> list[str]:
     out = [
         title,
         f"{'profile':<12}{'T (s)':>10}{'v (m/s)':>10}{'a (m/s²)':>10}{'j (m/s³)':>11}"
@@ -191,7 +165,7 @@ def _table(rows: list[_Row], limits: tuple[float, float, float], title: str) -> 
 def run(args: argparse.Namespace) -> int:
     """Run ``beztraj vibration``."""
     base, own, common = _build(args)
-    own_rows = _rows(own, base, args.window)
+    own_rows = residual_rows(own, base, args.window)
     if args.json:
         doc = {
             "profiles": [
@@ -208,7 +182,7 @@ def run(args: argparse.Namespace) -> int:
         }
         sys.stdout.write(json.dumps(doc, indent=2, allow_nan=False) + "\n")
         return 0
-    common_rows = _rows(common, base, args.window)
+    common_rows = residual_rows(common, base, args.window)
     limits = (args.max_velocity, args.max_acceleration, args.max_jerk)
     header = [
         "beztraj vibration: residual vibration of a flexible base (Han et al. 2026, §4.2)",

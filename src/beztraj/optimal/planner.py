@@ -25,8 +25,9 @@ import math
 from collections.abc import Iterable
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
+from beztraj._types import FloatArray
 from beztraj.errors import InputError
 from beztraj.modes import Mode, as_modes
 from beztraj.optimal.segments import Segments
@@ -42,7 +43,6 @@ from beztraj.problem import Problem, as_limit
 
 __all__ = ["OPTIMAL_SYNC_MODES", "PROFILES", "check_profile", "joint_modes", "plan_optimal"]
 
-FloatArray = NDArray[np.float64]
 
 #: Up to this many joints a single 7-segment plan runs in float arithmetic (numpy's
 #: per-call overhead exceeds the arithmetic below about a dozen joints).
@@ -180,7 +180,9 @@ def _plan_seven_segment_few(problem: Problem) -> OptimalMotion:
     table = []
     for (d, v, a, j), mine, own_duration in zip(joints, own, own_durations, strict=True):
         timing = (
-            mine if own_duration >= duration else joint_timing_of_duration(d, v, a, j, duration)
+            mine
+            if own_duration >= duration
+            else joint_timing_of_duration(d, v, a, j, duration, mine)
         )
         t_j, t_a, t_c, v_p, a_p = timing
         jk = j if t_j > 0.0 else 0.0
@@ -228,7 +230,7 @@ def _plan_seven_segment_arrays(problem: Problem, sync: str) -> OptimalMotion:
         )
         return _seven_segment_motion(problem, timing, dist * limits[2], own_durations, sync)
     duration = float(own_durations.max())
-    timing = timing_of_duration(dist, v, a, j, duration)
+    timing = timing_of_duration(dist, v, a, j, duration, own)
     return _seven_segment_motion(problem, timing, j, own_durations, sync, duration)
 
 

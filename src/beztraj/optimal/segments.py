@@ -32,7 +32,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
+
+from beztraj._types import FloatArray
 
 __all__ = [
     "ProfilePeaks",
@@ -44,7 +46,6 @@ __all__ = [
     "position_extremes",
 ]
 
-FloatArray = NDArray[np.float64]
 
 #: Bisection steps for a velocity root inside a monotone piece of a segment: 64
 #: halvings take any bracket in [0, h] down to the spacing of floats.

@@ -14,9 +14,10 @@ from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
-from beztraj.motion import Motion, frozen_array
+from beztraj._types import FloatArray
+from beztraj.motion import Immutable, Motion, frozen_array
 from beztraj.optimal import segments as sg
 
 if TYPE_CHECKING:
@@ -24,8 +25,6 @@ if TYPE_CHECKING:
     from beztraj.problem import Problem
 
 __all__ = ["OptimalMotion", "UnboundedSnapError", "pad_segments"]
-
-FloatArray = NDArray[np.float64]
 
 #: A jump of the jerk at a knot smaller than this fraction of the joint's peak jerk
 #: is rounding of the switch times, not an impulse of snap (the solvers meet their
@@ -74,7 +73,7 @@ def _position(p: ArrayLike, start: ArrayLike, goal: ArrayLike) -> FloatArray:
     return out
 
 
-class OptimalMotion(Motion):
+class OptimalMotion(Immutable, Motion):
     r"""A rest-to-rest motion of ``n_dof`` joints, each a profile of linear-jerk segments.
 
     Build it with :func:`beztraj.optimal.plan_optimal` (or ``plan(...,
@@ -148,7 +147,6 @@ class OptimalMotion(Motion):
 
     #: Profile family name, as ``plan(..., profile=...)`` and the JSON output spell it.
     name = "optimal"
-    jerk_is_bounded = True
 
     def __init__(
         self,
@@ -221,9 +219,6 @@ class OptimalMotion(Motion):
         set_(self, "_peaks", peaks)
         set_(self, "_range", [])
         return self
-
-    def __setattr__(self, name: str, value: object) -> None:
-        raise AttributeError(f"{type(self).__name__} is immutable; cannot set {name!r}")
 
     def __repr__(self) -> str:
         return (
@@ -321,7 +316,10 @@ class OptimalMotion(Motion):
         knots = sg.knot_times(self.h).ravel()
         return frozen_array(np.unique(np.clip(np.append(knots, self.duration), 0.0, self.duration)))
 
-    def _evaluate(self, t: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    def evaluate_unchecked(
+        self, t: FloatArray
+    ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+        """q, qd, qdd, qddd at trusted times ``t``, each of shape ``t.shape + (n_dof,)``."""
         flat = t.ravel()
         start, goal = self.start, self.goal
         dist = goal - start
