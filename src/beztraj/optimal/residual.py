@@ -30,7 +30,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from beztraj.optimal.segments import knot_states, knot_times
+from beztraj.optimal.segments import knot_states
 from beztraj.vibration import _phi12
 
 __all__ = ["modal_end_state", "mode_end_state", "poles", "residual_amplitude"]
@@ -86,13 +86,29 @@ def modal_end_state(
     s = np.asarray(snap, dtype=np.float64)
     length, j0, s = np.broadcast_arrays(length, j0, s)
     lam = np.asarray(pole, dtype=np.complex128).ravel()
-    ends = knot_times(length)
     _, _, acc, _ = knot_states(length, j0, s)
     seg = length[..., None, :]
-    phi1, phi2 = _phi12(lam[:, None] * seg)
-    decay = np.exp(lam[:, None] * (ends[..., -1:] - ends[..., 1:])[..., None, :])
-    pieces = decay * seg * (j0[..., None, :] * phi1 + s[..., None, :] * seg * phi2)
-    out: ComplexArray = (pieces.sum(axis=-1) - acc[..., -1:]) / lam
+    # The phi-functions and the growth e^{lambda h} depend on lambda h only: evaluate
+    # them once per distinct length (a grid profile has one), then gather.
+    lengths, where = np.unique(length, return_inverse=True)
+    where = where.reshape(length.shape)
+    x = lam[:, None] * lengths[None, :]
+    phi1_u, phi2_u = _phi12(x)
+    growth_u = np.exp(x)
+
+    def gather(values: ComplexArray) -> ComplexArray:
+        if lengths.size == 1:  # broadcast, no copy
+            return values[:, :1]
+        out: ComplexArray = np.moveaxis(values[:, where], 0, -2)
+        return out
+
+    phi1, phi2, growth = gather(phi1_u), gather(phi2_u), gather(growth_u)
+    pieces = seg * (j0[..., None, :] * phi1 + s[..., None, :] * seg * phi2)
+    # I_{k+1} = e^{lambda h_k} I_k + piece_k: the integral of e^{lambda (t - tau)} j.
+    total = np.zeros(pieces.shape[:-1], dtype=np.complex128)
+    for k in range(length.shape[-1]):
+        total = growth[..., min(k, growth.shape[-1] - 1)] * total + pieces[..., k]
+    out: ComplexArray = (total - acc[..., -1:]) / lam
     return out
 
 

@@ -76,9 +76,9 @@ _EXCHANGE_ROUNDS = 4
 #: The exchange adds every local maximum of the residual over the dense set within
 #: this relative distance of the bound (or above it).
 _EXCHANGE_NEAR = 0.05
-#: After an exchange the bisection first tries this much (relative) above the last
+#: After an exchange the bisection first tries these steps (relative) above the last
 #: duration, which a small residual excess needs, before the shaped upper bound.
-_EXCHANGE_STEP = 1e-3
+_EXCHANGE_STEPS = (1e-4, 1e-3)
 #: The switch-time program is skipped for structures with more segments (a snap
 #: grid far from bang-bang): the grid profile is kept.
 _MAX_STRUCTURE_SEGMENTS = 80
@@ -286,9 +286,11 @@ def _grid_solution(
             return profile, grid, rows
         rows = _add_worst(rows, profile, modes, excess, a_max)
         lower = max(lower, grid.duration * (1.0 - 2.0 * _BISECTION_RTOL))
-        step_up = grid.duration * (1.0 + _EXCHANGE_STEP)
-        if step_up < upper and grid_lp(distance, limits, rows, step_up, LP_INTERVALS, "none"):
-            upper = step_up
+        for step in _EXCHANGE_STEPS:
+            step_up = grid.duration * (1.0 + step)
+            if step_up < upper and grid_lp(distance, limits, rows, step_up, LP_INTERVALS, "none"):
+                upper = step_up
+                break
     return None
 
 
