@@ -13,6 +13,7 @@ from beztraj import cli
 from beztraj.errors import InputError
 from beztraj.optimal import plan_optimal
 from beztraj.problem import make_problem
+from beztraj.shaping import ShapedTrajectory, make_shaper
 
 TABLE4 = ([0.0], [0.8], [1.24], [6.0], [80.0])
 GOOD = {
@@ -46,10 +47,10 @@ def test_plan_with_a_mode_and_a_snap_limit() -> None:
 
 
 def test_a_shaper_takes_its_mode_from_modes() -> None:
-    mode = beztraj.Mode(150.8, 0.03)
-    by_mode = beztraj.plan(*TABLE4, shaper="zv", modes=[mode])
-    by_number = beztraj.plan(*TABLE4, shaper="zv", natural_frequency=150.8, damping_ratio=0.03)
-    assert by_mode.duration == by_number.duration
+    shaped = beztraj.plan(*TABLE4, shaper="zv", modes=[beztraj.Mode(150.8, 0.03)])
+    assert isinstance(shaped, ShapedTrajectory)
+    expected = make_shaper("zv", 150.8, 0.03)
+    assert shaped.shaper == expected
 
 
 @pytest.mark.parametrize(
