@@ -34,7 +34,8 @@ def test_plan_dispatches_to_the_optimal_family() -> None:
     assert beztraj.plan_problem(p, profile="optimal").duration == plan_optimal(p).duration
     assert beztraj.plan_problem(p).duration == beztraj.plan(*GOOD.values()).duration
     phase = beztraj.plan(*GOOD.values(), profile="optimal", sync="phase")
-    assert phase.sync == "phase" and phase.duration >= m.duration * 0.0
+    timed = beztraj.plan(*GOOD.values(), profile="optimal")
+    assert phase.sync == "phase" and phase.duration >= timed.duration
 
 
 def test_plan_with_a_mode_and_a_snap_limit() -> None:
