@@ -162,6 +162,8 @@ def test_problem_file_keys(tmp_path: Path, capsys) -> None:  # type: ignore[no-u
         ({**GOOD, "modes": [{"damping_ratio": 0.1}]}, [], "modes[0].natural_frequency"),
         ({**GOOD, "modes": 3}, [], "modes"),
         ({**GOOD, "modes": [{"natural_frequency": 10}]}, [], "modes"),
+        ({**GOOD, "modes": [{"natural_frequency": 10**400}]}, [], "modes[0]"),
+        ({**GOOD, "profile": "optimal", "max_snap": 10**400}, [], "max_snap"),
     ],
 )
 def test_cli_bad_input_exits_2(tmp_path: Path, capsys, monkeypatch, doc, extra, field) -> None:  # type: ignore[no-untyped-def]

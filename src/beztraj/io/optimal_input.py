@@ -109,6 +109,8 @@ damping_ratio, tolerance, max_residual, joints)
             modes.append(Mode(**args))
         except InputError as err:
             raise _with_field(where, err) from None
+        except OverflowError:  # a JSON integer beyond the float range
+            raise InputError(f"{where}: a number is too large for a float") from None
     return tuple(modes)
 
 
@@ -126,7 +128,10 @@ def max_snap_from_value(value: Any, field: str = "max_snap") -> float | list[flo
         name = f"{field}[{k}]" if isinstance(value, list) else field
         if isinstance(item, bool) or not isinstance(item, (int, float)):
             raise InputError(f"{name}: must be a number, got {type(item).__name__}")
-        number = float(item)
+        try:
+            number = float(item)
+        except OverflowError:  # a JSON integer beyond the float range
+            number = math.inf
         if not math.isfinite(number) or number <= 0.0:
             raise InputError(f"{name}: must be a finite number > 0, got {number!r}")
         out.append(number)
