@@ -18,6 +18,11 @@ NAMES = [
     "quintic",
     "septic",
     "trapezoid",
+    "optimal",
+    "optimal-band",
+    "optimal-smooth",
+    "scurve-zv",
+    "scurve-zvd",
 ]
 
 
@@ -36,7 +41,16 @@ def json_doc() -> dict[str, list[dict[str, object]]]:
 def test_json_schema_and_values(json_doc: dict[str, list[dict[str, object]]]) -> None:
     rows = json_doc["profiles"]
     assert [r["name"] for r in rows] == NAMES
-    keys = {"name", "duration", "peak_velocity", "peak_acceleration", "peak_jerk", "residual_p2p"}
+    keys = {
+        "name",
+        "duration",
+        "peak_velocity",
+        "peak_acceleration",
+        "peak_jerk",
+        "residual_p2p",
+        "residual_p2p_low",
+        "residual_p2p_high",
+    }
     by_name = {r["name"]: r for r in rows}
     for r in rows:
         assert set(r) == keys
@@ -53,6 +67,19 @@ def test_json_schema_and_values(json_doc: dict[str, list[dict[str, object]]]) ->
     assert 1e-7 < by_name["bezier"]["residual_p2p"] < 1e-5  # type: ignore[operator]
     assert by_name["bezier-zv"]["residual_p2p"] < 1e-8  # type: ignore[operator]
     assert 0.9 < by_name["bezier"]["duration"] < 1.0  # type: ignore[operator]
+    # Issue 12's targets on this stage (residual peak-to-peak over 1 s, metres).
+    opt, band, smooth = by_name["optimal"], by_name["optimal-band"], by_name["optimal-smooth"]
+    assert opt["duration"] <= 0.9275 and opt["residual_p2p"] <= 0.003e-6  # type: ignore[operator]
+    assert band["duration"] <= 0.940  # type: ignore[operator]
+    assert smooth["duration"] <= 0.955  # type: ignore[operator]
+    for row in (band, smooth):
+        for key in ("residual_p2p", "residual_p2p_low", "residual_p2p_high"):
+            assert row[key] <= 0.01e-6  # type: ignore[operator]
+    # The shaped S-curves of the issue's table (0.94766 s there, truncated; 0.947670 s),
+    # +2.25 % and +4.50 % over Ruckig's 0.92683 s.
+    assert abs(by_name["scurve-zv"]["duration"] - 0.94767) < 1e-5  # type: ignore[operator]
+    assert abs(by_name["scurve-zvd"]["duration"] - 0.96851) < 1e-5  # type: ignore[operator]
+    assert opt["duration"] < by_name["scurve-zv"]["duration"]  # type: ignore[operator]
 
 
 def test_text_tables(capsys: pytest.CaptureFixture[str]) -> None:

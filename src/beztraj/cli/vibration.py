@@ -3,8 +3,11 @@
 Prints two tables, each profile at its own minimal time and every profile at the
 paper's common 1.0 s, with the paper's reported figures beside; ``--json`` prints
 the own-minimal-time table as ``{"profiles": [{"name", "duration", "peak_velocity",
-"peak_acceleration", "peak_jerk", "residual_p2p"}]}`` in SI units (m, s).
-``peak_jerk`` is ``null`` for the trapezoid, whose jerk is impulsive.
+"peak_acceleration", "peak_jerk", "residual_p2p", "residual_p2p_low",
+"residual_p2p_high"}]}`` in SI units (m, s); ``_low`` and ``_high`` are the residuals
+with the base's frequency at 0.9 and 1.1 omega_n (closed form). ``peak_jerk`` is
+``null`` for the trapezoid, whose jerk is impulsive. The rows of the ``optimal``
+family are described in :mod:`beztraj.paper.comparison`.
 """
 
 from __future__ import annotations
@@ -32,6 +35,8 @@ __all__ = ["register", "run", "PROFILE_NAMES"]
 
 #: Micrometres per metre (the tables print µm).
 _MICRO = 1e6
+#: Width of the profile-name column.
+_NAME_WIDTH = 16
 
 _STATEMENT = """\
 Paper (§4.2, Figure 8), both profiles at 1 s: Bezier about 2.6 µm, Wu et al.'s locally
@@ -43,7 +48,14 @@ profile is not specified in the paper (its segment times are not given), so
 profile. Residual = peak-to-peak of x over [T, T + window]; "sim" is the exact
 first-order-hold simulation, "closed" the Duhamel integral with the exact free
 response; they agree to about 1e-5 relative, down to an absolute floor near
-1e-15 m (the simulation's rounding), which is where the shaped profiles sit."""
+1e-15 m (the simulation's rounding), which is where the shaped profiles sit.
+"0.9 wn", "1.1 wn": closed-form residual (µm) with the base's frequency 10 % off.
+Beyond the paper: "optimal" is the time-optimal jerk-limited move with zero residual
+at omega_n; "optimal-band" keeps the residual amplitude below 1e-4 of the static
+deflection a_max / omega^2 over the whole +-10 % band; "optimal-smooth" adds a snap
+limit of 5287 m/s^4 (jerk continuous); "scurve-zv", "scurve-zvd" are the 7-segment
+profile convolved with the ZV and ZVD shapers. In the 1-s table the optimal rows are
+re-solved at 1 s (a time stretch would detune them)."""
 
 
 def register(sub: Any) -> None:
@@ -135,8 +147,9 @@ def _jerk(motion: Motion) -> float | None:
 def _table(rows: list[ResidualRow], limits: tuple[float, float, float], title: str) -> list[str]:
     out = [
         title,
-        f"{'profile':<12}{'T (s)':>10}{'v (m/s)':>10}{'a (m/s²)':>10}{'j (m/s³)':>11}"
-        f"{'sim (µm)':>12}{'closed (µm)':>13}{'paper (µm)':>12}",
+        f"{'profile':<{_NAME_WIDTH}}{'T (s)':>10}{'v (m/s)':>10}{'a (m/s²)':>10}"
+        f"{'j (m/s³)':>11}{'sim (µm)':>12}{'closed (µm)':>13}{'0.9 wn':>10}{'1.1 wn':>10}"
+        f"{'paper (µm)':>12}",
     ]
     flagged = False
     for row in rows:
@@ -153,8 +166,9 @@ def _table(rows: list[ResidualRow], limits: tuple[float, float, float], title: s
         printed = PAPER_FIGURES.get(row.name)
         paper_cell = f"{printed * _MICRO:12.1f}" if printed is not None else f"{'':12}"
         out.append(
-            f"{row.name:<12}{m.duration:10.5f}{''.join(cells)}"
+            f"{row.name:<{_NAME_WIDTH}}{m.duration:10.5f}{''.join(cells)}"
             f"{row.residual * _MICRO:12.4g}{row.residual_closed_form * _MICRO:13.4g}"
+            f"{row.residual_low * _MICRO:10.3g}{row.residual_high * _MICRO:10.3g}"
             f"{paper_cell}"
         )
     if flagged:
@@ -176,6 +190,8 @@ def run(args: argparse.Namespace) -> int:
                     "peak_acceleration": float(row.motion.peak_acceleration[0]),
                     "peak_jerk": _jerk(row.motion),
                     "residual_p2p": row.residual,
+                    "residual_p2p_low": row.residual_low,
+                    "residual_p2p_high": row.residual_high,
                 }
                 for row in own_rows
             ]

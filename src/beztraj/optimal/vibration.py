@@ -29,6 +29,7 @@ relative to the static deflection ``a_max / omega^2`` unless given).
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -82,6 +83,8 @@ _EXCHANGE_STEPS = (1e-4, 1e-3)
 #: The switch-time program is skipped for structures with more segments (a snap
 #: grid far from bang-bang): the grid profile is kept.
 _MAX_STRUCTURE_SEGMENTS = 80
+#: Own minimal-time solutions kept for the re-solve at a common duration.
+_OWN_CACHE_SIZE = 64
 #: Whether step 3 (exact switch times from the LP's structure) runs after the grid
 #: profile; its result replaces the grid profile when it is certified and faster.
 #: Not for bands: there the LP's structure is far from feasible once made
@@ -339,6 +342,25 @@ def _padded(profile: Profile, duration: float) -> Profile:
     return np.append(h, rest), np.append(j0, 0.0), np.append(s, 0.0)
 
 
+@functools.lru_cache(maxsize=_OWN_CACHE_SIZE)
+def _own_solution(
+    distance: float,
+    max_velocity: float,
+    max_acceleration: float,
+    max_jerk: float,
+    max_snap: float | None,
+    modes: tuple[Mode, ...],
+) -> JointSolution:
+    """The joint's own minimal-time solution, cached (the result is frozen).
+
+    A synchronized plan asks for it again when it re-solves the joint at the common
+    duration.
+    """
+    return solve_joint_detailed(
+        distance, max_velocity, max_acceleration, max_jerk, max_snap, modes, None
+    )
+
+
 def solve_joint_detailed(
     distance: float,
     max_velocity: float,
@@ -369,8 +391,8 @@ def solve_joint_detailed(
     lower = float(np.sum(_base_profile(distance, limits[:3], None)[0]))
     own_duration = duration
     if duration is not None:
-        own = solve_joint_detailed(
-            distance, max_velocity, max_acceleration, max_jerk, max_snap, modes, None
+        own = _own_solution(
+            distance, max_velocity, max_acceleration, max_jerk, max_snap, tuple(modes)
         )
         if duration < own.segments.duration:
             raise DurationTooShortError(
