@@ -133,6 +133,10 @@ def test_nominal_mode_table4(nominal):
     # Issue 12 target: <= 0.9275 s, above the unconstrained time-optimal 0.92683 s.
     assert 0.926827 < seg.duration <= 0.9275
     check_profile(seg, D, (V, A, J))
+    if nominal.method == "exact":
+        # Recovered switch times: bang-bang jerk, every segment at -J, 0 or +J.
+        assert set(np.unique(seg.jerk0).tolist()) <= {-J, 0.0, J}
+        assert not np.any(seg.snap)
     state, p2p = simulate(seg.h, seg.jerk0, seg.snap, WN, XI, gain=MASS_RATIO, window=1.0)
     assert p2p <= 0.003e-6  # the issue's target, um -> m
     # And far below it: the switch times are exact.
