@@ -13,7 +13,8 @@ from beztraj import cli
 from beztraj.errors import InputError
 from beztraj.optimal import plan_optimal
 from beztraj.problem import make_problem
-from beztraj.shaping import ShapedTrajectory, make_shaper
+from beztraj.shapers import make_shaper
+from beztraj.shaping import ShapedTrajectory
 
 TABLE4 = ([0.0], [0.8], [1.24], [6.0], [80.0])
 GOOD = {

@@ -38,7 +38,7 @@ EVAL_RTOL = 1e-11
 
 
 def _load_long_run():
-    """scripts/long_property_run.py holds the independent oracle; the tests share it."""
+    """scripts/long_property_run.py: its main() is exercised here."""
     path = Path(__file__).parent.parent / "scripts" / "long_property_run.py"
     spec = importlib.util.spec_from_file_location("long_property_run", path)
     module = importlib.util.module_from_spec(spec)
@@ -48,8 +48,9 @@ def _load_long_run():
 
 LONG_RUN = _load_long_run()
 # De Casteljau evaluation of both curves and their hodographs, written apart from
-# the package's Bernstein kernel; dense samples plus golden-section refinement.
-shape_rates = LONG_RUN.shape_rates
+# the package's Bernstein kernel; dense samples plus golden-section refinement
+# (tests/oracle.py, which the long run shares).
+shape_rates = oracle.shape_rates
 
 
 def oracle_peaks(m_t, m_p):
@@ -59,7 +60,7 @@ def oracle_peaks(m_t, m_p):
     by 48 golden-section steps (bracket 0.618**48 ~ 1e-10 of two cells): every value
     is attained, so it never exceeds the supremum and equals it up to rounding.
     """
-    return LONG_RUN.oracle_peaks(m_t, m_p, cells=2048, keep=4, iterations=48)
+    return oracle.oracle_peaks(m_t, m_p, cells=2048, keep=4, iterations=48)
 
 
 def test_oracle_agrees_with_root_oracle():

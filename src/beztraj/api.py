@@ -18,9 +18,9 @@ from beztraj.errors import InputError
 from beztraj.modes import Mode, as_modes
 from beztraj.optimal.planner import check_profile, plan_optimal
 from beztraj.optimal.trajectory import OptimalMotion
-from beztraj.planner import DEFAULT_SOLVER
+from beztraj.planner import DEFAULT_SOLVER, plan_validated
 from beztraj.planner import plan_problem as plan_bezier
-from beztraj.problem import Problem, make_problem
+from beztraj.problem import Problem, check_problem, make_problem
 from beztraj.shaping import ShapedTrajectory, plan_shaped
 from beztraj.solvers import APSOSettings
 from beztraj.trajectory import Trajectory
@@ -82,7 +82,7 @@ def plan(
     natural_frequency : float, optional
         The mode's undamped natural frequency, rad/s; required with ``shaper``.
     damping_ratio : float
-        The mode's damping ratio, ``0 <= xi < 1``.
+        The mode's damping ratio, ``0 <= xi <= 0.99``.
     profile : {"bezier", "optimal"}
         ``"bezier"`` (default): the paper's 10th-order Bezier profile.
         ``"optimal"`` (beyond the paper): the time-optimal motion of linear-jerk
@@ -148,7 +148,7 @@ def plan(
             damping_ratio=damping_ratio,
         )
     problem = make_problem(start, goal, max_velocity, max_acceleration, max_jerk, joint_names)
-    return plan_bezier(problem, solver=solver, seed=seed, rng=rng, apso=apso, sync=sync)
+    return plan_validated(problem, solver=solver, seed=seed, rng=rng, apso=apso, sync=sync)
 
 
 def _shaper_mode(
@@ -227,7 +227,8 @@ def plan_problem(
     (0.97799, 0.92683)
     """
     if check_profile(profile) == "optimal":
-        return plan_optimal(problem, max_snap=max_snap, modes=modes, sync=sync)
+        # A problem built directly (not by make_problem) is validated first.
+        return plan_optimal(check_problem(problem), max_snap=max_snap, modes=modes, sync=sync)
     if max_snap is not None:
         raise InputError("max_snap: only with profile 'optimal'")
     if modes is not None and modes != () and as_modes(modes):

@@ -40,8 +40,17 @@ from numpy.typing import ArrayLike, NDArray
 from beztraj._types import FloatArray
 from beztraj.errors import InputError
 from beztraj.motion import Motion
+from beztraj.option_ranges import (
+    DAMPING_RATIO_MAX,
+    MASS_RATIO_RANGE,
+    NATURAL_FREQUENCY_RANGE,
+    check_in_range,
+)
 
 __all__ = [
+    "DAMPING_RATIO_MAX",
+    "MASS_RATIO_RANGE",
+    "NATURAL_FREQUENCY_RANGE",
     "FlexibleBase",
     "BaseResponse",
     "ResidualVibration",
@@ -104,9 +113,10 @@ class FlexibleBase:
     mass_ratio : float
         :math:`m_2 / m_1`, moving mass over base mass, dimensionless, ``> 0``.
     natural_frequency : float
-        Undamped angular natural frequency :math:`\omega_n`, rad/s, ``> 0``.
+        Undamped angular natural frequency :math:`\omega_n`, rad/s, in
+        :data:`NATURAL_FREQUENCY_RANGE`.
     damping_ratio : float
-        :math:`\xi`, dimensionless, ``0 <= xi < 1`` (underdamped base).
+        :math:`\xi`, dimensionless, ``0 <= xi <= DAMPING_RATIO_MAX`` (0.99, underdamped).
 
     Examples
     --------
@@ -123,12 +133,12 @@ class FlexibleBase:
 
     def __post_init__(self) -> None:
         set_ = object.__setattr__
-        set_(self, "mass_ratio", _finite_number("mass_ratio", self.mass_ratio, lower=0.0))
-        set_(
-            self,
-            "natural_frequency",
-            _finite_number("natural_frequency", self.natural_frequency, lower=0.0),
-        )
+        for name, (lo, hi) in (
+            ("mass_ratio", MASS_RATIO_RANGE),
+            ("natural_frequency", NATURAL_FREQUENCY_RANGE),
+        ):
+            value = _finite_number(name, getattr(self, name), lower=0.0)
+            set_(self, name, check_in_range(name, value, lo, hi))
         set_(
             self,
             "damping_ratio",
@@ -136,9 +146,9 @@ class FlexibleBase:
                 "damping_ratio",
                 self.damping_ratio,
                 lower=0.0,
-                upper=1.0,
+                upper=DAMPING_RATIO_MAX,
                 lower_open=False,
-                upper_open=True,
+                upper_open=False,
             ),
         )
 
@@ -323,7 +333,7 @@ def _acceleration_on_grid(motion: Motion, joint: int, t: FloatArray) -> FloatArr
     query = t.copy()
     query[repeated_first] = np.nextafter(t[repeated_first], -np.inf)
     query[repeated_second] = np.nextafter(t[repeated_second], np.inf)
-    acc: FloatArray = motion.evaluate_unchecked(query)[2][:, joint]
+    acc: FloatArray = motion.rates_unchecked(query)[1][:, joint]
     return acc
 
 
@@ -381,10 +391,16 @@ def simulate_base(
     (True, True)
     """
     joint, window = _check_common(motion, joint, window)
+    horizon = motion.duration + window
     if dt is None:
         dt = _default_dt(model)
+        if horizon / dt > _MAX_SAMPLES:  # the default step: name what sets it
+            field = "natural_frequency" if dt < _MAX_DEFAULT_DT else "window"
+            raise InputError(
+                f"{field}: simulating {horizon:g} s at {model.natural_frequency:g} rad/s needs "
+                f"{horizon / dt:.3g} steps of {dt:.3g} s, more than {_MAX_SAMPLES:,}"
+            )
     dt = _finite_number("dt", dt, lower=0.0, upper=1.0)
-    horizon = motion.duration + window
     if horizon / dt > _MAX_SAMPLES:
         raise InputError(f"dt: {dt!r} s gives more than {_MAX_SAMPLES} samples")
     t = _grid(motion.duration, horizon, dt, np.asarray(motion.breakpoints, dtype=np.float64))
@@ -423,7 +439,7 @@ def _end_states(motion: Motion, joint: int, mass_ratio: float, poles: ComplexArr
     tau, w = _quadrature_nodes(motion, shortest)
     if tau.size == 0:
         return np.zeros(poles.shape, dtype=np.complex128)
-    force = mass_ratio * motion.evaluate_unchecked(tau)[2][:, joint]
+    force = mass_ratio * motion.rates_unchecked(tau)[1][:, joint]
     kernel = np.exp(poles[:, None] * (motion.duration - tau)[None, :])
     out: ComplexArray = (kernel @ (w * force)).astype(np.complex128)
     return out
