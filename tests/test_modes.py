@@ -26,6 +26,8 @@ from beztraj.modes import DEFAULT_RESIDUAL_RATIO, Mode, as_modes
         ({"natural_frequency": 10.0, "joints": ()}, "joints"),
         ({"natural_frequency": 10.0, "joints": (-1,)}, "joints"),
         ({"natural_frequency": 10.0, "joints": 3}, "joints"),
+        ({"natural_frequency": 10**400}, "natural_frequency"),
+        ({"natural_frequency": 10.0, "damping_ratio": -(10**400)}, "damping_ratio"),
     ],
 )
 def test_bad_mode_names_the_field_in_one_line(kwargs, field):

@@ -55,7 +55,10 @@ MAX_TOLERANCE = 0.5
 def _number(name: str, value: object) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
         raise InputError(f"{name}: must be a number, got {type(value).__name__}")
-    return float(value)
+    try:
+        return float(value)
+    except OverflowError:  # an int beyond the float range
+        raise InputError(f"{name}: must be a finite number, got an integer beyond 1e308") from None
 
 
 @dataclass(frozen=True)
