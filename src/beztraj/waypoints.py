@@ -11,7 +11,7 @@ inside the position bounds keep the whole sequence inside them.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from typing import Any
 
 import numpy as np
@@ -21,6 +21,7 @@ from beztraj._types import FloatArray
 from beztraj.api import DEFAULT_SOLVER, plan
 from beztraj.errors import InputError
 from beztraj.limits import check_positions, position_bounds
+from beztraj.modes import Mode
 from beztraj.motion import Immutable, Motion, frozen_array
 from beztraj.problem import as_vector
 from beztraj.solvers import APSOSettings
@@ -233,6 +234,9 @@ def plan_waypoints(
     max_position: ArrayLike | None = None,
     velocity_scaling: float = 1.0,
     acceleration_scaling: float = 1.0,
+    profile: str = "bezier",
+    max_snap: ArrayLike | None = None,
+    modes: Iterable[Mode] | Mode | None = (),
 ) -> WaypointMotion:
     """Plan a motion that stops at every waypoint; each leg is one :func:`beztraj.plan`.
 
@@ -249,6 +253,8 @@ def plan_waypoints(
         Position bounds; every waypoint must be inside them.
     velocity_scaling, acceleration_scaling : float
         Factors in ``(0, 1]``, as for :func:`beztraj.plan`.
+    profile, max_snap, modes
+        The profile family and its options, as for :func:`beztraj.plan`.
 
     Returns
     -------
@@ -291,8 +297,13 @@ def plan_waypoints(
             shaper=shaper,
             natural_frequency=natural_frequency,
             damping_ratio=damping_ratio,
+            min_position=min_position,
+            max_position=max_position,
             velocity_scaling=velocity_scaling,
             acceleration_scaling=acceleration_scaling,
+            profile=profile,
+            max_snap=max_snap,
+            modes=modes,
         )
         for i in range(rows.shape[0] - 1)
     ]

@@ -1,0 +1,567 @@
+r"""From the grid LP's solution to exact segments: switching structure, then switch times.
+
+The LP (:mod:`beztraj.optimal.lp`) returns the control (jerk, or snap) constant on a
+fine grid; it is only a guess of the optimal structure. Here:
+
+1. **Structure.** Every grid interval whose control is not at a level of
+   ``{-U, 0, +U}`` is replaced by the two neighbouring levels with the same
+   integral (a switch inside the interval); equal neighbours merge. The result is a
+   bang-bang sequence of levels with approximate durations ``h``.
+2. **Switch times.** With the levels fixed, the durations are the unknowns of a
+   small nonlinear program solved by SLSQP: minimize ``sum(h)`` (or, for a given
+   duration, keep it) subject to the exact end state, the exact modal end states
+   (:mod:`beztraj.optimal.residual`; zero for a nominal mode, inside the bound at
+   every frequency of the band's set), and the limits at each segment's ends and at
+   the closed-form interior extremum of each derivative, ``h >= 0``.
+3. **Polish.** Newton steps (least-norm, on the segments of positive length) on the
+   equalities and the active limits make the end state and the nominal modes hold to
+   ``1e-12`` relative; active limits are met at ``(1 - 1e-12)`` of the limit so the
+   certified peaks never exceed it.
+
+The caller certifies the peaks and the band on a denser frequency set and falls back
+to a shaped profile if anything fails (:mod:`beztraj.optimal.vibration`).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+from numpy.typing import NDArray
+from scipy.optimize import linprog
+
+from beztraj.optimal.lp import GridProfile, ModeRows
+from beztraj.optimal.residual import modal_end_state
+from beztraj.optimal.segments import knot_states, knot_times
+from beztraj.vibration import _phi12
+
+__all__ = [
+    "Structure",
+    "exact_grid_profile",
+    "levels_from_grid",
+    "profile_of",
+    "solve_switch_times",
+]
+
+FloatArray = NDArray[np.float64]
+ComplexArray = NDArray[np.complex128]
+
+#: A grid control within this fraction of a level counts as that level.
+_LEVEL_ATOL = 1e-6
+#: Relative accuracy of the polished equalities (the issue's 1e-12).
+EQUALITY_RTOL = 1e-12
+#: Active limits are polished to this fraction of the limit, so rounding in the
+#: certified peaks cannot exceed the limit itself.
+_LIMIT_MARGIN = 1e-12
+#: A limit counts as active in the polish when within this relative slack.
+_ACTIVE_RTOL = 1e-7
+_POLISH_STEPS = 12
+#: Sequential LP: iterations, penalty on the L1 constraint violation (above any
+#: multiplier of the scaled constraints), trust radius (in units of the starting
+#: duration) first, largest and smallest, and the relative predicted decrease below
+#: which it stops.
+_SLP_ITERATIONS = 60
+_SLP_PENALTY = 1e4
+_SLP_FIRST_RADIUS = 1e-3
+_SLP_MAX_RADIUS = 0.1
+_SLP_MIN_RADIUS = 1e-14
+_SLP_STOP = 1e-15
+_TRACE: list[tuple[float, ...]] | None = None
+
+
+@dataclass(frozen=True)
+class Structure:
+    """A bang-bang sequence: control level of each segment and its duration.
+
+    Attributes
+    ----------
+    levels : ndarray, shape (n,)
+        ``-1``, ``0`` or ``+1``: the control over its limit ``U``.
+    h : ndarray, shape (n,)
+        Durations, s.
+    order : int
+        3: the control is the jerk; 4: the snap (the jerk is continuous).
+    """
+
+    levels: FloatArray
+    h: FloatArray
+    order: int
+
+
+def levels_from_grid(grid: GridProfile, control_limit: float) -> Structure:
+    """The switching structure of the LP's solution (step 1 of the module docstring).
+
+    Parameters
+    ----------
+    grid : GridProfile
+        The LP's control on ``N`` equal intervals.
+    control_limit : float
+        ``U``: the jerk limit (order 3) or the snap limit (order 4).
+
+    Returns
+    -------
+    Structure
+    """
+    u = grid.control / control_limit
+    dt = grid.duration / u.size
+    levels: list[float] = []
+    lengths: list[float] = []
+
+    def push(level: float, length: float) -> None:
+        if length <= 0.0:
+            return
+        if levels and levels[-1] == level:
+            lengths[-1] += length
+        else:
+            levels.append(level)
+            lengths.append(length)
+
+    for c in np.clip(u, -1.0, 1.0):
+        nearest = float(np.round(c))
+        if abs(c - nearest) <= _LEVEL_ATOL:
+            push(nearest, dt)
+            continue
+        lo, hi = (0.0, 1.0) if c > 0.0 else (-1.0, 0.0)
+        at_hi = (c - lo) / (hi - lo) * dt
+        first_hi = bool(levels) and levels[-1] == hi
+        if first_hi:
+            push(hi, at_hi)
+            push(lo, dt - at_hi)
+        else:
+            push(lo, dt - at_hi)
+            push(hi, at_hi)
+    return Structure(np.array(levels), np.array(lengths), grid.order)
+
+
+def _end_functional(
+    h: FloatArray,
+    jerk0: FloatArray,
+    snap: FloatArray,
+    distance: float,
+    limits: Sequence[float],
+    constraints: Sequence[ModeRows],
+    accel_limit: float,
+    order: int,
+) -> FloatArray:
+    """Scaled end state and nominal modal end states, shape (..., k); linear in the control."""
+    p, v, a, j = knot_states(h, jerk0, snap)
+    parts = [p[..., -1:] / distance, v[..., -1:] / limits[0], a[..., -1:] / limits[1]]
+    if order == 4:
+        parts.append(j[..., -1:] / limits[2])
+    for c in constraints:
+        if c.bound is None:
+            scale = np.abs(c.poles) ** 2 / (c.poles.imag * accel_limit)
+            rel = modal_end_state(h, jerk0, snap, c.poles) * scale
+            parts += [rel.real, rel.imag]
+    return np.concatenate(parts, axis=-1)
+
+
+def exact_grid_profile(
+    grid: GridProfile,
+    distance: float,
+    limits: Sequence[float],
+    constraints: Sequence[ModeRows],
+    accel_limit: float,
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """The LP's own grid profile, its end state and nominal modes made exact.
+
+    With the grid fixed the end state and the modal end states are *linear* in the
+    control values, so one least-norm correction of the controls that are not at
+    their limit (computed from the exact functionals, not from HiGHS's states) meets
+    them to rounding; a second step removes the rounding of the first. The LP's
+    knot bounds carry a margin for this correction and for the extrema between
+    knots (:data:`beztraj.optimal.lp.KNOT_MARGIN`).
+
+    Returns
+    -------
+    h, jerk0, snap : ndarray, shape (N,)
+        ``N`` equal segments.
+    """
+    order = grid.order
+    limit = limits[order - 1]
+    n = grid.control.size
+    h = np.full(n, grid.duration / n)
+    levels = np.clip(grid.control / limit, -1.0, 1.0)
+    target = np.zeros(0)
+    unit = np.eye(n)
+    basis = _end_functional(
+        *profile_of(unit, h, order, limit), distance, limits, constraints, accel_limit, order
+    )  # (n, k): row i is the functional of a unit control on interval i
+    target = np.zeros(basis.shape[1])
+    target[0] = 1.0
+    for _ in range(2):
+        free = np.abs(levels) < 1.0 - 1e-9
+        now = levels @ basis
+        delta, *_ = np.linalg.lstsq(basis[free].T, target - now, rcond=None)
+        levels = levels.copy()
+        levels[free] = np.clip(levels[free] + delta, -1.0, 1.0)
+    return profile_of(levels, h, order, limit)
+
+
+def profile_of(
+    levels: FloatArray, h: FloatArray, order: int, control_limit: float
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Segments ``(h, jerk0, snap)`` of a level sequence with durations ``h``.
+
+    Order 3: jerk ``levels * U``, no snap. Order 4: snap ``levels * U`` and the jerk
+    continuous from 0.
+    """
+    levels, h = np.broadcast_arrays(levels, h)
+    if order == 3:
+        return h, levels * control_limit, np.zeros_like(h)
+    snap = levels * control_limit
+    jerk_end = np.cumsum(snap * h, axis=-1)
+    jerk0 = np.concatenate([np.zeros(h.shape[:-1] + (1,)), jerk_end[..., :-1]], axis=-1)
+    return h, jerk0, snap
+
+
+class _Evaluator:
+    """Constraint values and exact Jacobians of a level sequence, as functions of ``h``.
+
+    The unknowns are ``x = h / scale_t``. Knot states follow :func:`knot_states`; a
+    longer segment ``i`` shifts its end state by the next derivative (``v, a, j`` or
+    the control) and the later segments carry the shift by their Taylor steps, so
+    ``d x^(e)_m / d h_i = sum_{f >= e} D_f(i) tau^(f-e) / (f-e)!``, ``tau = t_m -
+    t_{i+1}``. For a mode, with ``I = lambda z + a`` (the modal rate),
+    ``d z(T) / d h_i = e^{lambda L} I_{i+1} + D_2(i) L phi_1(lambda L)
+    + D_3(i) L^2 phi_2(lambda L)``, ``L = T - t_{i+1}``. Interior extrema of a
+    derivative are where the next one vanishes, so their gradient is the one at a
+    fixed local time (envelope theorem).
+    """
+
+    def __init__(
+        self,
+        levels: FloatArray,
+        order: int,
+        limits: tuple[float, ...],
+        distance: float,
+        constraints: tuple[ModeRows, ...],
+        accel_limit: float,
+        scale_t: float,
+        duration: float | None,
+    ) -> None:
+        self.levels = levels
+        self.order = order
+        self.limits = limits
+        self.distance = distance
+        self.constraints = constraints
+        self.accel_limit = accel_limit
+        self.scale_t = scale_t
+        self.duration = duration
+        self._key = b""
+        self._eq: tuple[FloatArray, FloatArray] = (np.zeros(0), np.zeros((0, 0)))
+        self._ineq: tuple[FloatArray, FloatArray] = (np.zeros(0), np.zeros((0, 0)))
+
+    @property
+    def control_limit(self) -> float:
+        return self.limits[self.order - 1]
+
+    def segments(self, x: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+        h = np.maximum(x, 0.0) * self.scale_t
+        return profile_of(self.levels, h, self.order, self.control_limit)
+
+    def equalities(self, x: FloatArray) -> FloatArray:
+        self._update(x)
+        return self._eq[0]
+
+    def equality_jacobian(self, x: FloatArray) -> FloatArray:
+        self._update(x)
+        return self._eq[1]
+
+    def inequalities(self, x: FloatArray) -> FloatArray:
+        self._update(x)
+        return self._ineq[0]
+
+    def inequality_jacobian(self, x: FloatArray) -> FloatArray:
+        self._update(x)
+        return self._ineq[1]
+
+    def _update(self, x: FloatArray) -> None:
+        key = np.asarray(x, dtype=np.float64).tobytes()
+        if key == self._key:
+            return
+        self._key = key
+        order = self.order
+        h, j0, snap = self.segments(np.asarray(x, dtype=np.float64))
+        n = h.size
+        p, v, a, j = knot_states(h, j0, snap)
+        t = knot_times(h)
+        ctrl = self.levels * self.control_limit
+        states = np.stack([p, v, a, j][:order])  # (order, n + 1)
+        # D_f(i): rate of x^(f) at the end of segment i.
+        rates = np.empty((order, n))
+        rates[: order - 1] = states[1:, 1:]
+        rates[order - 1] = ctrl
+        tau = t[:, None] - t[None, 1:]  # (n + 1, n)
+        later = np.arange(n)[None, :] < np.arange(n + 1)[:, None]
+        tau = np.where(later, tau, 0.0)
+        d_states = np.zeros((order, n + 1, n))
+        for e in range(order):
+            for f in range(e, order):
+                d_states[e] += rates[f][None, :] * tau ** (f - e) / math.factorial(f - e)
+            d_states[e] *= later
+        d_states *= self.scale_t
+        # Equalities: end state, nominal modes, duration.
+        eq_vals: list[FloatArray] = []
+        eq_jacs: list[FloatArray] = []
+        scales = (self.distance, *self.limits[: order - 1])
+        for e in range(order):
+            target = 1.0 if e == 0 else 0.0
+            eq_vals.append(np.array([states[e, -1] / scales[e] - target]))
+            eq_jacs.append(d_states[e, -1][None, :] / scales[e])
+        # Inequalities: knots and interior extrema, as 1 - (x / X)^2 >= 0.
+        in_vals: list[FloatArray] = []
+        in_jacs: list[FloatArray] = []
+        for e in range(1, order):
+            limit = self.limits[e - 1]
+            in_vals.append(1.0 - (states[e] / limit) ** 2)
+            in_jacs.append(-2.0 * states[e][:, None] / limit**2 * d_states[e])
+        for d, tau_star in self._interior(states, ctrl, h):
+            val, grad = self._taylor(d, tau_star, states, d_states, ctrl)
+            # A root beyond the segment is clipped to its end: the knot value, which
+            # also moves with the segment's own length.
+            at_end = (tau_star >= h) & (h > 0.0)
+            k = np.nonzero(at_end)[0]
+            grad[k, k] += rates[d, k] * self.scale_t
+            limit = self.limits[d - 1]
+            in_vals.append(1.0 - (val / limit) ** 2)
+            in_jacs.append(-2.0 * val[:, None] / limit**2 * grad)
+        for c in self.constraints:
+            z, dz = self._modal(c.poles, h, j0, snap, t, states, rates)
+            if c.bound is None:
+                scale = np.abs(c.poles) ** 2 / (c.poles.imag * self.accel_limit)
+                rel, drel = z * scale, dz * scale[:, None]
+                eq_vals += [rel.real, rel.imag]
+                eq_jacs += [drel.real, drel.imag]
+            else:
+                # |z| <= bound * omega_d, as 1 - |z| / radius >= 0: convex in z, and
+                # its linearization is the supporting half-plane at z (one row per
+                # frequency), accurate far from the bound unlike a squared form.
+                radius = c.bound * c.poles.imag
+                size = np.abs(z)
+                unit = np.where(size > 0.0, np.conj(z) / np.where(size > 0.0, size, 1.0), 0.0)
+                in_vals.append(1.0 - size / radius)
+                in_jacs.append(-(unit[:, None] * dz).real / radius[:, None])
+        if self.duration is not None:
+            eq_vals.append(np.array([float(np.sum(h)) / self.duration - 1.0]))
+            eq_jacs.append(np.full((1, n), self.scale_t / self.duration))
+        self._eq = (np.concatenate(eq_vals), np.concatenate(eq_jacs, axis=0))
+        self._ineq = (np.concatenate(in_vals), np.concatenate(in_jacs, axis=0))
+
+    def _interior(
+        self, states: FloatArray, ctrl: FloatArray, h: FloatArray
+    ) -> list[tuple[int, FloatArray]]:
+        """(derivative order, local time clipped into each segment) of interior extrema."""
+        order = self.order
+        out = []
+        if order == 3:
+            ak = states[2, :-1]
+            with np.errstate(divide="ignore", invalid="ignore"):
+                root = np.where(ctrl != 0.0, -ak / np.where(ctrl != 0.0, ctrl, 1.0), 0.0)
+            out.append((1, np.clip(root, 0.0, h)))
+            return out
+        ak, jk = states[2, :-1], states[3, :-1]
+        quad = ctrl != 0.0
+        safe = np.where(quad, ctrl, 1.0)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            out.append((2, np.clip(np.where(quad, -jk / safe, 0.0), 0.0, h)))
+            disc = jk * jk - 2.0 * ctrl * ak
+            root = np.sqrt(np.maximum(disc, 0.0))
+            linear = np.where(jk != 0.0, -ak / np.where(jk != 0.0, jk, 1.0), 0.0)
+            r1 = np.where(quad, (-jk + root) / safe, linear)
+            r2 = np.where(quad, (-jk - root) / safe, 0.0)
+        for r in (r1, r2):
+            r = np.where(np.isfinite(r) & (disc >= 0.0), r, 0.0)
+            out.append((1, np.clip(r, 0.0, h)))
+        return out
+
+    def _taylor(
+        self,
+        d: int,
+        tau: FloatArray,
+        states: FloatArray,
+        d_states: FloatArray,
+        ctrl: FloatArray,
+    ) -> tuple[FloatArray, FloatArray]:
+        """x^(d) at local time ``tau`` of each segment and its gradient (fixed ``tau``)."""
+        order = self.order
+        n = tau.size
+        val = np.zeros(n)
+        grad = np.zeros((n, n))
+        for e in range(d, order):
+            w = tau ** (e - d) / math.factorial(e - d)
+            val += states[e, :-1] * w
+            grad += d_states[e, :-1] * w[:, None]
+        val += ctrl * tau ** (order - d) / math.factorial(order - d)
+        return val, grad
+
+    def _modal(
+        self,
+        lam: ComplexArray,
+        h: FloatArray,
+        j0: FloatArray,
+        snap: FloatArray,
+        t: FloatArray,
+        states: FloatArray,
+        rates: FloatArray,
+    ) -> tuple[ComplexArray, ComplexArray]:
+        """z(T) per pole and its gradient in ``x``; shapes (m,) and (m, n)."""
+        n = h.size
+        phi1, phi2 = _phi12((lam[:, None] * h[None, :]).astype(np.complex128))
+        pieces = h * (j0 * phi1 + snap * h * phi2)
+        growth = np.exp(lam[:, None] * h[None, :])
+        rate = np.zeros((lam.size, n + 1), dtype=np.complex128)  # I_k = lambda z_k + a_k
+        for k in range(n):
+            rate[:, k + 1] = growth[:, k] * rate[:, k] + pieces[:, k]
+        z = (rate[:, -1] - states[2, -1]) / lam
+        rest = t[-1] - t[1:]
+        x = lam[:, None] * rest[None, :]
+        q1, q2 = _phi12(x.astype(np.complex128))
+        dz = np.exp(x) * rate[:, 1:] + rates[2] * rest * q1
+        if self.order == 4:
+            dz = dz + rates[3] * rest**2 * q2
+        return z, dz * self.scale_t
+
+
+def _polish(problem: _Evaluator, x: FloatArray) -> FloatArray:
+    """Least-norm Newton steps on the equalities and the active limits (step 3)."""
+    x = np.maximum(x, 0.0)
+    live = x > 0.0
+    active = problem.inequalities(x) < _ACTIVE_RTOL
+    for _ in range(_POLISH_STEPS):
+        r = np.concatenate([problem.equalities(x), problem.inequalities(x)[active] - _LIMIT_MARGIN])
+        if np.max(np.abs(r)) <= 0.25 * EQUALITY_RTOL:
+            break
+        jac = np.concatenate(
+            [problem.equality_jacobian(x), problem.inequality_jacobian(x)[active]], axis=0
+        )[:, live]
+        delta, *_ = np.linalg.lstsq(jac, -r, rcond=None)
+        x = x.copy()
+        x[live] = np.maximum(x[live] + delta, 0.0)
+    return x
+
+
+def _violation(problem: _Evaluator, x: FloatArray) -> float:
+    return float(
+        np.sum(np.abs(problem.equalities(x))) + np.sum(np.maximum(-problem.inequalities(x), 0.0))
+    )
+
+
+def _sequential_lp(problem: _Evaluator, x0: FloatArray, *, minimize_time: bool) -> FloatArray:
+    """Sequential linear programming with a trust region and an exact L1 penalty.
+
+    Each step solves, with HiGHS, the linearized problem in the step ``d``:
+    minimize ``sum(d) + mu (|e| + g-)`` subject to ``E + J_E d = e``,
+    ``G + J_G d >= -g-``, ``|d| <= radius``, ``x + d >= 0`` (rows that cannot become
+    active inside the trust region are left out). A step is accepted when the merit
+    ``sum(x) + mu * violation`` falls by at least a tenth of the predicted decrease;
+    the radius grows after a good step and shrinks after a bad one. The optimum of a
+    time-optimal structure is a vertex (as many active constraints as segments), where
+    these steps converge fast; the Newton polish then finishes the active set.
+    """
+    n = x0.size
+    weight = 1.0 if minimize_time else 0.0
+    x = np.maximum(x0, 0.0)
+    radius = _SLP_FIRST_RADIUS
+    merit = weight * float(np.sum(x)) + _SLP_PENALTY * _violation(problem, x)
+    for _ in range(_SLP_ITERATIONS):
+        e, je = problem.equalities(x), problem.equality_jacobian(x)
+        g, jg = problem.inequalities(x), problem.inequality_jacobian(x)
+        near = g - np.sum(np.abs(jg), axis=1) * radius <= 0.0
+        g, jg = g[near], jg[near]
+        m_e, m_i = e.size, g.size
+        # Variables: d (n), e+ (m_e), e- (m_e), g- (m_i).
+        cost = np.concatenate([np.full(n, weight), np.full(2 * m_e + m_i, _SLP_PENALTY)])
+        eye_e = sp.identity(m_e, format="csr")
+        a_eq = sp.hstack([sp.csr_array(je), -eye_e, eye_e, sp.csr_array((m_e, m_i))])
+        a_ub = sp.hstack(
+            [sp.csr_array(-jg), sp.csr_array((m_i, 2 * m_e)), -sp.identity(m_i, format="csr")]
+        )
+        lower = np.concatenate([np.maximum(-radius, -x), np.zeros(2 * m_e + m_i)])
+        upper = np.concatenate([np.full(n, radius), np.full(2 * m_e + m_i, np.inf)])
+        res = linprog(
+            cost,
+            A_ub=a_ub if m_i else None,
+            b_ub=g if m_i else None,
+            A_eq=a_eq,
+            b_eq=-e,
+            bounds=np.stack([lower, upper], axis=1),
+            method="highs",
+        )
+        if res.status != 0:
+            radius *= 0.25
+            if radius < _SLP_MIN_RADIUS:
+                break
+            continue
+        step = np.asarray(res.x[:n], dtype=np.float64)
+        predicted = merit - (weight * float(np.sum(x)) + float(res.fun))
+        trial = np.maximum(x + step, 0.0)
+        trial_merit = weight * float(np.sum(trial)) + _SLP_PENALTY * _violation(problem, trial)
+        size = float(np.max(np.abs(step)))
+        if predicted <= _SLP_STOP * max(1.0, merit) or size <= _SLP_MIN_RADIUS:
+            if trial_merit < merit:
+                x = trial
+            break
+        if _TRACE is not None:
+            _TRACE.append((merit, trial_merit, predicted, radius, size, m_i))
+        if merit - trial_merit >= 0.1 * predicted:
+            x, merit = trial, trial_merit
+            if size >= 0.5 * radius:
+                radius = min(2.0 * radius, _SLP_MAX_RADIUS)
+        else:
+            radius = 0.25 * size
+            if radius < _SLP_MIN_RADIUS:
+                break
+    return x
+
+
+def solve_switch_times(
+    structure: Structure,
+    distance: float,
+    limits: Sequence[float],
+    constraints: Sequence[ModeRows],
+    accel_limit: float,
+    duration: float | None = None,
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Exact switch times for a structure (steps 2 and 3 of the module docstring).
+
+    Parameters
+    ----------
+    structure : Structure
+        Levels and starting durations.
+    distance : float
+        ``D > 0``.
+    limits : sequence of float
+        ``(V, A, J)`` or ``(V, A, J, S)``.
+    constraints : sequence of ModeRows
+        The modes (a band with its frequency set).
+    accel_limit : float
+        ``A``: the scale of a nominal mode's residual (``A / omega^2``).
+    duration : float, optional
+        Keep ``sum(h)`` at this value instead of minimizing it.
+
+    Returns
+    -------
+    h, jerk0, snap : ndarray, shape (n,)
+        Segments of positive length.
+    """
+    scale_t = float(np.sum(structure.h))
+    problem = _Evaluator(
+        structure.levels,
+        structure.order,
+        tuple(float(x) for x in limits),
+        distance,
+        tuple(constraints),
+        accel_limit,
+        scale_t,
+        duration,
+    )
+    x0 = structure.h / scale_t
+    x = _sequential_lp(problem, x0, minimize_time=duration is None)
+    x = _polish(problem, x)
+    h, j0, s = problem.segments(x)
+    keep = h > 0.0
+    return h[keep], j0[keep] + 0.0, s[keep] + 0.0
