@@ -229,3 +229,20 @@ def test_band_fallback_is_feasible():
     assert r.max() <= mode.residual_bound(A)
     pk = certified_peaks(*profile)
     assert pk.velocity <= V * (1 + 1e-12) and pk.acceleration <= A * (1 + 1e-12)
+
+
+def test_stacked_shapers_stay_exact():
+    # Convolving a shaped profile again (a start minus a shift once rounded to the
+    # wrong segment): each ZV divides the band-edge residual, the end stays at rest.
+    mode = Mode(WN, XI, tolerance=0.1)
+    profile = seven_segment(0.5, V, A, J)
+    zv = zv_impulses(WN, XI)
+    freqs = mode.band_frequencies(401)
+    last = residual_amplitude(*profile, freqs, XI).max()
+    for _ in range(4):
+        profile = convolve_impulses(*profile, *zv)
+        now = residual_amplitude(*profile, freqs, XI).max()
+        assert now <= 0.2 * last
+        last = now
+        p, v, a, _ = knot_states(*profile)
+        assert abs(p[-1] - 0.5) <= 1e-12 and abs(v[-1]) <= 1e-12 and abs(a[-1]) <= 1e-11

@@ -98,10 +98,12 @@ def convolve_impulses(
     shifts = np.asarray(times, dtype=np.float64)
     knots = _merged_knots(length, shifts)
     starts = knots[:-1]
-    # The shifted copies' jerk and snap at each new piece's start (right limits).
-    local = evaluate(length, j0, s, starts[None, :] - shifts[:, None])
-    jerk_start = amp @ local[3]
+    # The shifted copies' jerk and snap at each new piece's middle: a start minus a
+    # shift can round to just before an original knot and pick the wrong segment.
+    mid = 0.5 * (starts + knots[1:])
+    local = evaluate(length, j0, s, mid[None, :] - shifts[:, None])
     snap_piece = amp @ local[4]
+    jerk_start = amp @ local[3] - snap_piece * (mid - starts)
     return _from_knots(knots, jerk_start, snap_piece)
 
 
@@ -131,7 +133,11 @@ def moving_average(h: ArrayLike, jerk0: ArrayLike, length: float) -> Profile:
     zero = np.zeros_like(seg)
     knots = _merged_knots(seg, np.array([0.0, length]))
     starts = knots[:-1]
+    # The acceleration is continuous: its values at the starts give the new jerk; the
+    # jerk is sampled at the pieces' middles (a start minus ``length`` can round to
+    # just before an original knot).
     now = evaluate(seg, j0, zero, starts)
     before = evaluate(seg, j0, zero, starts - length)
-    # Right limits of the jerk; the acceleration is continuous.
-    return _from_knots(knots, (now[2] - before[2]) / length, (now[3] - before[3]) / length)
+    mid = 0.5 * (starts + knots[1:])
+    snap = (evaluate(seg, j0, zero, mid)[3] - evaluate(seg, j0, zero, mid - length)[3]) / length
+    return _from_knots(knots, (now[2] - before[2]) / length, snap)

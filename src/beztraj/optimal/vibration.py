@@ -389,7 +389,6 @@ def solve_joint_detailed(
     fallback = _shaped_fallback(distance, limits, modes)
     fallback_time = float(np.sum(fallback[0]))
     lower = float(np.sum(_base_profile(distance, limits[:3], None)[0]))
-    own_duration = duration
     if duration is not None:
         own = _own_solution(
             distance, max_velocity, max_acceleration, max_jerk, max_snap, tuple(modes)
@@ -404,6 +403,11 @@ def solve_joint_detailed(
     method = "shaped"
     best_time = fallback_time
     has_band = any(not m.is_nominal for m in modes)
+    # A band at a given duration skips the LP: the shaped profile of that duration
+    # when it is long enough, else the own optimum followed by rest (both exact and
+    # certified); the LP at a fixed duration with the band's exchange costs tens of
+    # seconds and gains no time.
+    run_lp = not (has_band and duration is not None)
     if not modes and duration is None:
         # Snap limit only: the cascade is bang-bang in the snap; its switch times are
         # the start of the exact program (a local optimum no slower than the cascade).
@@ -417,10 +421,12 @@ def solve_joint_detailed(
             if float(np.sum(exact[0])) < fallback_time:
                 return JointSolution(Segments.from_arrays(*exact), "exact")
         return JointSolution(Segments.from_arrays(*fallback), "shaped")
-    try:
-        found = _grid_solution(distance, limits, modes, lower, fallback_time, own_duration)
-    except (ArithmeticError, np.linalg.LinAlgError, ValueError):
-        found = None
+    found = None
+    if run_lp:
+        try:
+            found = _grid_solution(distance, limits, modes, lower, fallback_time, duration)
+        except (ArithmeticError, np.linalg.LinAlgError, ValueError):
+            found = None
     if found is not None:
         grid_profile, grid, rows = found
         if _certified(grid_profile, distance, limits, modes, duration) and (
@@ -429,7 +435,7 @@ def solve_joint_detailed(
             best, method, best_time = grid_profile, "grid", float(np.sum(grid_profile[0]))
         if RECOVER_SWITCH_TIMES and not has_band:
             try:
-                exact = _switch_time_solution(distance, limits, modes, grid, rows, own_duration)
+                exact = _switch_time_solution(distance, limits, modes, grid, rows, duration)
             except (ArithmeticError, np.linalg.LinAlgError, ValueError):
                 exact = None
             if (
