@@ -29,10 +29,12 @@ import numpy as np
 
 from beztraj._types import FloatArray
 from beztraj.api import DEFAULT_SOLVER, plan
+from beztraj.cli.optimal_output import format_optimal_table, optimal_summary
 from beztraj.errors import InputError
 from beztraj.io.atomic import Content, write_files
 from beztraj.io.export import SAMPLE_SUFFIXES, check_output_path, sample_motion, samples_content
 from beztraj.io.moveit import LimitsFile, load_joint_limits, merge_limits, scaling_defaults
+from beztraj.io.optimal_input import PROFILES, mode_from_spec
 from beztraj.io.problem_file import (
     ProblemFile,
     load_problem_file,
@@ -48,6 +50,7 @@ from beztraj.io.ros import (
 from beztraj.io.urdf import load_urdf_limits
 from beztraj.limits import check_scaling, robot_problem
 from beztraj.motion import Motion, sample_times
+from beztraj.optimal.trajectory import OptimalMotion
 from beztraj.problem import as_seed
 from beztraj.solvers import SOLVERS
 from beztraj.solvers.solution import Regime
@@ -106,8 +109,8 @@ def add_problem_arguments(p: argparse.ArgumentParser) -> None:
 
     These are the inputs :func:`plan_from_args` reads: ``--solver``, ``--seed``,
     ``--sync``, ``--shaper``, ``--natural-frequency``, ``--damping-ratio``,
-    ``--joint-limits``, ``--urdf``, ``--velocity-scaling`` and
-    ``--acceleration-scaling``.
+    ``--joint-limits``, ``--urdf``, ``--velocity-scaling``,
+    ``--acceleration-scaling``, ``--profile``, ``--mode`` and ``--max-snap``.
     """
     p.add_argument("problem", metavar="PROBLEM", help="problem file, .toml or .json")
     p.add_argument("--solver", choices=SOLVERS, help="shape solver (overrides the file)")
@@ -162,6 +165,26 @@ def add_problem_arguments(p: argparse.ArgumentParser) -> None:
         help="scale the acceleration limits by F in (0, 1] "
         "(default: the YAML's default_acceleration_scaling_factor, else 1)",
     )
+    p.add_argument(
+        "--profile",
+        choices=PROFILES,
+        help="profile family: bezier (the paper's, default) or optimal (time-optimal "
+        "jerk segments; overrides the file)",
+    )
+    p.add_argument(
+        "--mode",
+        action="append",
+        metavar="FREQ[:DAMPING[:TOL]]",
+        help="with --profile optimal: a vibration mode to leave at rest, rad/s, damping "
+        "ratio, relative band (repeatable; replaces the file's modes)",
+    )
+    p.add_argument(
+        "--max-snap",
+        nargs="+",
+        type=_positive_float,
+        metavar="S",
+        help="with --profile optimal: snap limit, one or one per joint, units/s^4",
+    )
 
 
 def register(sub: Any) -> None:
@@ -214,6 +237,8 @@ class CliPlan:
     solver, sync : str
     shaper : str or None
     velocity_scaling, acceleration_scaling : float
+    profile : str
+        ``"bezier"`` or ``"optimal"``.
     """
 
     motion: Motion
@@ -226,6 +251,7 @@ class CliPlan:
     shaper: str | None
     velocity_scaling: float
     acceleration_scaling: float
+    profile: str = "bezier"
 
 
 def _number_or_none(value: float) -> float | None:
@@ -245,8 +271,11 @@ def motion_summary(result: CliPlan) -> dict[str, Any]:
     single = legs[0] if len(legs) == 1 else None
     inner: Any = getattr(single, "inner", single)
     joints = []
+    optimal = optimal_summary(single) if isinstance(single, OptimalMotion) else None
     for k, name in enumerate(result.joint_names):
         entry: dict[str, Any] = {"name": name}
+        if optimal is not None:
+            entry.update(optimal["joints"][k])
         if isinstance(single, Trajectory):
             entry["duration"] = float(single.joint_durations[k])
             entry["sync_factor"] = float(single.sync_factors[k])
@@ -264,14 +293,17 @@ def motion_summary(result: CliPlan) -> dict[str, Any]:
         entry["max_position"] = _number_or_none(result.max_position[k])
         joints.append(entry)
     doc: dict[str, Any] = {
+        "profile": result.profile,
         "duration": motion.duration,
-        "solver": result.solver,
+        "solver": result.solver if result.profile == "bezier" else None,
         "sync": result.sync,
         "shaper": result.shaper,
         "velocity_scaling": result.velocity_scaling,
         "acceleration_scaling": result.acceleration_scaling,
         "joints": joints,
     }
+    if optimal is not None:
+        doc.update({key: optimal[key] for key in ("max_snap", "modes")})
     if isinstance(motion, WaypointMotion):
         doc["segments"] = [
             {"start_time": float(t0), "duration": leg.duration}
@@ -301,6 +333,8 @@ def trajectory_summary(traj: Trajectory) -> dict[str, Any]:
 
 def format_table(result: CliPlan) -> str:
     """A readable per-joint table of the plan (from :func:`motion_summary`)."""
+    if isinstance(result.motion, OptimalMotion):
+        return format_optimal_table(result.motion)
     doc = motion_summary(result)
     names = result.joint_names
     width = max(5, *(len(n) for n in names))
@@ -443,17 +477,25 @@ def _check_shaper_options(args: argparse.Namespace) -> None:
 def plan_from_args(args: argparse.Namespace) -> CliPlan:
     """Load ``args.problem`` (with any robot files) and plan it, as :func:`beztraj.plan` does.
 
-    ``--solver`` and ``--seed`` override the file's ``solver`` and ``seed``;
+    ``--solver``, ``--seed``, ``--profile``, ``--mode`` and ``--max-snap`` override
+    the file's ``solver``, ``seed``, ``profile``, ``modes`` and ``max_snap``;
     ``--velocity-scaling`` / ``--acceleration-scaling`` override the YAML's
     defaults. A file with ``waypoints`` goes to :func:`beztraj.plan_waypoints`.
     """
     _check_shaper_options(args)
+    modes = [mode_from_spec(text) for text in args.mode or ()]
     loaded = load_problem_with_limits(args.problem, args.joint_limits, args.urdf)
     problem = loaded.problem
     solver = args.solver or loaded.solver or DEFAULT_SOLVER
     seed = as_seed(args.seed if args.seed is not None else loaded.seed)
     velocity_scaling = args.velocity_scaling or loaded.velocity_scaling or 1.0
     acceleration_scaling = args.acceleration_scaling or loaded.acceleration_scaling or 1.0
+    profile = args.profile or loaded.profile or "bezier"
+    max_snap = loaded.max_snap if args.max_snap is None else args.max_snap
+    if profile != "optimal":
+        for flag, given in (("--mode", args.mode), ("--max-snap", args.max_snap)):
+            if given:
+                raise InputError(f"{flag}: needs --profile optimal")
     options: dict[str, Any] = {
         "solver": solver,
         "seed": 0 if seed is None else seed,
@@ -466,6 +508,9 @@ def plan_from_args(args: argparse.Namespace) -> CliPlan:
         "max_position": loaded.max_position,
         "velocity_scaling": velocity_scaling,
         "acceleration_scaling": acceleration_scaling,
+        "profile": profile,
+        "max_snap": None if max_snap is None else _one_or_per_joint(max_snap),
+        "modes": tuple(modes) if args.mode else loaded.modes,
     }
     limits = (problem.max_velocity, problem.max_acceleration, problem.max_jerk)
     motion: Motion
@@ -497,7 +542,15 @@ def plan_from_args(args: argparse.Namespace) -> CliPlan:
         args.shaper,
         velocity_scaling,
         acceleration_scaling,
+        profile,
     )
+
+
+def _one_or_per_joint(values: float | list[float]) -> float | list[float]:
+    """A snap limit given once applies to every joint."""
+    if isinstance(values, list) and len(values) == 1:
+        return values[0]
+    return values
 
 
 def run(args: argparse.Namespace) -> int:

@@ -2,12 +2,13 @@
 
 Keys: ``start``, ``goal``, ``max_velocity``, ``max_acceleration``, ``max_jerk``
 (equal-length lists of numbers), optional ``joint_names``, ``solver``, ``seed``,
-``min_position`` and ``max_position`` (position bounds per joint). Instead of
-``start`` and ``goal`` a file may hold ``waypoints``, a list of two or more
-position rows (the first is the start, the last the goal; the motion rests at
-each). A limit may be ``inf`` in TOML (no limit), as long as each joint keeps a
-finite one. Unknown keys are an error, so a typo is never ignored silently, and
-so is a JSON key given twice (as TOML refuses it).
+``min_position`` and ``max_position`` (position bounds per joint), and for the
+``optimal`` family ``profile``, ``max_snap`` and ``[[modes]]`` tables (see
+:mod:`beztraj.io.optimal_input`). Instead of ``start`` and ``goal`` a file may hold
+``waypoints``, a list of two or more position rows (the first is the start, the
+last the goal; the motion rests at each). A limit may be ``inf`` in TOML (no
+limit), as long as each joint keeps a finite one. Unknown keys are an error, so a
+typo is never ignored silently, and so is a JSON key given twice (as TOML refuses it).
 """
 
 from __future__ import annotations
@@ -21,6 +22,8 @@ from typing import Any
 
 from beztraj._types import FloatArray
 from beztraj.errors import InputError
+from beztraj.io.optimal_input import check_profile, max_snap_from_value, modes_from_tables
+from beztraj.modes import Mode
 from beztraj.problem import Problem, as_seed, as_vector, make_problem
 from beztraj.waypoints import as_waypoints
 
@@ -42,7 +45,17 @@ __all__ = [
 MAX_FILE_BYTES = 1 << 20
 
 _REQUIRED = ("start", "goal", "max_velocity", "max_acceleration", "max_jerk")
-_OPTIONAL = ("joint_names", "solver", "seed", "min_position", "max_position", "waypoints")
+_OPTIONAL = (
+    "joint_names",
+    "solver",
+    "seed",
+    "min_position",
+    "max_position",
+    "waypoints",
+    "profile",
+    "max_snap",
+    "modes",
+)
 
 
 @dataclass(frozen=True)
@@ -72,6 +85,11 @@ class ProblemFile:
     max_position: list[float] | None = None
     velocity_scaling: float | None = None
     acceleration_scaling: float | None = None
+    #: The profile family (``"bezier"`` or ``"optimal"``), its snap limit and modes
+    #: (:mod:`beztraj.io.optimal_input`).
+    profile: str | None = None
+    max_snap: float | list[float] | None = None
+    modes: tuple[Mode, ...] = ()
 
 
 def read_text_bounded(path: str | Path, field: str = "PROBLEM") -> str:
@@ -190,4 +208,17 @@ def problem_from_mapping(data: Any) -> ProblemFile:
             if value is None
             else as_vector(key, value, problem.n_dof, allow_infinite=True).tolist()
         )
-    return ProblemFile(problem, solver, as_seed(data.get("seed")), waypoints, bounds[0], bounds[1])
+    profile = None if data.get("profile") is None else check_profile(data["profile"])
+    max_snap = None if data.get("max_snap") is None else max_snap_from_value(data["max_snap"])
+    modes = modes_from_tables(data["modes"]) if "modes" in data else ()
+    return ProblemFile(
+        problem,
+        solver,
+        as_seed(data.get("seed")),
+        waypoints,
+        bounds[0],
+        bounds[1],
+        profile=profile,
+        max_snap=max_snap,
+        modes=modes,
+    )
