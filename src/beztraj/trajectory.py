@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from beztraj import bezier_profile
+from beztraj import kernel
 from beztraj._types import FloatArray
 from beztraj.motion import Immutable, Motion, frozen_array
 from beztraj.position import correctly_rounded_positions
@@ -75,7 +75,7 @@ class BezierMotion(Immutable, Motion):
         setattr_(self, "m_p", frozen_array(m_p))
         setattr_(self, "_duration", float(duration))
         if normalized_peaks is None:
-            normalized_peaks = bezier_profile.normalized_peaks(self.m_t, self.m_p)
+            normalized_peaks = kernel.normalized_peaks(self.m_t, self.m_p)
         setattr_(self, "normalized_peaks", frozen_array(normalized_peaks))
 
     @property
@@ -129,7 +129,7 @@ class BezierMotion(Immutable, Motion):
             zeros = np.zeros(t.shape + (self.n_dof,))
             return zeros, zeros.copy(), zeros.copy()
         t_r = np.clip(t / self.duration, 0.0, 1.0)[..., None]
-        d = bezier_profile.shape_derivatives(self.m_t, self.m_p, t_r, max_order=3)
+        d = kernel.motion_derivatives(self.m_t, self.m_p, t_r)
         # The derivatives vanish exactly at t_r = 0 and 1 (eq 12), so clipping keeps
         # the motion at rest outside [0, T]; "+ 0.0" turns -0.0 into 0.0.
         qd = dist * d[1] / self.duration + 0.0

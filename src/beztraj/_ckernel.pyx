@@ -1,0 +1,278 @@
+# cython: language_level=3, boundscheck=False, wraparound=False, initializedcheck=False
+# cython: cdivision=True, embedsignature=False
+"""Thin wrapper over the C99 kernel in ``csrc/`` (see ``bz_kernel.h``).
+
+Every function takes C-contiguous float64 arrays the caller has validated and
+shaped (``beztraj.kernel``, ``beztraj.solvers.compiled`` do that) and writes into
+output arrays it is given; the loops run without the GIL.
+"""
+
+from cpython.buffer cimport (
+    PyBUF_C_CONTIGUOUS,
+    PyBUF_FORMAT,
+    PyBUF_WRITABLE,
+    PyBuffer_Release,
+    PyObject_GetBuffer,
+)
+
+cdef extern from "bz_kernel.h" nogil:
+    ctypedef struct bz_piece:
+        int order
+        double t
+        double value
+
+    ctypedef struct bz_context:
+        double single[3][2]
+        double single_peaks[3][3]
+        double powers[3][3]
+        double stationary[2]
+        double stationary_peaks[3]
+        int table_nx, table_nz
+        const double *table_x
+        const double *table_z
+        const double *table_shapes
+        double table_z_min
+        int grid_nt, grid_np
+        const double *grid_shapes
+        const double *grid_terms
+
+    int bz_init()
+    int BZ_MAX_PIECES
+    double BZ_DURATION_ROUND_UP
+    int BZ_OK
+    void bz_shape_derivatives(double m_t, double m_p, double t, int max_order, double *out)
+    int bz_peaks_and_maxima(double m_t, double m_p, double *peaks, bz_piece *pieces,
+                            int capacity)
+    double bz_cbrt(double x)
+    double bz_duration(const double *peaks, double distance, double v, double a, double j)
+    void bz_limit_terms(const double *peaks, double distance, double v, double a, double j,
+                        double *terms)
+    int bz_regime(const double *terms)
+    void bz_shaped_peaks(double m_t, double m_p, double duration, int n_impulses,
+                         const double *amplitudes, const double *times, double stop,
+                         int n_samples, double *out)
+    double BZ_REACHED_RTOL
+    int bz_solve_joint(const bz_context *ctx, double distance, double v, double a, double j,
+                       double *out)
+
+# The kernel's constant tables, once, before any thread runs.
+if bz_init() != 0:
+    raise ImportError("beztraj._ckernel: the kernel's tables lack their symmetry")
+
+DURATION_ROUND_UP = BZ_DURATION_ROUND_UP
+MAX_PIECES = BZ_MAX_PIECES
+REACHED_RTOL = BZ_REACHED_RTOL
+
+
+def normalized_peaks(const double[::1] m_t, const double[::1] m_p, double[:, ::1] out):
+    """Certified S_1, S_2, S_3 of shapes (n,) into out (3, n)."""
+    cdef Py_ssize_t i, n = m_t.shape[0]
+    cdef double p[3]
+    with nogil:
+        for i in range(n):
+            bz_peaks_and_maxima(m_t[i], m_p[i], p, NULL, 0)
+            out[0, i] = p[0]
+            out[1, i] = p[1]
+            out[2, i] = p[2]
+
+
+def local_maxima(double m_t, double m_p):
+    """Peaks of one shape and its local maxima: (peaks, orders, times, values)."""
+    cdef bz_piece pieces[64]
+    cdef double p[3]
+    cdef int k, count = bz_peaks_and_maxima(m_t, m_p, p, pieces, 64)
+    if count < 0:
+        raise RuntimeError("local_maxima: more than 64 local maxima")
+    return (
+        [p[0], p[1], p[2]],
+        [pieces[k].order for k in range(count)],
+        [pieces[k].t for k in range(count)],
+        [pieces[k].value for k in range(count)],
+    )
+
+
+def shape_derivatives(const double[::1] m_t, const double[::1] m_p, const double[::1] t,
+                      int max_order, double[:, ::1] out):
+    """Derivatives 0..max_order of shapes at times, all (n,), into out (max_order + 1, n)."""
+    cdef Py_ssize_t i, r, n = t.shape[0]
+    cdef double d[6]
+    with nogil:
+        for i in range(n):
+            bz_shape_derivatives(m_t[i], m_p[i], t[i], max_order, d)
+            for r in range(max_order + 1):
+                out[r, i] = d[r]
+
+
+def motion_derivatives(const double[::1] m_t, const double[::1] m_p, const double[::1] t,
+                       double[:, ::1] out):
+    """Orders 0-3 of shapes at times t, all (n,), into out (4, n); exactly at rest
+    outside (0, 1): (0, 0, 0, 0) for t <= 0 and (1, 0, 0, 0) for t >= 1 (eq 12)."""
+    cdef Py_ssize_t i, r, n = t.shape[0]
+    cdef double d[6]
+    with nogil:
+        for i in range(n):
+            if t[i] <= 0.0 or t[i] >= 1.0:
+                out[0, i] = 0.0 if t[i] <= 0.0 else 1.0
+                out[1, i] = 0.0
+                out[2, i] = 0.0
+                out[3, i] = 0.0
+            else:
+                bz_shape_derivatives(m_t[i], m_p[i], t[i], 3, d)
+                for r in range(4):
+                    out[r, i] = d[r]
+
+
+def durations(const double[:, ::1] peaks, const double[::1] distance,
+              const double[::1] v, const double[::1] a, const double[::1] j,
+              double[::1] out):
+    """Eq 14 with the round-up, for peaks (3, n) and (n,) distances and limits."""
+    cdef Py_ssize_t i, n = distance.shape[0]
+    cdef double p[3]
+    with nogil:
+        for i in range(n):
+            p[0] = peaks[0, i]
+            p[1] = peaks[1, i]
+            p[2] = peaks[2, i]
+            out[i] = bz_duration(p, distance[i], v[i], a[i], j[i])
+
+
+def limit_terms(const double[:, ::1] peaks, const double[::1] distance,
+                const double[::1] v, const double[::1] a, const double[::1] j,
+                double[:, ::1] out):
+    """Eq 14's three terms for peaks (3, n) and (n,) distances and limits, into (3, n)."""
+    cdef Py_ssize_t i, n = distance.shape[0]
+    cdef double p[3]
+    cdef double t[3]
+    with nogil:
+        for i in range(n):
+            p[0] = peaks[0, i]
+            p[1] = peaks[1, i]
+            p[2] = peaks[2, i]
+            bz_limit_terms(p, distance[i], v[i], a[i], j[i], t)
+            out[0, i] = t[0]
+            out[1, i] = t[1]
+            out[2, i] = t[2]
+
+
+def shaped_peaks(double m_t, double m_p, double duration, const double[::1] amplitudes,
+                 const double[::1] times, double stop, int n_samples, double[::1] out):
+    """Sampled peaks of a shaped unit move into out (3,) (see bz_kernel.h)."""
+    if times.shape[0] != amplitudes.shape[0] or out.shape[0] != 3 or n_samples < 1:
+        raise ValueError("shaped_peaks: inconsistent arguments")
+    with nogil:
+        bz_shaped_peaks(m_t, m_p, duration, <int>amplitudes.shape[0], &amplitudes[0], &times[0],
+                        stop, n_samples, &out[0])
+
+
+def cbrt(const double[::1] x, double[::1] out):
+    """The kernel's cube root of x (n,) into out (n,)."""
+    cdef Py_ssize_t i, n = x.shape[0]
+    with nogil:
+        for i in range(n):
+            out[i] = bz_cbrt(x[i])
+
+
+cdef class ExactSolver:
+    """The exact solver's read-only data (certificates, table, grid) and its loop."""
+
+    cdef bz_context ctx
+    cdef object _keep
+
+    def __init__(self, const double[:, ::1] single, const double[:, ::1] single_peaks,
+                 const double[:, ::1] powers, const double[::1] stationary,
+                 const double[::1] stationary_peaks, const double[::1] table_x,
+                 const double[::1] table_z, const double[:, :, ::1] table_shapes,
+                 double table_z_min, const double[:, ::1] grid_shapes,
+                 const double[:, ::1] grid_terms, int grid_nt, int grid_np):
+        cdef int r, i
+        if (table_shapes.shape[0] != table_x.shape[0] or table_shapes.shape[1] != table_z.shape[0]
+                or grid_shapes.shape[0] != grid_nt * grid_np
+                or grid_terms.shape[0] != grid_nt * grid_np):
+            raise ValueError("ExactSolver: inconsistent table or grid shapes")
+        for r in range(3):
+            self.ctx.single[r][0] = single[r, 0]
+            self.ctx.single[r][1] = single[r, 1]
+            self.ctx.stationary_peaks[r] = stationary_peaks[r]
+            for i in range(3):
+                self.ctx.single_peaks[r][i] = single_peaks[r, i]
+                self.ctx.powers[r][i] = powers[r, i]
+        self.ctx.stationary[0] = stationary[0]
+        self.ctx.stationary[1] = stationary[1]
+        self.ctx.table_nx = <int>table_x.shape[0]
+        self.ctx.table_nz = <int>table_z.shape[0]
+        self.ctx.table_x = &table_x[0]
+        self.ctx.table_z = &table_z[0]
+        self.ctx.table_shapes = &table_shapes[0, 0, 0]
+        self.ctx.table_z_min = table_z_min
+        self.ctx.grid_nt = grid_nt
+        self.ctx.grid_np = grid_np
+        self.ctx.grid_shapes = &grid_shapes[0, 0]
+        self.ctx.grid_terms = &grid_terms[0, 0]
+        # The C context points into these buffers: keep them alive.
+        self._keep = (table_x, table_z, table_shapes, grid_shapes, grid_terms)
+
+    def solve(self, object distance, object v, object a, object j, object out,
+              Py_ssize_t lo, Py_ssize_t hi):
+        """Solve joints lo..hi-1 of (n,) float64 arrays into out (7, n):
+        m_t, m_p, T, S_1, S_2, S_3, regime (-1 where the compiled search did not
+        certify the joint). Returns the count of those joints."""
+        cdef Py_buffer bd, bv, ba, bj, bo
+        cdef Py_ssize_t i, n
+        cdef int failed = 0, status, k
+        cdef double res[7]
+        cdef double *o
+        cdef const double *pd
+        cdef const double *pv
+        cdef const double *pa
+        cdef const double *pj
+        _acquire(distance, &bd, 0)
+        try:
+            _acquire(v, &bv, 0)
+            try:
+                _acquire(a, &ba, 0)
+                try:
+                    _acquire(j, &bj, 0)
+                    try:
+                        _acquire(out, &bo, 1)
+                        try:
+                            n = bd.len // 8
+                            if (bv.len != bd.len or ba.len != bd.len or bj.len != bd.len
+                                    or bo.len != 7 * bd.len or not 0 <= lo <= hi <= n):
+                                raise ValueError("solve: inconsistent array sizes")
+                            pd = <const double *>bd.buf
+                            pv = <const double *>bv.buf
+                            pa = <const double *>ba.buf
+                            pj = <const double *>bj.buf
+                            o = <double *>bo.buf
+                            with nogil:
+                                for i in range(lo, hi):
+                                    status = bz_solve_joint(&self.ctx, pd[i], pv[i], pa[i],
+                                                            pj[i], res)
+                                    if status != BZ_OK:
+                                        failed += 1
+                                        res[6] = -1.0
+                                    for k in range(7):
+                                        o[k * n + i] = res[k]
+                        finally:
+                            PyBuffer_Release(&bo)
+                    finally:
+                        PyBuffer_Release(&bj)
+                finally:
+                    PyBuffer_Release(&ba)
+            finally:
+                PyBuffer_Release(&bv)
+        finally:
+            PyBuffer_Release(&bd)
+        return failed
+
+
+cdef int _acquire(object obj, Py_buffer *buf, bint writable) except -1:
+    """A C-contiguous float64 buffer of obj (cheaper than a typed memoryview)."""
+    cdef int flags = PyBUF_C_CONTIGUOUS | PyBUF_FORMAT
+    if writable:
+        flags |= PyBUF_WRITABLE
+    PyObject_GetBuffer(obj, buf, flags)
+    if buf.itemsize != 8 or buf.format == NULL or buf.format[0] != b'd' or buf.format[1] != 0:
+        PyBuffer_Release(buf)
+        raise ValueError("solve: arrays must be C-contiguous float64")
+    return 0
