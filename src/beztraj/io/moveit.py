@@ -42,6 +42,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from beztraj.errors import InputError
 from beztraj.io.problem_file import read_text_bounded
 from beztraj.limits import LIMIT_FIELDS, check_scaling, tightest
@@ -159,6 +161,33 @@ def safe_loader() -> Any:
     return _Loader
 
 
+#: Deepest flow nesting (``[`` and ``{``) a limits file may hold: a joint_limits.yaml
+#: needs 2. Deeper text is refused before parsing, because PyYAML's pure-Python
+#: parser spends seconds on 50,000 levels before it gives up with a RecursionError.
+_MAX_FLOW_DEPTH = 64
+#: Quoted scalars and comments, whose brackets do not nest.
+_QUOTED_OR_COMMENT = re.compile(r"'(?:[^']|'')*'|\"(?:[^\"\\]|\\.)*\"|#[^\n]*")
+
+
+def flow_depth(text: str) -> int:
+    """Deepest nesting of ``[``/``{`` in ``text``, outside quotes and comments.
+
+    Examples
+    --------
+    >>> flow_depth("a: {b: [1, 2], c: '[[['}  # [[")
+    2
+    """
+    codes = np.frombuffer(_QUOTED_OR_COMMENT.sub("", text).encode(), dtype=np.uint8)
+    if codes.size == 0:
+        return 0
+    step = np.isin(codes, _OPENERS).astype(np.int64) - np.isin(codes, _CLOSERS)
+    return int(max(0, np.cumsum(step).max()))
+
+
+_OPENERS = np.array([ord("["), ord("{")], dtype=np.uint8)
+_CLOSERS = np.array([ord("]"), ord("}")], dtype=np.uint8)
+
+
 def _number(value: Any, where: str) -> float:
     if isinstance(value, _HugeInteger):
         raise InputError(
@@ -205,8 +234,10 @@ def parse_joint_limits(text: str, source: str = _FIELD) -> LimitsFile:
     from beztraj.io.ros import require_yaml
 
     yaml = require_yaml(_FIELD)
+    if flow_depth(text) > _MAX_FLOW_DEPTH:
+        raise InputError(f"{source}: nested too deeply (over {_MAX_FLOW_DEPTH} levels of [ or {{)")
     try:
-        doc = yaml.load(text, Loader=safe_loader())  # noqa: S506 - a SafeLoader subclass
+        doc = yaml.load(text, Loader=safe_loader())  # a SafeLoader subclass
     except yaml.YAMLError as err:
         mark = getattr(err, "problem_mark", None)
         where = f" at line {mark.line + 1}" if mark is not None else ""
