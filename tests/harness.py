@@ -130,10 +130,15 @@ def _plan_bezier(problem: Problem, case: Case, rng: np.random.Generator) -> Any:
     return beztraj.plan(*problem, solver=case.solver, sync=case.sync, apso=apso, rng=rng)
 
 
-#: Profile families: how to plan one problem of a case. A new family (for example
-#: ``"optimal"``) is one more entry here and one more line in the case lists.
+def _plan_optimal(problem: Problem, case: Case, rng: np.random.Generator) -> Any:
+    return beztraj.plan(*problem, profile="optimal", sync=case.sync)
+
+
+#: Profile families: how to plan one problem of a case. A new family is one more
+#: entry here and one more line in the case lists.
 FAMILIES: dict[str, Callable[[Problem, Case, np.random.Generator], Any]] = {
     "bezier": _plan_bezier,
+    "optimal": _plan_optimal,
 }
 
 
@@ -202,7 +207,8 @@ def run_case(case: Case, seed: int, index: int = 0, count: int | None = None) ->
         if isinstance(motion, Exception):
             report.flag("failures", case, problem, repr(motion))
             continue
-        if _check_motion(motion, problem, case, report) and case.shaper is None:
+        checked = _check_motion(motion, problem, case, report)
+        if checked and case.shaper is None and case.family == "bezier":
             bezier_rows.append((problem, motion))
     _check_bezier_peaks(bezier_rows, case, report)
     return report
@@ -221,11 +227,17 @@ def _check_motion(motion: Any, problem: Problem, case: Case, report: Report) -> 
         report.flag("nonfinite", case, problem)
         return False
     scale = np.maximum(np.abs(goal - start), np.maximum(np.abs(start), np.abs(goal)))
-    derivs = [x[[0, -1]] for x in (qd, qdd, qddd)]
+    # Rest at both ends; the jerk too where it is continuous (a 7-segment profile's
+    # jerk jumps to its limit at t = 0 and from it at t = T).
+    rest = (qd, qdd, qddd) if getattr(motion, "jerk_is_continuous", True) else (qd, qdd)
+    derivs = [x[[0, -1]] for x in rest]
     if (
         np.any(np.abs(q[0] - start) > END_RTOL * scale)
         or np.any(np.abs(q[-1] - goal) > END_RTOL * scale)
-        or any(np.any(np.abs(d) > END_RTOL * lim) for d, lim in zip(derivs, limits, strict=True))
+        or any(
+            np.any(np.abs(d) > END_RTOL * lim)
+            for d, lim in zip(derivs, limits[: len(derivs)], strict=True)
+        )
     ):
         report.flag("end_errors", case, problem)
     lo, hi = np.minimum(start, goal), np.maximum(start, goal)
@@ -234,14 +246,24 @@ def _check_motion(motion: Any, problem: Problem, case: Case, report: Report) -> 
         report.flag("range_errors", case, problem)
     if np.any(peaks > limits * (1.0 + LIMIT_RTOL)):
         report.flag("violations", case, problem, "reported peak above its limit")
+    if case.shaper is not None or case.family != "bezier":
+        # No Bezier shape to hand the oracle: dense samples check the certificate.
+        _check_dense(motion, limits, peaks, case, problem, report)
     if case.shaper is not None:
-        _check_shaped(motion, limits, peaks, case, problem, report)
         return True
     durations = np.asarray(motion.joint_durations)
     factors = np.asarray(motion.sync_factors)
     with np.errstate(divide="ignore", invalid="ignore"):
         expected = np.where(T > 0.0, durations / T, 0.0)
-    if T != durations.max(initial=0.0) or np.any(np.abs(factors - expected) > 1e-15):
+    # Phase sync of the optimal family: one normalized path for all joints, at least
+    # as long as the slowest joint's own optimum in exact arithmetic; the normalized
+    # limits v/|D|, a/|D|, j/|D| are rounded, so it may fall short by a few ulp.
+    shared_path = case.family == "optimal" and case.sync == "phase"
+    longest = durations.max(initial=0.0)
+    path_rtol = 8.0 * np.finfo(float).eps
+    if (T < longest * (1.0 - path_rtol) if shared_path else T != longest) or np.any(
+        np.abs(factors - expected) > 1e-15
+    ):
         report.flag("sync_errors", case, problem, "T or c_k")
     if case.sync == "phase":
         moving = goal != start
@@ -256,7 +278,7 @@ def _check_motion(motion: Any, problem: Problem, case: Case, report: Report) -> 
     return True
 
 
-def _check_shaped(
+def _check_dense(
     motion: Any,
     limits: np.ndarray,
     peaks: np.ndarray,
@@ -264,7 +286,7 @@ def _check_shaped(
     problem: Problem,
     report: Report,
 ) -> None:
-    """A shaped motion: dense samples never beat the certified peaks nor the limits."""
+    """Dense samples never beat the certified peaks nor the limits (shaped, optimal)."""
     t = np.linspace(0.0, motion.duration, 20_001)
     dense = np.stack([np.abs(x).max(axis=0) for x in motion.at_time(t)[1:]])
     ratio = float(np.max(dense / limits))
@@ -322,4 +344,6 @@ CI_CASES = (
     Case("bezier", "apso", "phase", count=600),
     Case("bezier", "exact", "time", "zv", count=4, max_dof=2, decades=2.0),
     Case("bezier", "exact", "time", "zvd", count=4, max_dof=2, decades=2.0),
+    Case("optimal", "exact", "time", count=400),
+    Case("optimal", "exact", "phase", count=200),
 )
