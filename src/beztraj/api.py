@@ -152,10 +152,11 @@ def plan(
     if check_profile(profile) == "optimal":
         _check_optimal_options(problem, solver, rng, apso, shaper, natural_frequency, damping_ratio)
         motion = plan_optimal(problem, max_snap=max_snap, modes=modes, sync=sync)
-        # With modes or a snap limit the profile need not be monotone: its
-        # certified position range is checked against the bounds.
-        lowest, highest = motion.position_range
-        _check_extremes(robot, lowest, highest)
+        if robot.min_position is not None:
+            # With modes or a snap limit the profile need not be monotone: its
+            # certified position range is checked against the bounds.
+            lowest, highest = motion.position_range
+            _check_extremes(robot, lowest, highest)
         return motion
     if max_snap is not None:
         raise InputError("max_snap: only with profile 'optimal'")
@@ -187,14 +188,15 @@ def plan(
     # A shaped motion stays between its rest points (a convex combination of
     # monotone copies); its certified extremes are checked against the bounds
     # as well, so a profile that could overshoot would be refused here.
-    lowest, highest = shaped.position_extremes
-    _check_extremes(robot, lowest, highest)
+    if robot.min_position is not None:
+        lowest, highest = shaped.position_extremes
+        _check_extremes(robot, lowest, highest)
     return shaped
 
 
 def _check_extremes(robot: RobotProblem, lowest: FloatArray, highest: FloatArray) -> None:
     """Refuse a motion whose certified position range leaves the robot's bounds."""
-    if robot.min_position is not None and robot.max_position is not None:
+    if robot.max_position is not None and robot.min_position is not None:
         check_position_extremes(
             lowest, highest, robot.min_position, robot.max_position, robot.problem.joint_names
         )
