@@ -85,7 +85,8 @@ def ruckig_call(dof: int) -> Callable[..., float]:
         inp.max_velocity = v
         inp.max_acceleration = a
         inp.max_jerk = j
-        otg.calculate(inp, out)
+        if otg.calculate(inp, out) != ruckig.Result.Working:
+            raise RuntimeError(f"ruckig failed on start={s} goal={g} v={v} a={a} j={j}")
         return float(out.duration)
 
     return call
