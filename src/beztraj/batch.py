@@ -137,6 +137,7 @@ def plan_batch(
     max_jerk: ArrayLike,
     *,
     profile: Literal["bezier"] = ...,
+    threads: int = 1,
 ) -> BatchResult: ...
 
 
@@ -149,6 +150,7 @@ def plan_batch(
     max_jerk: ArrayLike,
     *,
     profile: str,
+    threads: int = 1,
 ) -> BatchResult | OptimalBatchResult: ...
 
 
@@ -160,6 +162,7 @@ def plan_batch(
     max_jerk: ArrayLike,
     *,
     profile: str = "bezier",
+    threads: int = 1,
 ) -> BatchResult | OptimalBatchResult:
     """Plan ``N`` problems with the exact solver and time synchronization, vectorized.
 
@@ -176,6 +179,9 @@ def plan_batch(
         The profile family: the paper's Bezier (default), or the time-optimal
         7-segment profile in closed form
         (:func:`beztraj.optimal.batch.plan_seven_segment_batch`).
+    threads : int, optional
+        Threads the compiled solver's loop runs on (the GIL is released); the
+        result does not depend on it.
 
     Returns
     -------
@@ -187,6 +193,8 @@ def plan_batch(
         (:class:`~beztraj.errors.InputError`) naming the bad field.
     """
     check_profile(profile)
+    if isinstance(threads, bool) or not isinstance(threads, (int, np.integer)) or threads < 1:
+        raise InputError(f"threads: must be an integer >= 1, got {threads!r}")
     q0 = _array("start", start)
     if q0.ndim != 2 or q0.shape[0] == 0 or not 0 < q0.shape[1] <= MAX_DOF:
         raise InputError(f"start: must have shape (N, n_dof) with N, n_dof >= 1, got {q0.shape}")
@@ -216,7 +224,8 @@ def plan_batch(
         return plan_seven_segment_batch(q0, q1, v, a, j)
     distance = np.abs(q1 - q0)
     sol = solve_exact(
-        JointMoves(distance.ravel(), v.ravel().copy(), a.ravel().copy(), j.ravel().copy())
+        JointMoves(distance.ravel(), v.ravel().copy(), a.ravel().copy(), j.ravel().copy()),
+        threads=int(threads),
     )
     shape = q0.shape
     joint_durations = sol.durations.reshape(shape)

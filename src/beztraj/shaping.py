@@ -41,7 +41,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from beztraj import bezier_profile
+from beztraj import bezier_profile, kernel
 from beztraj._types import BoolArray, FloatArray
 from beztraj.errors import InputError
 from beztraj.motion import Motion, WrappedMotion, frozen_array
@@ -352,7 +352,7 @@ def _optimize_joint(
     def unshaped_duration(x: FloatArray) -> float:
         m_t = float(np.clip(x[0], *bezier_profile.M_T_BOUNDS))
         m_p = float(np.clip(x[1], *bezier_profile.M_P_BOUNDS))
-        normalized = bezier_profile.normalized_peaks(m_t, m_p)
+        normalized = kernel.normalized_peaks(m_t, m_p)
         plain = float(duration_from_peaks(normalized, dist, *limits))
 
         def ratios(duration: float) -> FloatArray:
@@ -508,7 +508,7 @@ def plan_shaped(
     duration = float(durations.max())
     # Every shaped peak is within its limit at the plain eq-14 duration of the
     # shapes chosen (shaping never raises a peak): the correction's last resort.
-    plain_durations = duration_from_peaks(bezier_profile.normalized_peaks(m_t, m_p), dist, *limits)
+    plain_durations = duration_from_peaks(kernel.normalized_peaks(m_t, m_p), dist, *limits)
     feasible = max(float(plain_durations.max()), duration)
     return _certified_shaped(
         problem.start, problem.goal, m_t, m_p, duration, feasible, impulses, limits, problem
