@@ -24,6 +24,7 @@ start and the end (the machine is shared). Needs the ``compare`` extra (ruckig).
 from __future__ import annotations
 
 import argparse
+import importlib.util
 import os
 import time
 from collections.abc import Callable, Sequence
@@ -54,6 +55,12 @@ def load() -> str:
     """The 1, 5 and 15 minute load averages, one line."""
     one, five, fifteen = os.getloadavg()
     return f"load average {one:.2f} {five:.2f} {fifteen:.2f} on {os.cpu_count()} cores"
+
+
+def compiled_core() -> str:
+    """The file of beztraj's compiled kernel, or 'none' (the numpy kernel)."""
+    spec = importlib.util.find_spec("beztraj._ckernel")
+    return spec.origin if spec is not None and spec.origin else "none"
 
 
 def random_problems(rng: np.random.Generator, n: int, dof: int) -> list[Problem]:
@@ -190,6 +197,7 @@ def main() -> None:
         args.n, args.reps, args.table1_reps = 100, 2, 400
     print("machine:", machine())
     print(f"beztraj {getattr(beztraj, '__version__', '?')} from {beztraj.__file__}")
+    print(f"compiled core: {compiled_core()}")
     print(f"start {time.strftime('%Y-%m-%d %H:%M:%S UTC', time.gmtime())}; {load()}")
     print(f"--n {args.n} --reps {args.reps} --table1-reps {args.table1_reps} --seed {args.seed}")
     # Warm the caches (first use of each profile loads tables).
