@@ -188,7 +188,7 @@ def table1(reps: int) -> None:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n", 1)[0])
     ap.add_argument("--n", type=int, default=1000, help="random problems per set")
-    ap.add_argument("--reps", type=int, default=5, help="timed calls per problem")
+    ap.add_argument("--reps", type=int, default=20, help="timed calls per problem")
     ap.add_argument("--table1-reps", type=int, default=4000, help="Table 1 calls in all")
     ap.add_argument("--seed", type=int, default=0, help="seed of the problem generators")
     ap.add_argument("--quick", action="store_true", help="100 problems, 2 calls each")
