@@ -52,9 +52,24 @@ POLYGON_SIDES = 16
 #: moves the knots by about as much.
 KNOT_MARGIN = 1e-6
 BAND_MARGIN = 1e-5
-#: Relative steps above the lower bound tried before bisecting (most vibration
-#: constraints cost well under a percent).
-PROBE_FACTORS = (3e-4, 3e-3, 1.5e-2, 5e-2)
+#: Relative steps above the lower bound where the duration search starts (most
+#: vibration constraints cost well under a percent): two phase-1 values for the first
+#: secant step.
+PROBE_FACTORS = (3e-4, 3e-3)
+#: Without a band, a grid duration is feasible when the phase-1 LP meets the nominal
+#: mode rows (normalized to a largest coefficient of 1, variables normalized by their
+#: limits) to this absolute amount: a hundredth of HiGHS's feasibility tolerance
+#: (1e-7), which the plain feasibility LP would accept as met.
+NOMINAL_EXCESS_TOL = 1e-9
+#: With a band, the phase-1 ``rho`` is not pushed below this (feasible anyway).
+EXCESS_FLOOR = 0.5
+#: The secant step aims this fraction of the requested relative width past its
+#: estimate of the root, to land on the side that closes the bracket.
+_AIM = 0.4
+#: Most LP solves of one duration search (a bisection of the bracket needs about 15).
+_SEARCH_SOLVES = 60
+#: Debugging aid: a list to collect ``(trial, rho, lo, hi)`` of each search step.
+_TRACE: list[tuple[float, float, float, float]] | None = None
 #: HiGHS status codes (scipy.optimize.linprog).
 _OPTIMAL = 0
 
@@ -88,11 +103,17 @@ class GridProfile:
         Jerk (units/s³, ``order == 3``) or snap (units/s⁴, ``order == 4``) per interval.
     order : int
         3 or 4.
+    excess : float
+        The phase-1 objective ``rho`` (objective ``"excess"``): the smallest factor of
+        the band bounds that the grid can meet (``<= 1``: feasible), or without a band
+        the smallest bound on the normalized nominal mode rows (``0``: feasible).
+        ``0`` for the other objectives.
     """
 
     duration: float
     control: FloatArray
     order: int
+    excess: float = 0.0
 
 
 def _scales(distance: float, limits: Sequence[float], order: int) -> FloatArray:
@@ -122,11 +143,15 @@ def grid_lp(
         ``T``, s.
     intervals : int
         ``N``.
-    objective : {"time", "velocity", "none"}
+    objective : {"time", "velocity", "effort", "excess", "none"}
         "time": maximize the sum of positions (reach the goal early: the structure of
         the time-optimal motion when ``T`` is just above the optimum); "velocity":
         minimize the peak velocity (a profile that uses the whole duration, for time
-        synchronization); "none": feasibility only.
+        synchronization); "effort": minimize the total control magnitude (removes the
+        grid's chattering); "excess": the phase-1 LP, minimize ``rho`` (see
+        :attr:`GridProfile.excess`; the band polygons scaled by ``rho``, or without a
+        band ``|row| <= rho`` for each nominal mode row), feasible whenever the limits
+        and the end state are; "none": feasibility only.
 
     Returns
     -------
@@ -140,9 +165,14 @@ def grid_lp(
     ctrl0 = n_state
     n_base = n_state + n
     band = [c for c in constraints if c.bound is not None]
-    n_aux = 2 * sum(c.poles.size for c in band)
-    n_obj = {"velocity": 1, "effort": n}.get(objective, 0)
+    # Phase 1 relaxes the band rows when there is a band, else the nominal rows.
+    phase1 = objective == "excess"
+    relax_nominal = phase1 and not band
+    n_nominal = sum(2 * c.poles.size for c in constraints if c.bound is None)
+    n_aux = 2 * sum(c.poles.size for c in band) + (n_nominal if relax_nominal else 0)
+    n_obj = {"velocity": 1, "effort": n, "excess": 1}.get(objective, 0)
     n_var = n_base + n_aux + n_obj
+    rho = n_var - 1  # the phase-1 variable (objective "excess")
 
     def state(d: int) -> NDArray[np.intp]:
         return d * (n + 1) + np.arange(n + 1)
@@ -196,7 +226,22 @@ def grid_lp(
             for part in (coef_all.real, coef_all.imag):
                 for k in range(lam.size):
                     values = part[k] / np.max(np.abs(part[k]))
-                    extra_eq.append((col_all, values, -1))
+                    if not relax_nominal:
+                        extra_eq.append((col_all, values, -1))
+                        continue
+                    # row - aux = 0 and |aux| <= rho.
+                    extra_eq.append((col_all, values, aux))
+                    r_idx = n_ub + np.arange(2)
+                    ub_parts.append(
+                        (
+                            np.r_[r_idx, r_idx].astype(np.float64),
+                            np.array([aux, aux, rho, rho], dtype=np.float64),
+                            np.array([1.0, -1.0, -1.0, -1.0]),
+                        )
+                    )
+                    b_ub.append(np.zeros(2))
+                    n_ub += 2
+                    aux += 1
         else:
             # |lambda z| <= bound * omega_d * |lambda|, with a margin for HiGHS.
             radius = c.bound * (1.0 - BAND_MARGIN) * np.abs(lam) * lam.imag
@@ -204,6 +249,7 @@ def grid_lp(
                 for part, shift in ((coef_all.real, 0), (coef_all.imag, 1)):
                     extra_eq.append((col_all, part[k] / radius[k], aux + 2 * k + shift))
             theta = 2.0 * np.pi * np.arange(POLYGON_SIDES) / POLYGON_SIDES
+            inscribed = math.cos(math.pi / POLYGON_SIDES)
             for k in range(lam.size):
                 r_idx = n_ub + np.arange(POLYGON_SIDES)
                 ub_parts.append(
@@ -218,7 +264,18 @@ def grid_lp(
                         np.concatenate([np.cos(theta), np.sin(theta)]),
                     )
                 )
-                b_ub.append(np.full(POLYGON_SIDES, math.cos(math.pi / POLYGON_SIDES)))
+                if phase1:
+                    # cos x + sin y - cos(pi / 16) rho <= 0: the polygon scaled by rho.
+                    ub_parts.append(
+                        (
+                            r_idx.astype(np.float64),
+                            np.full(POLYGON_SIDES, rho, dtype=np.float64),
+                            np.full(POLYGON_SIDES, -inscribed),
+                        )
+                    )
+                    b_ub.append(np.zeros(POLYGON_SIDES))
+                else:
+                    b_ub.append(np.full(POLYGON_SIDES, inscribed))
                 n_ub += POLYGON_SIDES
             aux += 2 * lam.size
     dense_rows = []
@@ -243,6 +300,8 @@ def grid_lp(
     cost = np.zeros(n_var)
     if objective == "time":
         cost[state(0)] = -1.0 / n
+    elif objective == "excess":
+        cost[rho] = 1.0
     elif objective == "effort":
         t_idx = n_base + n_aux + idx
         cost[t_idx] = 1.0 / n
@@ -290,6 +349,11 @@ def grid_lp(
         lower[i1] = upper[i1] = 1.0 if d == 0 else 0.0
     if objective == "velocity":
         lower[-1], upper[-1] = 0.0, 1.0
+    if phase1:
+        # rho's floor: far inside the bounds the phase-1 LP degenerates (HiGHS
+        # measured: a solve error after 118 s at rho ~ 1e-7); only rho near its
+        # threshold matters.
+        lower[rho] = 0.5 * NOMINAL_EXCESS_TOL if relax_nominal else EXCESS_FLOOR
     if objective == "effort":
         lower[n_base + n_aux :], upper[n_base + n_aux :] = 0.0, 1.0
     a_ub = None
@@ -312,7 +376,26 @@ def grid_lp(
     if result.status != _OPTIMAL:
         return None
     control = np.asarray(result.x[ctrl0 : ctrl0 + n], dtype=np.float64) * scale[order]
-    return GridProfile(duration=float(duration), control=control, order=order)
+    excess = float(result.x[rho]) if phase1 else 0.0
+    return GridProfile(duration=float(duration), control=control, order=order, excess=excess)
+
+
+def _secant_root(points: list[tuple[float, float]], nominal_only: bool) -> float | None:
+    """The root of the line through the two phase-1 points nearest to it (or ``None``).
+
+    ``points`` are ``(T, g)``: without a band ``g = rho - threshold``, where ``rho``
+    falls about linearly to zero and stays zero past the root (a kink), so only the
+    infeasible points (``g > 0``) are used; with a band ``g = log(rho)``, about
+    linear in ``T`` across the root (``rho`` falls by a factor of about 10 per 0.5 %
+    of duration on the Table 4 stage).
+    """
+    usable = [p for p in points if p[1] > 0.0] if nominal_only else points
+    if len(usable) < 2:
+        return None
+    (t0, g0), (t1, g1) = sorted(usable, key=lambda p: abs(p[1]))[:2]
+    if g0 == g1 or t0 == t1:
+        return None
+    return t1 - g1 * (t1 - t0) / (g1 - g0)
 
 
 def minimal_grid_duration(
@@ -324,36 +407,63 @@ def minimal_grid_duration(
     intervals: int,
     rtol: float,
 ) -> GridProfile:
-    """Bisect the duration between an infeasible ``lower`` and a feasible ``upper``.
+    """The smallest feasible grid duration between an infeasible ``lower`` and ``upper``.
 
-    Returns the LP's solution at the smallest feasible duration found (to ``rtol``
-    relative); ``upper`` must be feasible in continuous time (as the shaped profile
-    that gives it is) and is stretched a little if the grid misses it.
+    A safeguarded secant search on the phase-1 value (objective ``"excess"`` of
+    :func:`grid_lp`, a function of the duration that meets its threshold at the
+    answer): each step aims just past the secant's root, on the side that closes the
+    bracket, and bisects when the step would leave the bracket or the bracket did
+    not halve. It stops, like a bisection, when the bracket is ``rtol`` (relative)
+    wide, and returns the LP's solution at its feasible end. ``upper`` must be
+    feasible in continuous time (as the shaped profile that gives it is) and is
+    stretched a little if the grid misses it.
     """
+    nominal_only = all(c.bound is None for c in constraints)
+    threshold = NOMINAL_EXCESS_TOL if nominal_only else 1.0
     lo, hi = lower, upper
     best: GridProfile | None = None
-    # Bracket first: the optimum is usually close above the lower bound.
-    for factor in PROBE_FACTORS:
-        trial = lower * (1.0 + factor)
-        if trial >= hi:
-            break
-        found = grid_lp(distance, limits, constraints, trial, intervals, "none")
-        if found is None:
-            lo = trial
+    points: list[tuple[float, float]] = []
+    probes = [lower * (1.0 + f) for f in PROBE_FACTORS]
+    widths = [math.inf, math.inf]  # the bracket's width before the last two steps
+    last_feasible = False
+    for _ in range(_SEARCH_SOLVES):
+        if best is not None and hi - lo <= rtol * hi:
+            return best
+        if probes:
+            trial = probes.pop(0)
+        elif best is None and hi - lo <= rtol * hi:
+            # The bracket closed below ``upper`` without a feasible grid: stretch it.
+            trial = hi
         else:
-            hi, best = trial, found
-            break
-    while best is None and hi < 1.5 * upper:
-        best = grid_lp(distance, limits, constraints, hi, intervals, "none")
-        if best is None:
-            lo, hi = hi, hi * (1.0 + 10.0 * rtol)
+            root = _secant_root(points, nominal_only)
+            trial = 0.5 * (lo + hi)
+            if root is not None and hi - lo <= 0.5 * widths[-2]:
+                aim = root * (1.0 - _AIM * rtol if last_feasible else 1.0 + _AIM * rtol)
+                if lo < aim < hi:
+                    trial = aim
+            widths = [widths[-1], hi - lo]
+        if not lo < trial <= hi:
+            trial = 0.5 * (lo + hi)
+        found = grid_lp(distance, limits, constraints, trial, intervals, "excess")
+        if _TRACE is not None:
+            _TRACE.append((trial, math.nan if found is None else found.excess, lo, hi))
+        if found is None:
+            # Phase 1 failed (infeasible limits or a solver error): decide by the
+            # plain feasibility LP.
+            found = grid_lp(distance, limits, constraints, trial, intervals, "none")
+            if found is not None:
+                found = GridProfile(found.duration, found.control, found.order, 0.0)
+        elif nominal_only or found.excess > EXCESS_FLOOR * (1.0 + 1e-9):
+            g = found.excess - threshold if nominal_only else math.log(found.excess)
+            points.append((trial, g))
+        if found is not None and found.excess <= threshold:
+            hi, best, last_feasible = trial, found, True
+        else:
+            lo, last_feasible = trial, False
+            if best is None and trial >= hi:
+                if hi >= 1.5 * upper:
+                    break
+                hi = hi * (1.0 + 10.0 * rtol)
     if best is None:
         raise ArithmeticError("the grid LP found no feasible duration")
-    while (hi - lo) > rtol * hi:
-        mid = 0.5 * (lo + hi)
-        found = grid_lp(distance, limits, constraints, mid, intervals, "none")
-        if found is None:
-            lo = mid
-        else:
-            hi, best = mid, found
     return best
