@@ -32,7 +32,7 @@ from beztraj.modes import Mode
 from beztraj.optimal.residual import residual_amplitude
 from beztraj.optimal.seven_segment import seven_segment
 from beztraj.optimal.shaped import convolve_impulses, zv_impulses
-from beztraj.optimal.vibration import solve_joint, solve_joint_detailed
+from beztraj.optimal.vibration import _own_solution, solve_joint, solve_joint_detailed
 
 STAGE = (0.8, 1.24, 6.0, 80.0)
 WN, XI, MASS_RATIO = 150.8, 0.03, 0.1
@@ -72,6 +72,7 @@ def table4() -> None:
         ("optimal-band", dict(modes=[band])),
         ("optimal-smooth", dict(modes=[band], max_snap=SNAP)),
     ):
+        clear_solution_cache()
         t0 = time.perf_counter()
         sol = solve_joint_detailed(d, v, a, j, **kwargs)  # type: ignore[arg-type]
         seg = sol.segments
@@ -141,17 +142,28 @@ def random_stages(n: int, seed: int) -> None:
     print()
 
 
+def clear_solution_cache() -> None:
+    """Forget the cached minimal-time solutions, so a timing measures a solve."""
+    _own_solution.cache_clear()
+
+
+def _uncached(d: float, v: float, a: float, j: float, kwargs: dict[str, object]) -> None:
+    clear_solution_cache()
+    solve_joint(d, v, a, j, **kwargs)  # type: ignore[arg-type]
+
+
 def latency(reps: int) -> None:
     d, v, a, j = STAGE
     rk = median_time(lambda: _ruckig_duration(d, v, a, j), 50 * reps)
     cases = (
         ("one nominal mode", dict(modes=[Mode(WN, XI)]), "<= 50 ms"),
         ("+-10 % band", dict(modes=[Mode(WN, XI, 0.1)]), "<= 200 ms"),
+        ("+-10 % band, snap", dict(modes=[Mode(WN, XI, 0.1)], max_snap=SNAP), "none set"),
         ("no mode (7-segment)", {}, "<= 20 us"),
     )
     print(f"latency, Table 4 stage, median of {reps} calls (Ruckig single call {rk * 1e6:.1f} us)")
     for name, kwargs, target in cases:
-        med = median_time(lambda kw=kwargs: solve_joint(d, v, a, j, **kw), reps)  # type: ignore[misc]
+        med = median_time(lambda kw=kwargs: _uncached(d, v, a, j, kw), reps)
         print(f"  {name:<22}{med * 1e3:10.3f} ms  ({med / rk:.0f}x Ruckig; target {target})")
 
 

@@ -353,12 +353,11 @@ def _own_solution(
 ) -> JointSolution:
     """The joint's own minimal-time solution, cached (the result is frozen).
 
-    A synchronized plan asks for it again when it re-solves the joint at the common
-    duration.
+    Every minimal-time request goes through it: a synchronized plan (and
+    ``beztraj vibration``'s common-duration rows) asks for it again when it re-solves
+    the joint at the common duration.
     """
-    return solve_joint_detailed(
-        distance, max_velocity, max_acceleration, max_jerk, max_snap, modes, None
-    )
+    return _solve(distance, max_velocity, max_acceleration, max_jerk, max_snap, modes, None)
 
 
 def solve_joint_detailed(
@@ -373,8 +372,25 @@ def solve_joint_detailed(
     """:func:`solve_joint` with the method that produced the profile.
 
     Parameters and returns as :func:`solve_joint`, the profile wrapped in a
-    :class:`JointSolution`.
+    :class:`JointSolution`. A minimal-time solution (``duration`` None) is cached.
     """
+    if duration is None:
+        return _own_solution(
+            distance, max_velocity, max_acceleration, max_jerk, max_snap, tuple(modes)
+        )
+    return _solve(distance, max_velocity, max_acceleration, max_jerk, max_snap, modes, duration)
+
+
+def _solve(
+    distance: float,
+    max_velocity: float,
+    max_acceleration: float,
+    max_jerk: float,
+    max_snap: float | None = None,
+    modes: Sequence[Mode] = (),
+    duration: float | None = None,
+) -> JointSolution:
+    """The solver behind :func:`solve_joint_detailed` (uncached)."""
     limits: tuple[float, ...] = (max_velocity, max_acceleration, max_jerk)
     if max_snap is not None:
         limits += (max_snap,)
