@@ -372,9 +372,10 @@ def solve_joint_detailed(
     """:func:`solve_joint` with the method that produced the profile.
 
     Parameters and returns as :func:`solve_joint`, the profile wrapped in a
-    :class:`JointSolution`. A minimal-time solution (``duration`` None) is cached.
+    :class:`JointSolution`. A minimal-time solution under a snap limit or modes
+    (``duration`` None) is cached; the closed-form 7-segment case is not.
     """
-    if duration is None:
+    if duration is None and (max_snap is not None or modes):
         return _own_solution(
             distance, max_velocity, max_acceleration, max_jerk, max_snap, tuple(modes)
         )
