@@ -11,8 +11,13 @@ CSRC = "src/beztraj/csrc"
 
 kernel = Extension(
     "beztraj._ckernel",
-    sources=["src/beztraj/_ckernel.pyx", f"{CSRC}/bz_peaks.c", f"{CSRC}/bz_solver.c"],
-    depends=[f"{CSRC}/bz_kernel.h"],
+    sources=[
+        "src/beztraj/_ckernel.pyx",
+        f"{CSRC}/bz_peaks.c",
+        f"{CSRC}/bz_shaped.c",
+        f"{CSRC}/bz_solver.c",
+    ],
+    depends=[f"{CSRC}/bz_kernel.h", f"{CSRC}/bz_shape.h"],
     include_dirs=[CSRC],
     # -ffp-contract=off: no fused multiply-adds the source does not ask for, so every
     # compiler rounds alike (results are compared to the bit across paths).

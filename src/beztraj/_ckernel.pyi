@@ -27,6 +27,41 @@ def shaped_peaks(
     n_samples: int,
     out: _F,
 ) -> None: ...
+MAX_IMPULSES: int
+
+def unit_shaped_peaks(
+    m_t: float,
+    m_p: float,
+    duration: float,
+    amplitudes: _F,
+    times: _F,
+    normalized: _F,
+    refine: bool,
+    out: _F,
+) -> None: ...
+def shortest_shaped(
+    m_t: _F,
+    m_p: _F,
+    distance: _F,
+    limits: _F,
+    normalized: _F,
+    amplitudes: _F,
+    times: _F,
+    refine: bool,
+    lo: float,
+    hi: float,
+    first: float,
+) -> tuple[float, int]: ...
+
+class ShapedObjective:
+    last: float
+    calls: int
+    trials: int
+    def __init__(
+        self, distance: float, limits: _F, amplitudes: _F, times: _F, bounds: _F
+    ) -> None: ...
+    def __call__(self, x: _F) -> float: ...
+
 def cbrt(x: _F, out: _F) -> None: ...
 
 class ExactSolver:

@@ -7,6 +7,7 @@ shaped (``beztraj.kernel``, ``beztraj.solvers.compiled`` do that) and writes int
 output arrays it is given; the loops run without the GIL.
 """
 
+from libc.math cimport fmax, fmin
 from cpython.buffer cimport (
     PyBUF_C_CONTIGUOUS,
     PyBUF_FORMAT,
@@ -52,6 +53,26 @@ cdef extern from "bz_kernel.h" nogil:
                          const double *amplitudes, const double *times, double stop,
                          int n_samples, double *out)
     double BZ_REACHED_RTOL
+    int BZ_MAX_IMPULSES
+    int bz_unit_shaped_peaks(double m_t, double m_p, double duration, int n_impulses,
+                             const double *amplitudes, const double *times,
+                             const double *normalized, int refine, double *out)
+    ctypedef struct bz_shaped_problem:
+        int n_joints
+        const double *m_t
+        const double *m_p
+        const double *distance
+        const double *limits
+        const double *normalized
+        int n_impulses
+        const double *amplitudes
+        const double *times
+        int refine
+    double bz_shortest_shaped(const bz_shaped_problem *problem, double lo, double hi,
+                              double first, int *trials)
+    double bz_shaped_objective(double m_t, double m_p, double distance, const double *limits,
+                               int n_impulses, const double *amplitudes, const double *times,
+                               double last, int *trials)
     int bz_solve_joint(const bz_context *ctx, double distance, double v, double a, double j,
                        double *out)
 
@@ -62,6 +83,7 @@ if bz_init() != 0:
 DURATION_ROUND_UP = BZ_DURATION_ROUND_UP
 MAX_PIECES = BZ_MAX_PIECES
 REACHED_RTOL = BZ_REACHED_RTOL
+MAX_IMPULSES = BZ_MAX_IMPULSES
 
 
 def normalized_peaks(const double[::1] m_t, const double[::1] m_p, double[:, ::1] out):
@@ -162,6 +184,102 @@ def shaped_peaks(double m_t, double m_p, double duration, const double[::1] ampl
     with nogil:
         bz_shaped_peaks(m_t, m_p, duration, <int>amplitudes.shape[0], &amplitudes[0], &times[0],
                         stop, n_samples, &out[0])
+
+
+cdef int _impulses(const double[::1] amplitudes, const double[::1] times) except -1:
+    """The impulse count of a shaper (checked against the kernel's capacity)."""
+    if times.shape[0] != amplitudes.shape[0] or not 1 <= amplitudes.shape[0] <= BZ_MAX_IMPULSES:
+        raise ValueError(f"shaper: 1 to {BZ_MAX_IMPULSES} impulses, times and amplitudes alike")
+    return <int>amplitudes.shape[0]
+
+
+def unit_shaped_peaks(double m_t, double m_p, double duration, const double[::1] amplitudes,
+                      const double[::1] times, const double[::1] normalized, bint refine,
+                      double[::1] out):
+    """Peaks of a shaped unit move into out (3,); normalized (3,) or empty (see bz_kernel.h)."""
+    cdef int n = _impulses(amplitudes, times)
+    cdef const double *s = NULL
+    if out.shape[0] != 3 or normalized.shape[0] not in (0, 3):
+        raise ValueError("unit_shaped_peaks: out (3,), normalized (3,) or (0,)")
+    if normalized.shape[0] == 3:
+        s = &normalized[0]
+    with nogil:
+        bz_unit_shaped_peaks(m_t, m_p, duration, n, &amplitudes[0], &times[0], s, refine,
+                             &out[0])
+
+
+def shortest_shaped(const double[::1] m_t, const double[::1] m_p, const double[::1] distance,
+                    const double[:, ::1] limits, const double[:, ::1] normalized,
+                    const double[::1] amplitudes, const double[::1] times, bint refine,
+                    double lo, double hi, double first):
+    """The duration search over joints (n,), limits and normalized (n, 3): (T, trials)."""
+    cdef bz_shaped_problem p
+    cdef int trials = 0
+    cdef double found
+    cdef Py_ssize_t n = m_t.shape[0]
+    if (m_p.shape[0] != n or distance.shape[0] != n or limits.shape[0] != n
+            or normalized.shape[0] != n or limits.shape[1] != 3 or normalized.shape[1] != 3
+            or n < 1):
+        raise ValueError("shortest_shaped: inconsistent joint arrays")
+    p.n_impulses = _impulses(amplitudes, times)
+    p.n_joints = <int>n
+    p.m_t = &m_t[0]
+    p.m_p = &m_p[0]
+    p.distance = &distance[0]
+    p.limits = &limits[0, 0]
+    p.normalized = &normalized[0, 0]
+    p.amplitudes = &amplitudes[0]
+    p.times = &times[0]
+    p.refine = refine
+    with nogil:
+        found = bz_shortest_shaped(&p, lo, hi, first, &trials)
+    return found, trials
+
+
+cdef class ShapedObjective:
+    """The shaped planner's objective for one joint, called with a shape x (2,)."""
+
+    cdef double distance
+    cdef double limits[3]
+    cdef double amplitudes[16]
+    cdef double times[16]
+    cdef int n_impulses
+    cdef double bounds[4]
+    cdef public double last
+    cdef public long calls
+    cdef public long trials
+
+    def __init__(self, double distance, const double[::1] limits,
+                 const double[::1] amplitudes, const double[::1] times,
+                 const double[::1] bounds):
+        cdef int i
+        if limits.shape[0] != 3 or bounds.shape[0] != 4 or BZ_MAX_IMPULSES > 16:
+            raise ValueError("ShapedObjective: limits (3,), bounds (4,)")
+        self.n_impulses = _impulses(amplitudes, times)
+        self.distance = distance
+        for i in range(3):
+            self.limits[i] = limits[i]
+        for i in range(4):
+            self.bounds[i] = bounds[i]
+        for i in range(self.n_impulses):
+            self.amplitudes[i] = amplitudes[i]
+            self.times[i] = times[i]
+        self.last = 0.0
+        self.calls = 0
+        self.trials = 0
+
+    def __call__(self, x):
+        cdef double m_t = fmin(fmax(<double>x[0], self.bounds[0]), self.bounds[1])
+        cdef double m_p = fmin(fmax(<double>x[1], self.bounds[2]), self.bounds[3])
+        cdef int trials = 0
+        cdef double found
+        with nogil:
+            found = bz_shaped_objective(m_t, m_p, self.distance, self.limits, self.n_impulses,
+                                        self.amplitudes, self.times, self.last, &trials)
+        self.last = found
+        self.calls += 1
+        self.trials += trials
+        return found
 
 
 def cbrt(const double[::1] x, double[::1] out):

@@ -30,7 +30,10 @@ __all__ = [
     "limit_terms",
     "motion_derivatives",
     "normalized_peaks",
+    "shaped_objective",
     "shaped_peaks",
+    "shortest_shaped_duration",
+    "unit_shaped_peaks",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -147,6 +150,150 @@ def shaped_peaks(
         int(n_samples), out,
     )  # fmt: skip
     return out
+
+
+def unit_shaped_peaks(
+    m_t: float,
+    m_p: float,
+    duration: float,
+    amplitudes: ArrayLike,
+    times: ArrayLike,
+    normalized: ArrayLike | None = None,
+    refine: bool = True,
+) -> FloatArray:
+    r"""Peaks of a shaped unit move, per smooth piece (:func:`beztraj.shapers.unit_shaped_peaks`).
+
+    The shaped move :math:`f(t) = \sum_i A_i\, s(u((t - t_i)/T))` is a polynomial
+    between the breakpoints :math:`t_i` and :math:`t_i + T`; on each piece a
+    bracketing grid of 64 cells per unit of :math:`t/T` (at least 8) and safeguarded
+    Newton refinement of every bracketed maximum, compiled
+    (:func:`beztraj.shapers.reference_unit_shaped_peaks` is the numpy reference).
+
+    Parameters
+    ----------
+    m_t, m_p : float
+        Shape, inside its bounds.
+    duration : float
+        Unshaped duration ``T``, s, ``> 0``.
+    amplitudes, times : array_like, shape (k,)
+        The shaper's impulses (positive, dimensionless) and their times (s,
+        increasing from 0); ``1 <= k <= 16``.
+    normalized : array_like, shape (3,), optional
+        ``S_1, S_2, S_3`` of the shape (:func:`normalized_peaks`), if known.
+    refine : bool
+        ``True``: certified suprema. ``False``: one Newton step per bracket (a lower
+        bound close to them; the duration search's objective).
+
+    Returns
+    -------
+    ndarray, shape (3,)
+        Suprema of ``|qd|, |qdd|, |qddd|`` of the shaped unit move (1/s, 1/s², 1/s³).
+
+    Examples
+    --------
+    >>> p = unit_shaped_peaks(0.3, 0.4, 1.0, [1.0], [0.0])     # one impulse: no shaping
+    >>> bool(np.array_equal(p, normalized_peaks(0.3, 0.4)))
+    True
+    """
+    out = np.empty(3)
+    known = np.empty(0) if normalized is None else _flat(normalized)
+    _ckernel.unit_shaped_peaks(
+        float(m_t), float(m_p), float(duration), _flat(amplitudes), _flat(times), known,
+        bool(refine), out,
+    )  # fmt: skip
+    return out
+
+
+def shortest_shaped_duration(
+    m_t: ArrayLike,
+    m_p: ArrayLike,
+    distance: ArrayLike,
+    limits: ArrayLike,
+    amplitudes: ArrayLike,
+    times: ArrayLike,
+    bracket: tuple[float, float],
+    first: float,
+    refine: bool = True,
+) -> tuple[float, int]:
+    """The shortest feasible unshaped duration of shaped joints met in a bracket.
+
+    ``T`` is feasible when the shaped peaks of every joint (:func:`unit_shaped_peaks`
+    times ``|D|``) are within its limits. The search (``bz_shortest_shaped`` in C)
+    shrinks ``(lo, hi]``: each trial after ``first`` is a secant step on
+    ``phi(ln T) = ln max_r ratio_r**(1/r)`` through the last two trials, or with one
+    trial the root stretch ``T exp(phi)`` (exact when the shaped peaks scale like the
+    unshaped ones, ``T**-r``; velocity-limited shaped moves do not, as the impulses
+    spread a longer move less); a trial outside the bracket is replaced by its
+    geometric middle, and after 20 trials only the middle is taken, so the bracket
+    always shrinks.
+
+    Parameters
+    ----------
+    m_t, m_p, distance : array_like, shape (n,)
+        Shapes and displacements (position units; the sign does not matter).
+    limits : array_like, shape (3, n)
+        Velocity, acceleration, jerk limits, units/s, /s², /s³.
+    amplitudes, times : array_like, shape (k,)
+        The shaper's impulses and their times, s.
+    bracket : (float, float)
+        ``(lo, hi)``, s: ``hi`` feasible, ``lo >= 0`` infeasible or not of interest.
+    first : float
+        The first duration tried, s.
+    refine : bool
+        Certified peaks (``True``) or the fast lower bound (``False``).
+
+    Returns
+    -------
+    tuple of (float, int)
+        ``hi`` once it is within ``1e-12`` (relative) of ``lo`` (feasible, and no
+        more than that above an infeasible duration), s; and the trials made (<= 100).
+
+    Examples
+    --------
+    >>> zero = normalized_peaks(0.3, 0.4)                      # one impulse: eq 14
+    >>> t, _ = shortest_shaped_duration([0.3], [0.4], [1.0], [[1.0], [1.0], [1.0]],
+    ...                                 [1.0], [0.0], (0.0, 10.0), 10.0)
+    >>> bool(abs(t - duration_from_peaks(zero, 1.0, 1.0, 1.0, 1.0)) < 1e-11)
+    True
+    """
+    mt, mp, dist = _flat(m_t), _flat(m_p), np.abs(_flat(distance))
+    lim = np.ascontiguousarray(np.asarray(limits, dtype=np.float64).reshape(3, -1).T)
+    known = np.ascontiguousarray(normalized_peaks(mt, mp).T)
+    return _ckernel.shortest_shaped(  # type: ignore[no-any-return]
+        mt, mp, dist, lim, known, _flat(amplitudes), _flat(times), bool(refine),
+        float(bracket[0]), float(bracket[1]), float(first),
+    )  # fmt: skip
+
+
+def shaped_objective(
+    distance: float,
+    limits: ArrayLike,
+    amplitudes: ArrayLike,
+    times: ArrayLike,
+    bounds: tuple[tuple[float, float], tuple[float, float]],
+) -> _ckernel.ShapedObjective:
+    """The shaped planner's objective for one joint, a callable of a shape ``x`` (2,).
+
+    ``objective(x)`` clips ``x`` to ``bounds`` (``(M_T_BOUNDS, M_P_BOUNDS)``) and
+    returns the shortest unshaped duration (s) whose fast shaped peaks
+    (:func:`unit_shaped_peaks`, ``refine=False``) fit ``limits`` (3,), searched by
+    :func:`shortest_shaped_duration` in ``(0, T_14]`` (``T_14`` the shape's eq-14
+    duration) from the smaller of ``T_14`` and the previous call's answer
+    (neighbouring shapes have nearly the same one). Its attributes ``calls`` and
+    ``trials`` count the calls and the search's trials.
+
+    Examples
+    --------
+    >>> f = shaped_objective(1.0, [1.0, 1.0, 1.0], [1.0], [0.0], ((0.0, 0.75), (0.0, 1.5)))
+    >>> bool(abs(f(np.array([0.3, 0.4]))
+    ...          - duration_from_peaks(normalized_peaks(0.3, 0.4), 1.0, 1.0, 1.0, 1.0)) < 1e-11)
+    True
+    """
+    (t_lo, t_hi), (p_lo, p_hi) = bounds
+    return _ckernel.ShapedObjective(
+        float(distance), _flat(limits), _flat(amplitudes), _flat(times),
+        np.array([t_lo, t_hi, p_lo, p_hi], dtype=np.float64),
+    )  # fmt: skip
 
 
 def _broadcast(

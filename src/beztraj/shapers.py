@@ -35,6 +35,7 @@ __all__ = [
     "Shaper",
     "certified_suprema",
     "make_shaper",
+    "reference_unit_shaped_peaks",
     "shaped_peaks",
     "unit_shaped_peaks",
 ]
@@ -260,6 +261,68 @@ def unit_shaped_peaks(
     When the impulses are at least ``T`` apart the copies do not overlap, and the
     peaks are :math:`\max_i A_i\, S_r / T^r` exactly.
 
+    Compiled (:func:`beztraj.kernel.unit_shaped_peaks`); :func:`reference_unit_shaped_peaks`
+    is the numpy reference the tests compare it with.
+
+    Parameters
+    ----------
+    m_t, m_p : float
+        Shape, inside :data:`beztraj.bezier_profile.M_T_BOUNDS`, ``M_P_BOUNDS``.
+    duration : float
+        Unshaped duration ``T``, s, ``> 0``.
+    shaper : Shaper
+        The shaper (at most ``kernel``'s 16 impulses).
+    normalized : ndarray, shape (3,), optional
+        :func:`beztraj.bezier_profile.normalized_peaks` of the shape, if known.
+    refine : bool
+        ``True`` (default): refine every bracketed maximum to machine precision
+        (certified). ``False``: one Newton step from each bracket's secant estimate
+        of the maximum (a lower bound, close to the supremum: the search objective,
+        which the final correction of :func:`beztraj.shaping.plan_shaped` certifies).
+
+    Returns
+    -------
+    ndarray, shape (3,)
+        Suprema of ``|qd|, |qdd|, |qddd|`` of the shaped unit move (1/s, 1/s², 1/s³).
+
+    Examples
+    --------
+    >>> zv = make_shaper("zv", 150.8, 0.03)
+    >>> p = unit_shaped_peaks(0.3, 0.4, 1.0, zv)
+    >>> bool(np.all(p <= bezier_profile.normalized_peaks(0.3, 0.4)))
+    True
+    >>> bool(np.all(p >= shaped_peaks(0.3, 0.4, 1.0, zv)))   # never below a sample
+    True
+    """
+    return kernel.unit_shaped_peaks(
+        m_t, m_p, duration, shaper.amplitudes, shaper.times, normalized, refine
+    )
+
+
+def reference_unit_shaped_peaks(
+    m_t: float,
+    m_p: float,
+    duration: float,
+    shaper: Shaper,
+    normalized: FloatArray | None = None,
+    refine: bool = True,
+) -> FloatArray:
+    r"""The numpy reference of :func:`unit_shaped_peaks` (the tests compare the two).
+
+    Not a runtime path: the planner and :class:`beztraj.shaping.ShapedTrajectory` use
+    the compiled :func:`unit_shaped_peaks`. Same algorithm, in numpy:
+
+    The shaped motion :math:`\sum_i A_i\, s((t - t_i)/T)` is, between the known
+    breakpoints :math:`t_i` and :math:`t_i + T`, a sum of the shifted copies whose
+    impulses are active there: a polynomial on each piece. In normalized time
+    :math:`x = t / T` each piece gets a bracketing grid of ``_CELLS_PER_UNIT`` cells
+    per unit (the density of :func:`beztraj.bezier_profile.normalized_peaks`), every local
+    maximum of :math:`|f^{(r)}|` bracketed there is refined by the same safeguarded
+    Newton iteration (:func:`beztraj.bezier_profile.refine_maxima`), and the supremum is the
+    largest refined or grid value; piece ends are evaluated as one-sided limits.
+    When the impulses are at least ``T`` apart the copies do not overlap, and the
+    peaks are :math:`\max_i A_i\, S_r / T^r` exactly.
+
     Parameters
     ----------
     m_t, m_p : float
@@ -284,10 +347,8 @@ def unit_shaped_peaks(
     Examples
     --------
     >>> zv = make_shaper("zv", 150.8, 0.03)
-    >>> p = unit_shaped_peaks(0.3, 0.4, 1.0, zv)
-    >>> bool(np.all(p <= bezier_profile.normalized_peaks(0.3, 0.4)))
-    True
-    >>> bool(np.all(p >= shaped_peaks(0.3, 0.4, 1.0, zv)))   # never below a sample
+    >>> p = reference_unit_shaped_peaks(0.3, 0.4, 1.0, zv)
+    >>> bool(np.allclose(p, unit_shaped_peaks(0.3, 0.4, 1.0, zv), rtol=1e-12, atol=0.0))
     True
     """
     amps = np.array(shaper.amplitudes)

@@ -48,7 +48,6 @@ from beztraj.motion import Motion, WrappedMotion, frozen_array
 from beztraj.planner import plan_validated
 from beztraj.problem import Problem, make_problem
 from beztraj.shapers import (
-    DERIVATIVE_ORDERS,
     SHAPER_NAMES,
     Shaper,
     certified_suprema,
@@ -278,60 +277,8 @@ class ShapedTrajectory(WrappedMotion):
 # ----------------------------------------------------------------- re-optimization
 
 #: The duration search stops when its feasible/infeasible bracket is this tight
-#: (relative): far below the 6 digits any table prints.
+#: (relative): far below the 6 digits any table prints (the C search's SEARCH_RTOL).
 _SEARCH_RTOL = 1e-12
-#: Root-stretch and secant steps of the duration search before it only bisects.
-_FIXED_POINT_STEPS = 20
-#: Bisection steps after that: each halves the bracket in log T.
-_BISECTION_STEPS = 80
-
-
-def _shortest_feasible(
-    ratios: Callable[[float], FloatArray], lo: float, hi: float, first: float
-) -> float:
-    """Shrink a bracket ``(lo, hi]`` of durations onto the shortest feasible one met.
-
-    ``ratios(T)`` gives peak / limit, shape (3, ...), rows for velocity,
-    acceleration and jerk; ``T`` is feasible when every ratio is ``<= 1``. On entry
-    ``hi`` is feasible and ``lo`` (``>= 0``) is infeasible or not of interest;
-    ``first`` is the first duration tried. Each later trial is a secant step on
-    ``phi(ln T) = ln max_r ratio_r**(1/r)`` through the last two trials, or, with
-    one trial, the root stretch ``T * exp(phi)``: the exact answer when the shaped
-    peaks scale like the unshaped ones (``T**-r``; velocity-limited shaped moves do
-    not, as the impulses spread a longer move less). A trial outside the bracket
-    is replaced by its geometric middle, and after ``_FIXED_POINT_STEPS`` trials
-    only the middle is taken, so the bracket always shrinks. Returns ``hi`` once
-    it is within ``_SEARCH_RTOL`` of ``lo``: feasible, and no more than that above
-    an infeasible duration.
-    """
-    duration = first
-    previous: tuple[float, float] | None = None
-    for step in range(_FIXED_POINT_STEPS + _BISECTION_STEPS):
-        ratio = ratios(duration)
-        if float(ratio.max()) <= 1.0:
-            hi = duration
-        else:
-            lo = duration
-        if lo > 0.0 and hi <= lo * (1.0 + _SEARCH_RTOL):
-            break
-        x = math.log(duration)
-        phi = math.log(
-            float(
-                np.max(ratio ** (1.0 / DERIVATIVE_ORDERS.reshape((3,) + (1,) * (ratio.ndim - 1))))
-            )
-        )
-        if previous is not None and phi != previous[1]:
-            proposal = math.exp(x - phi * (x - previous[0]) / (phi - previous[1]))
-        else:
-            proposal = duration * math.exp(phi)
-        previous = (x, phi)
-        if step >= _FIXED_POINT_STEPS or not lo < proposal < hi:
-            proposal = math.sqrt(lo * hi) if lo > 0.0 else 0.5 * hi
-        # Never closer than the tolerance to a bracket end, so the bracket shrinks.
-        duration = min(
-            max(proposal, lo * (1.0 + 0.5 * _SEARCH_RTOL)), hi * (1.0 - 0.5 * _SEARCH_RTOL)
-        )
-    return hi
 
 
 def _optimize_joint(
@@ -343,30 +290,19 @@ def _optimize_joint(
 ) -> tuple[float, float, float]:
     """Search ``(m_t, m_p)`` minimizing the shaped duration of one joint.
 
-    The objective is the smallest unshaped duration whose shaped peaks
-    (:func:`unit_shaped_peaks` without the final refinement) are within the limits
-    (:func:`_shortest_feasible`); :func:`_certified_shaped` certifies the result.
+    The objective (:func:`beztraj.kernel.shaped_objective`, compiled) is the smallest
+    unshaped duration whose shaped peaks (:func:`unit_shaped_peaks` without the
+    final refinement) are within the limits
+    (:func:`beztraj.kernel.shortest_shaped_duration`); :func:`_certified_shaped`
+    certifies the result.
     """
-    dist = abs(distance)
-
-    def unshaped_duration(x: FloatArray) -> float:
-        m_t = float(np.clip(x[0], *bezier_profile.M_T_BOUNDS))
-        m_p = float(np.clip(x[1], *bezier_profile.M_P_BOUNDS))
-        normalized = kernel.normalized_peaks(m_t, m_p)
-        plain = float(duration_from_peaks(normalized, dist, *limits))
-
-        def ratios(duration: float) -> FloatArray:
-            unit = unit_shaped_peaks(m_t, m_p, duration, shaper, normalized, refine=False)
-            out: FloatArray = dist * unit / limits
-            return out
-
-        # Neighbouring shapes have nearly the same answer: start from the last one.
-        first = min(last[0], plain) if last else plain
-        found = _shortest_feasible(ratios, 0.0, plain, first)
-        last[:] = [found]
-        return found
-
-    last: list[float] = []
+    unshaped_duration = kernel.shaped_objective(
+        abs(distance),
+        limits,
+        shaper.amplitudes,
+        shaper.times,
+        (bezier_profile.M_T_BOUNDS, bezier_profile.M_P_BOUNDS),
+    )
 
     # A coarse grid of shapes plus the plain optimum picks the basin; Nelder-Mead
     # polishes the best two (the objective is continuous but not smooth).
@@ -411,26 +347,29 @@ def _certified_shaped(
 
     The final correction: the certified peaks of the motion with the common
     duration are checked against the limits; on an excess the duration is searched
-    in ``[duration, feasible]`` by :func:`_shortest_feasible` (root stretch and
-    secant steps on the binding ratio, bisection as the safeguard), where
-    ``feasible`` is the largest plain eq-14 duration of the joints' shapes: there
-    every shaped peak is within its limit, as shaping never raises a peak (a convex
-    combination). So it converges whichever limit binds.
+    in ``[duration, feasible]`` by :func:`beztraj.kernel.shortest_shaped_duration`
+    (root stretch and secant steps on the binding ratio, bisection as the
+    safeguard) over the certified shaped peaks of every joint, where ``feasible``
+    is the largest plain eq-14 duration of the joints' shapes: there every shaped
+    peak is within its limit, as shaping never raises a peak (a convex
+    combination). So it converges whichever limit binds. The motion returned
+    certifies its own peaks again, with the same compiled kernel.
     """
-    motions: dict[float, ShapedTrajectory] = {}
-
-    def ratios(trial: float) -> FloatArray:
-        motion = ShapedTrajectory(BezierMotion(start, goal, m_t, m_p, trial), shaper, problem)
-        motions[trial] = motion
-        out: FloatArray = motion.certified_peaks / limits
-        return out
-
-    best = _shortest_feasible(ratios, duration / (1.0 + _SEARCH_RTOL), feasible, duration)
-    if best not in motions:
-        ratios(best)
-    if float(ratios(best).max()) > 1.0:  # pragma: no cover - feasible is feasible
+    best, _ = kernel.shortest_shaped_duration(
+        m_t,
+        m_p,
+        np.abs(goal - start),
+        limits,
+        shaper.amplitudes,
+        shaper.times,
+        (duration / (1.0 + _SEARCH_RTOL), feasible),
+        duration,
+        refine=True,
+    )
+    motion = ShapedTrajectory(BezierMotion(start, goal, m_t, m_p, best), shaper, problem)
+    if float(np.max(motion.certified_peaks / limits)) > 1.0:  # pragma: no cover
         raise RuntimeError("plan_shaped: could not certify the shaped peaks")
-    return motions[best]
+    return motion
 
 
 def plan_shaped(

@@ -59,6 +59,55 @@ void bz_shaped_peaks(double m_t, double m_p, double duration, int n_impulses,
                      const double *amplitudes, const double *times, double stop, int n_samples,
                      double out[3]);
 
+/* Impulses of one shaper at most (ZV has 2, ZVD 3). */
+#define BZ_MAX_IMPULSES 16
+
+/* Peaks of the shaped unit move sum_i amplitudes[i] s(u((t - times[i]) / duration))
+ * (amplitudes > 0, times increasing from 0, s): out = the suprema of |velocity|,
+ * |acceleration|, |jerk| (1/s, 1/s^2, 1/s^3). Per smooth piece between the breakpoints
+ * times[i] and times[i] + duration, a bracketing grid of 64 cells per unit of t /
+ * duration (at least 8), every bracketed local maximum refined: refine = 1 by
+ * safeguarded Newton to machine precision (certified), refine = 0 by one Newton step
+ * from the bracket's secant estimate (a lower bound close to the supremum). With
+ * copies that do not overlap, max_i amplitudes[i] S_r / duration^r exactly, with
+ * S_r = normalized[r - 1] (computed if NULL). Returns 0, or -1 for n_impulses outside
+ * 1..BZ_MAX_IMPULSES. */
+int bz_unit_shaped_peaks(double m_t, double m_p, double duration, int n_impulses,
+                         const double *amplitudes, const double *times,
+                         const double *normalized, int refine, double out[3]);
+
+/* Shaped joints whose common unshaped duration is searched: n_joints Bezier shapes,
+ * distances |D| >= 0 (joints with 0 rest), limits (v, a, j) and the shapes' S_1..S_3,
+ * both (n_joints, 3) row-major; one shaper; refine as in bz_unit_shaped_peaks. */
+typedef struct {
+    int n_joints;
+    const double *m_t, *m_p, *distance;
+    const double *limits;
+    const double *normalized;
+    int n_impulses;
+    const double *amplitudes, *times;
+    int refine;
+} bz_shaped_problem;
+
+/* Shrink a bracket (lo, hi] of unshaped durations (s) onto the shortest feasible one
+ * met (shaping.shortest_feasible): T is feasible when every shaped peak / limit is
+ * <= 1. On entry hi is feasible and lo >= 0 infeasible or not of interest; first is the
+ * first trial. Each later trial is a secant step on phi(ln T) = ln max_r ratio_r^(1/r)
+ * through the last two trials, or with one trial the root stretch T exp(phi); a trial
+ * outside the bracket is replaced by its geometric middle (or hi / 2 while lo = 0),
+ * and after 20 trials only the middle is taken. Returns hi once hi <= lo (1 + 1e-12),
+ * after at most 100 trials; *trials (if not NULL) their count. */
+double bz_shortest_shaped(const bz_shaped_problem *problem, double lo, double hi,
+                          double first, int *trials);
+
+/* The shaped planner's objective for one joint (shaping._optimize_joint): the shortest
+ * unshaped duration of the shape (m_t, m_p) whose fast shaped peaks (refine = 0) fit
+ * the limits (v, a, j), searched in (0, eq 14's duration] from min(last, that) (last
+ * <= 0: none). */
+double bz_shaped_objective(double m_t, double m_p, double distance, const double limits[3],
+                           int n_impulses, const double *amplitudes, const double *times,
+                           double last, int *trials);
+
 /* Eq 14's three terms: |D| S1 / v, sqrt(|D| S2 / a), cbrt(|D| S3 / j) (s). */
 void bz_limit_terms(const double peaks[3], double distance, double v, double a, double j,
                     double terms[3]);

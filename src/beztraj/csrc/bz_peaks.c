@@ -10,18 +10,12 @@
 #include <stddef.h>
 
 #include "bz_kernel.h"
+#include "bz_shape.h"
 
 #define PATH_DEGREE 10
 #define TIME_DEGREE 4
-#define MAX_ORDER 5
 /* The bracketing grid on t_r in [0, 1/2] (profile._GRID_CELLS). */
 #define GRID_CELLS 32
-/* Safeguarded Newton steps per bracket at most, and the convergence in t_r
- * (profile._MAX_REFINE_STEPS, profile._STEP_TOL). */
-#define MAX_REFINE_STEPS 40
-#define STEP_TOL 1e-9
-/* The Newton start stays this fraction of the cell away from its ends. */
-#define START_MARGIN 0.05
 
 /* Both curves in the power basis about their centre, w = x - 1/2: the path's
  * Bernstein form of degree 10 and the time law's of degree 4 become
@@ -32,7 +26,6 @@
  * remain: c_1, c_3, ..., c_9 for the path and c_1, c_3 for the time law (its
  * fourth difference vanishes: u(t) is cubic). Each derivative is then a short
  * polynomial in w^2, evaluated by Horner's rule in straight-line code. */
-#define PATH_ODD 5 /* c_1, c_3, c_5, c_7, c_9 */
 static double path_base[PATH_ODD], path_slope[PATH_ODD];
 static double time_base[2], time_slope[2]; /* c_1, c_3 */
 
@@ -81,12 +74,6 @@ int bz_init(void) {
     return 0;
 }
 
-typedef struct {
-    /* s^(r) as a polynomial in w^2 (times w for even r): p[r][j] */
-    double p[MAX_ORDER + 1][PATH_ODD];
-    double t1, t3; /* u(t) = 1/2 + t1 tau + t3 tau^3, tau = t - 1/2 */
-} shape_rows;
-
 /* Rows of the path with odd power coefficients c and of the time law at m_t. */
 static void rows_init(shape_rows *rows, const double c[PATH_ODD], double m_t) {
     /* w^k -> its derivatives: k!/(k-r)! w^(k-r), k = 2j + 1 */
@@ -103,46 +90,16 @@ static void rows_init(shape_rows *rows, const double c[PATH_ODD], double m_t) {
     rows->t3 = time_base[1] + m_t * time_slope[1];
 }
 
-static void shape_init(shape_rows *rows, double m_t, double m_p) {
+void bz_shape_rows(shape_rows *rows, double m_t, double m_p) {
     double c[PATH_ODD];
     for (int j = 0; j < PATH_ODD; ++j) c[j] = path_base[j] + m_p * path_slope[j];
     rows_init(rows, c, m_t);
 }
 
-static double horner5(const double *p, double x) {
-    return (((p[4] * x + p[3]) * x + p[2]) * x + p[1]) * x + p[0];
-}
-
-/* Position and derivatives 0..5 at t (eq 11 and Faa di Bruno; out has 6 slots). */
-static void shape_eval(const shape_rows *rows, double t, double out[6]) {
-    const double tau = t - 0.5, tau2 = tau * tau;
-    const double u1 = rows->t1 + 3.0 * rows->t3 * tau2;
-    const double u2 = 6.0 * rows->t3 * tau;
-    const double u3 = 6.0 * rows->t3;
-    /* u^(4) = u^(5) = 0: the time law is cubic. */
-    const double w = tau * (rows->t1 + rows->t3 * tau2), w2 = w * w; /* u(t) - 1/2 */
-    const double *p0 = rows->p[0], *p1 = rows->p[1], *p2 = rows->p[2];
-    const double *p3 = rows->p[3], *p4 = rows->p[4], *p5 = rows->p[5];
-    const double s0 = 0.5 + w * horner5(p0, w2);
-    const double s1 = horner5(p1, w2);
-    const double s2 = w * (((p2[4] * w2 + p2[3]) * w2 + p2[2]) * w2 + p2[1]);
-    const double s3 = ((p3[4] * w2 + p3[3]) * w2 + p3[2]) * w2 + p3[1];
-    const double s4 = w * ((p4[4] * w2 + p4[3]) * w2 + p4[2]);
-    const double s5 = (p5[4] * w2 + p5[3]) * w2 + p5[2];
-    const double u1_2 = u1 * u1, u1_3 = u1_2 * u1, u1u2 = u1 * u2, u2_2 = u2 * u2;
-    out[0] = s0;
-    out[1] = s1 * u1;
-    out[2] = s2 * u1_2 + s1 * u2;
-    out[3] = s3 * u1_3 + 3.0 * s2 * u1u2 + s1 * u3;
-    out[4] = s4 * (u1_2 * u1_2) + 6.0 * s3 * (u1_2 * u2) + s2 * (4.0 * u1 * u3 + 3.0 * u2_2);
-    out[5] = s5 * (u1_3 * u1_2) + 10.0 * s4 * (u1_3 * u2) +
-             s3 * (10.0 * u1_2 * u3 + 15.0 * u1u2 * u2) + s2 * (10.0 * u2 * u3);
-}
-
 void bz_shape_derivatives(double m_t, double m_p, double t, int max_order, double out[6]) {
     shape_rows rows;
     double d[6];
-    shape_init(&rows, m_t, m_p);
+    bz_shape_rows(&rows, m_t, m_p);
     shape_eval(&rows, t, d);
     for (int r = 0; r <= max_order && r <= MAX_ORDER; ++r) out[r] = d[r];
 }
@@ -162,7 +119,7 @@ void bz_piece_derivatives(double m_t, double m_p, double h, int n, const bz_piec
     /* One set of rows per shape, shared by all pieces: m_t + h and m_t - h differ in
      * the time law only; d/dm_p is the slope coefficients' path (see above). */
     shape_rows up, down, slope;
-    shape_init(&up, m_t + h, m_p);
+    bz_shape_rows(&up, m_t + h, m_p);
     down = up;
     down.t1 = time_base[0] + (m_t - h) * time_slope[0];
     down.t3 = time_base[1] + (m_t - h) * time_slope[1];
@@ -179,45 +136,8 @@ void bz_piece_derivatives(double m_t, double m_p, double h, int n, const bz_piec
     }
 }
 
-/* Refine the local maximum of |s^(order)| bracketed in [lo, hi] (slope of |s^(order)|
- * > 0 at lo, <= 0 at hi) from start by safeguarded Newton steps on s^(order+1) = 0
- * (profile._refine_maxima). Returns the largest |s^(order)| met; *where its time. */
-static double refine_maximum(const shape_rows *rows, int order, double lo, double hi,
-                             double start, double *where) {
-    double best = 0.0, x = start, d[6];
-    *where = start;
-    for (int step = 0; step < MAX_REFINE_STEPS; ++step) {
-        shape_eval(rows, x, d);
-        const double f = d[order];
-        if (fabs(f) > best) {
-            best = fabs(f);
-            *where = x;
-        }
-        const double sign = f < 0.0 ? -1.0 : 1.0;
-        const double g = sign * d[order + 1];
-        const double dg = sign * d[order + 2];
-        if (g > 0.0)
-            lo = x;
-        else
-            hi = x;
-        const double newton = g / dg;
-        const double trial = x - newton;
-        /* Newton is trusted where |s^(order)| is concave; a step past the bracket is
-         * clipped to its end, and a second push out of the same end bisects. */
-        const int trusted = dg < 0.0 && isfinite(trial);
-        const double clipped = fmin(fmax(trial, lo), hi);
-        const int stalled = clipped == x && trial != x;
-        const int take = trusted && !stalled;
-        x = take ? clipped : 0.5 * (lo + hi);
-        if ((take && fabs(newton) <= STEP_TOL) || hi - lo <= STEP_TOL) break;
-    }
-    shape_eval(rows, x, d);
-    if (fabs(d[order]) > best) {
-        best = fabs(d[order]);
-        *where = x;
-    }
-    return best;
-}
+/* The single shape as a bz_eval_fn (for refine_maximum). */
+static void eval_shape(const void *rows, double t, double out[6]) { shape_eval(rows, t, out); }
 
 int bz_peaks_and_maxima(double m_t, double m_p, double peaks[3], bz_piece *pieces,
                         int capacity) {
@@ -225,7 +145,7 @@ int bz_peaks_and_maxima(double m_t, double m_p, double peaks[3], bz_piece *piece
     double d[GRID_CELLS + 1][6];
     double slope[3][GRID_CELLS + 1];
     int at[3] = {0, 0, 0};
-    shape_init(&rows, m_t, m_p);
+    bz_shape_rows(&rows, m_t, m_p);
     for (int g = 0; g <= GRID_CELLS; ++g) shape_eval(&rows, g * (0.5 / GRID_CELLS), d[g]);
     /* At t = 0 the motion rests (eq 12): s, s', s'', s''' vanish exactly, so the
      * slopes there are known exactly too (rounding in the centred power form would
@@ -270,7 +190,7 @@ int bz_peaks_and_maxima(double m_t, double m_p, double peaks[3], bz_piece *piece
             const double start =
                 lo + (hi - lo) * fmin(fmax(secant, START_MARGIN), 1.0 - START_MARGIN);
             double where;
-            const double value = refine_maximum(&rows, r + 1, lo, hi, start, &where);
+            const double value = refine_maximum(eval_shape, &rows, r + 1, lo, hi, start, &where);
             if (value > refined_peaks[r]) refined_peaks[r] = value;
             if (pieces != NULL) {
                 if (count < capacity) {
@@ -337,30 +257,4 @@ int bz_regime(const double terms[3]) {
         }
     }
     return count == 1 ? which : BZ_REGIME_MIXED;
-}
-
-void bz_shaped_peaks(double m_t, double m_p, double duration, int n_impulses,
-                     const double *amplitudes, const double *times, double stop, int n_samples,
-                     double out[3]) {
-    /* shaping.shaped_peaks: samples t_k = linspace(0, stop, n_samples) of the shaped
-     * unit move sum_i A_i s(u((t - t_i) / T)), its derivatives 1..3 at T = 1, their
-     * largest magnitudes, scaled by T^-r. */
-    shape_rows rows;
-    shape_init(&rows, m_t, m_p);
-    const double step = n_samples > 1 ? stop / (double)(n_samples - 1) : 0.0;
-    double best[3] = {0.0, 0.0, 0.0};
-    for (int k = 0; k < n_samples; ++k) {
-        const double t = k == n_samples - 1 ? stop : (double)k * step;
-        double total[3] = {0.0, 0.0, 0.0};
-        for (int i = 0; i < n_impulses; ++i) {
-            const double t_r = (t - times[i]) / duration;
-            if (!(t_r > 0.0 && t_r < 1.0)) continue;
-            double d[6];
-            shape_eval(&rows, t_r, d);
-            for (int r = 0; r < 3; ++r) total[r] += amplitudes[i] * d[r + 1];
-        }
-        for (int r = 0; r < 3; ++r)
-            if (fabs(total[r]) > best[r]) best[r] = fabs(total[r]);
-    }
-    for (int r = 0; r < 3; ++r) out[r] = best[r] * pow(duration, -(double)(r + 1));
 }
