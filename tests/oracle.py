@@ -169,3 +169,72 @@ def oracle_peaks(
     refined = np.where(valid, np.maximum(fc, fd), 0.0).max(axis=2)
     out: np.ndarray = np.maximum(best, refined)
     return out
+
+
+def shaped_oracle_peaks(
+    m_t: float,
+    m_p: float,
+    duration: float,
+    amplitudes: Any,
+    times: Any,
+    cells: int = 4096,
+    keep: int = 16,
+    iterations: int = 80,
+) -> np.ndarray:
+    """Suprema of ``|f'|, |f''|, |f'''|`` of a shaped unit move, shape (3,).
+
+    ``f(t) = sum_i A_i s(u((t - t_i) / T))``, each copy at rest outside its support.
+    Dense samples on every copy's support ``[t_i, t_i + T]`` (the maxima lie there),
+    every large sampled local maximum refined by golden section; every value is
+    attained, so the result is a lower bound of each supremum, equal to it to about
+    1e-14 once the samples separate the maxima. Shares no code with the package.
+    """
+    amps = np.asarray(amplitudes, dtype=float)
+    delays = np.asarray(times, dtype=float) / duration
+    mt, mp = np.array([m_t]), np.array([m_p])
+
+    def rates(x: np.ndarray) -> np.ndarray:
+        """Shaped ``f', f'', f'''`` at normalized times x (any shape), ``T = 1``."""
+        total = np.zeros((3,) + x.shape)
+        for a, d in zip(amps, delays, strict=True):
+            arg = x - d
+            inside = (arg > 0.0) & (arg < 1.0)
+            r = shape_rates(mt[0], mp[0], np.clip(arg, 0.0, 1.0))
+            total += a * np.where(inside, r, 0.0)
+        return total
+
+    grids = [np.linspace(d, d + 1.0, cells + 1) for d in delays]
+    best = np.zeros(3)
+    starts: list[tuple[int, float, float]] = []
+    for x in grids:
+        f = np.abs(rates(x))
+        best = np.maximum(best, f.max(axis=1))
+        inner = f[:, 1:-1]
+        is_max = (inner >= f[:, :-2]) & (inner >= f[:, 2:])
+        for r in range(3):
+            idx = np.flatnonzero(is_max[r]) + 1
+            idx = idx[np.argsort(-f[r, idx])][:keep]
+            starts += [(r, x[i - 1], x[i + 1]) for i in idx]
+    if starts:
+        order = np.array([s[0] for s in starts])
+        a = np.array([s[1] for s in starts])
+        b = np.array([s[2] for s in starts])
+        cols = np.arange(order.size)
+
+        def value(x: np.ndarray) -> np.ndarray:
+            return np.abs(rates(x)[order, cols])
+
+        c, d = b - _PHI * (b - a), a + _PHI * (b - a)
+        fc, fd = value(c), value(d)
+        top = np.maximum(fc, fd)
+        for _ in range(iterations):
+            left = fc > fd
+            a, b = np.where(left, a, c), np.where(left, d, b)
+            new = np.where(left, b - _PHI * (b - a), a + _PHI * (b - a))
+            fnew = value(new)
+            c, d = np.where(left, new, d), np.where(left, c, new)
+            fc, fd = np.where(left, fnew, fd), np.where(left, fc, fnew)
+            top = np.maximum(top, fnew)
+        np.maximum.at(best, order, top)
+    out: np.ndarray = best * float(duration) ** -np.arange(1.0, 4.0)
+    return out
