@@ -70,11 +70,26 @@ cdef extern from "bz_kernel.h" nogil:
         int refine
     double bz_shortest_shaped(const bz_shaped_problem *problem, double lo, double hi,
                               double first, int *trials)
-    double bz_shaped_objective(double m_t, double m_p, double distance, const double *limits,
-                               int n_impulses, const double *amplitudes, const double *times,
-                               double last, int *trials)
+    ctypedef struct bz_shaped_joint:
+        double distance
+        double limits[3]
+        int n_impulses
+        double amplitudes[16]
+        double times[16]
+        double bounds[4]
+        double last
+        long calls, trials
+    double bz_shaped_objective(bz_shaped_joint *joint, const double *x)
+    ctypedef double (*bz_objective_fn)(void *data, const double *x) noexcept nogil
+    int bz_nelder_mead(bz_objective_fn f, void *data, int n, double *x, double xatol,
+                       double fatol, int maxiter, double *best)
     int bz_solve_joint(const bz_context *ctx, double distance, double v, double a, double j,
                        double *out)
+
+
+cdef double _objective(void *joint, const double *x) noexcept nogil:
+    return bz_shaped_objective(<bz_shaped_joint *>joint, x)
+
 
 # The kernel's constant tables, once, before any thread runs.
 if bz_init() != 0:
@@ -237,17 +252,10 @@ def shortest_shaped(const double[::1] m_t, const double[::1] m_p, const double[:
 
 
 cdef class ShapedObjective:
-    """The shaped planner's objective for one joint, called with a shape x (2,)."""
+    """The shaped planner's objective for one joint (bz_shaped_objective), called with a
+    shape x (2,); minimize runs Nelder-Mead on it (bz_nelder_mead)."""
 
-    cdef double distance
-    cdef double limits[3]
-    cdef double amplitudes[16]
-    cdef double times[16]
-    cdef int n_impulses
-    cdef double bounds[4]
-    cdef public double last
-    cdef public long calls
-    cdef public long trials
+    cdef bz_shaped_joint joint
 
     def __init__(self, double distance, const double[::1] limits,
                  const double[::1] amplitudes, const double[::1] times,
@@ -255,31 +263,46 @@ cdef class ShapedObjective:
         cdef int i
         if limits.shape[0] != 3 or bounds.shape[0] != 4 or BZ_MAX_IMPULSES > 16:
             raise ValueError("ShapedObjective: limits (3,), bounds (4,)")
-        self.n_impulses = _impulses(amplitudes, times)
-        self.distance = distance
+        self.joint.n_impulses = _impulses(amplitudes, times)
+        self.joint.distance = distance
         for i in range(3):
-            self.limits[i] = limits[i]
+            self.joint.limits[i] = limits[i]
         for i in range(4):
-            self.bounds[i] = bounds[i]
-        for i in range(self.n_impulses):
-            self.amplitudes[i] = amplitudes[i]
-            self.times[i] = times[i]
-        self.last = 0.0
-        self.calls = 0
-        self.trials = 0
+            self.joint.bounds[i] = bounds[i]
+        for i in range(self.joint.n_impulses):
+            self.joint.amplitudes[i] = amplitudes[i]
+            self.joint.times[i] = times[i]
+        self.joint.last = 0.0
+        self.joint.calls = 0
+        self.joint.trials = 0
+
+    @property
+    def calls(self):
+        return self.joint.calls
+
+    @property
+    def trials(self):
+        return self.joint.trials
 
     def __call__(self, x):
-        cdef double m_t = fmin(fmax(<double>x[0], self.bounds[0]), self.bounds[1])
-        cdef double m_p = fmin(fmax(<double>x[1], self.bounds[2]), self.bounds[3])
-        cdef int trials = 0
-        cdef double found
+        cdef double p[2]
+        p[0] = x[0]
+        p[1] = x[1]
         with nogil:
-            found = bz_shaped_objective(m_t, m_p, self.distance, self.limits, self.n_impulses,
-                                        self.amplitudes, self.times, self.last, &trials)
-        self.last = found
-        self.calls += 1
-        self.trials += trials
+            found = bz_shaped_objective(&self.joint, p)
         return found
+
+    def minimize(self, x0, double xatol, double fatol, int maxiter):
+        """Nelder-Mead from x0 (2,): (x, value, iterations)."""
+        cdef double p[2]
+        cdef double best = 0.0
+        cdef int iterations
+        p[0] = x0[0]
+        p[1] = x0[1]
+        with nogil:
+            iterations = bz_nelder_mead(_objective, &self.joint, 2, p, xatol, fatol, maxiter,
+                                        &best)
+        return (p[0], p[1]), best, iterations
 
 
 def cbrt(const double[::1] x, double[::1] out):

@@ -282,6 +282,12 @@ def shaped_objective(
     (neighbouring shapes have nearly the same one). Its attributes ``calls`` and
     ``trials`` count the calls and the search's trials.
 
+    ``objective.minimize(x0, xatol, fatol, maxiter)`` minimizes it by Nelder-Mead
+    from ``x0`` (2,), step for step as ``scipy.optimize.minimize(objective, x0,
+    method="Nelder-Mead", options={"xatol": xatol, "fatol": fatol, "maxiter":
+    maxiter})`` does (the tests compare the two), in C: it returns the best shape
+    ``(m_t, m_p)`` (unclipped), its value (s) and the iterations.
+
     Examples
     --------
     >>> f = shaped_objective(1.0, [1.0, 1.0, 1.0], [1.0], [0.0], ((0.0, 0.75), (0.0, 1.5)))

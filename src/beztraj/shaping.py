@@ -279,6 +279,11 @@ class ShapedTrajectory(WrappedMotion):
 #: The duration search stops when its feasible/infeasible bracket is this tight
 #: (relative): far below the 6 digits any table prints (the C search's SEARCH_RTOL).
 _SEARCH_RTOL = 1e-12
+#: Nelder-Mead's stop: the simplex within this of its best shape (m_t, m_p) ...
+_NM_XATOL = 1e-7
+#: ... and of its best unshaped duration, s; or after this many iterations.
+_NM_FATOL = 1e-11
+_NM_MAXITER = 300
 
 
 def _optimize_joint(
@@ -293,7 +298,8 @@ def _optimize_joint(
     The objective (:func:`beztraj.kernel.shaped_objective`, compiled) is the smallest
     unshaped duration whose shaped peaks (:func:`unit_shaped_peaks` without the
     final refinement) are within the limits
-    (:func:`beztraj.kernel.shortest_shaped_duration`); :func:`_certified_shaped`
+    (:func:`beztraj.kernel.shortest_shaped_duration`), minimized by a coarse grid
+    of shapes and three compiled Nelder-Mead runs; :func:`_certified_shaped`
     certifies the result.
     """
     unshaped_duration = kernel.shaped_objective(
@@ -312,21 +318,15 @@ def _optimize_joint(
     scores = [unshaped_duration(x) for x in candidates]
     order = np.argsort(scores)
     best_x, best_t = candidates[int(order[0])], float(scores[int(order[0])])
-    from scipy.optimize import minimize  # here: plain plans need no scipy.optimize
-
     # The optimum often sits on a kink where two limits bind; a restart from the
     # best point (a fresh simplex) gets Nelder-Mead off a premature stop there.
+    # (Compiled: scipy.optimize.minimize(method="Nelder-Mead") step for step.)
     starts = [candidates[int(i)] for i in order[:2]]
     for restart in range(len(starts) + 1):
         x0 = starts[restart] if restart < len(starts) else best_x
-        res = minimize(
-            unshaped_duration,
-            x0,
-            method="Nelder-Mead",
-            options={"xatol": 1e-7, "fatol": 1e-11, "maxiter": 300},
-        )
-        if res.fun < best_t:
-            best_x, best_t = res.x, float(res.fun)
+        x, value, _ = unshaped_duration.minimize(x0, _NM_XATOL, _NM_FATOL, _NM_MAXITER)
+        if value < best_t:
+            best_x, best_t = np.array(x), value
     m_t = float(np.clip(best_x[0], *bezier_profile.M_T_BOUNDS))
     m_p = float(np.clip(best_x[1], *bezier_profile.M_P_BOUNDS))
     return m_t, m_p, min(best_t, upper)

@@ -100,13 +100,38 @@ typedef struct {
 double bz_shortest_shaped(const bz_shaped_problem *problem, double lo, double hi,
                           double first, int *trials);
 
-/* The shaped planner's objective for one joint (shaping._optimize_joint): the shortest
- * unshaped duration of the shape (m_t, m_p) whose fast shaped peaks (refine = 0) fit
- * the limits (v, a, j), searched in (0, eq 14's duration] from min(last, that) (last
- * <= 0: none). */
-double bz_shaped_objective(double m_t, double m_p, double distance, const double limits[3],
-                           int n_impulses, const double *amplitudes, const double *times,
-                           double last, int *trials);
+/* One joint of the shaped planner: its move, limits (v, a, j), shaper and the shape
+ * box (m_t lower, upper, m_p lower, upper); last is the previous answer (0: none),
+ * calls and trials count the objective's calls and the search's trials. */
+typedef struct {
+    double distance;
+    double limits[3];
+    int n_impulses;
+    double amplitudes[BZ_MAX_IMPULSES], times[BZ_MAX_IMPULSES];
+    double bounds[4];
+    double last;
+    long calls, trials;
+} bz_shaped_joint;
+
+/* The shaped planner's objective (shaping._optimize_joint) at the shape x = (m_t, m_p),
+ * clipped to the box: the shortest unshaped duration (s) whose fast shaped peaks
+ * (refine = 0) fit the limits, searched in (0, T_14] (T_14 the shape's eq-14
+ * duration) from min(last, T_14): neighbouring shapes have nearly the same answer.
+ * Updates last, calls and trials. */
+double bz_shaped_objective(bz_shaped_joint *joint, const double x[2]);
+
+/* A function of x (n,) to minimize, given its data. */
+typedef double (*bz_objective_fn)(void *data, const double *x);
+
+#define BZ_NM_MAX_DIM 4
+
+/* Nelder-Mead minimization of f from x (n <= BZ_NM_MAX_DIM), step for step the one of
+ * scipy.optimize.minimize(method="Nelder-Mead") without bounds or adaptation: stops
+ * when the simplex is within xatol of its best vertex in every coordinate and fatol
+ * in value, or after maxiter - 1 iterations. x receives the best vertex, *best its
+ * value. Returns the iterations' count as scipy does (nit), or -1 for a bad n. */
+int bz_nelder_mead(bz_objective_fn f, void *data, int n, double *x, double xatol,
+                   double fatol, int maxiter, double *best);
 
 /* Eq 14's three terms: |D| S1 / v, sqrt(|D| S2 / a), cbrt(|D| S3 / j) (s). */
 void bz_limit_terms(const double peaks[3], double distance, double v, double a, double j,

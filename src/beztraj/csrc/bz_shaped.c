@@ -215,18 +215,114 @@ double bz_shortest_shaped(const bz_shaped_problem *p, double lo, double hi, doub
     return hi;
 }
 
-double bz_shaped_objective(double m_t, double m_p, double distance, const double limits[3],
-                           int n_impulses, const double *amplitudes, const double *times,
-                           double last, int *trials) {
+double bz_shaped_objective(bz_shaped_joint *joint, const double x[2]) {
+    const double m_t = fmin(fmax(x[0], joint->bounds[0]), joint->bounds[1]);
+    const double m_p = fmin(fmax(x[1], joint->bounds[2]), joint->bounds[3]);
     double normalized[3];
     bz_peaks_and_maxima(m_t, m_p, normalized, NULL, 0);
-    const double plain = bz_duration(normalized, distance, limits[0], limits[1], limits[2]);
-    const double dist = fabs(distance);
+    const double *lim = joint->limits;
+    const double plain = bz_duration(normalized, joint->distance, lim[0], lim[1], lim[2]);
+    const double dist = fabs(joint->distance);
     const bz_shaped_problem problem = {1,          &m_t,       &m_p,       &dist,
-                                       limits,     normalized, n_impulses, amplitudes,
-                                       times,      0};
+                                       lim,        normalized, joint->n_impulses,
+                                       joint->amplitudes,      joint->times, 0};
+    /* Neighbouring shapes have nearly the same answer: start from the last one. */
+    const double last = joint->last;
     const double first = last > 0.0 && last < plain ? last : plain;
-    return bz_shortest_shaped(&problem, 0.0, plain, first, trials);
+    int trials = 0;
+    const double found = bz_shortest_shaped(&problem, 0.0, plain, first, &trials);
+    joint->last = found;
+    joint->calls += 1;
+    joint->trials += trials;
+    return found;
+}
+
+/* Sort the simplex by value, stably (numpy's argsort of N + 1 <= 5 values is an
+ * insertion sort). */
+static void sort_simplex(int n, double sim[][BZ_NM_MAX_DIM], double fsim[]) {
+    for (int i = 1; i <= n; ++i) {
+        double f = fsim[i], v[BZ_NM_MAX_DIM];
+        for (int k = 0; k < n; ++k) v[k] = sim[i][k];
+        int j = i;
+        for (; j > 0 && fsim[j - 1] > f; --j) {
+            fsim[j] = fsim[j - 1];
+            for (int k = 0; k < n; ++k) sim[j][k] = sim[j - 1][k];
+        }
+        fsim[j] = f;
+        for (int k = 0; k < n; ++k) sim[j][k] = v[k];
+    }
+}
+
+int bz_nelder_mead(bz_objective_fn f, void *data, int n, double *x, double xatol,
+                   double fatol, int maxiter, double *best) {
+    /* scipy.optimize's Nelder-Mead (adaptive=False, no bounds): reflection 1,
+     * expansion 2, contraction 1/2, shrink 1/2; the initial simplex moves each
+     * coordinate by 5 % (0.00025 if it is 0). */
+    double sim[BZ_NM_MAX_DIM + 1][BZ_NM_MAX_DIM], fsim[BZ_NM_MAX_DIM + 1];
+    double xbar[BZ_NM_MAX_DIM], xr[BZ_NM_MAX_DIM], xt[BZ_NM_MAX_DIM];
+    if (n < 1 || n > BZ_NM_MAX_DIM) return -1;
+    for (int j = 0; j <= n; ++j) {
+        for (int k = 0; k < n; ++k) sim[j][k] = x[k];
+        if (j > 0) sim[j][j - 1] = x[j - 1] != 0.0 ? (1.0 + 0.05) * x[j - 1] : 0.00025;
+    }
+    for (int j = 0; j <= n; ++j) fsim[j] = f(data, sim[j]);
+    sort_simplex(n, sim, fsim);
+    int iterations = 1;
+    while (iterations < maxiter) {
+        double dx = 0.0, df = 0.0;
+        for (int j = 1; j <= n; ++j) {
+            for (int k = 0; k < n; ++k) dx = fmax(dx, fabs(sim[j][k] - sim[0][k]));
+            df = fmax(df, fabs(fsim[0] - fsim[j]));
+        }
+        if (dx <= xatol && df <= fatol) break;
+        for (int k = 0; k < n; ++k) {
+            double total = sim[0][k];
+            for (int j = 1; j < n; ++j) total += sim[j][k];
+            xbar[k] = total / n;
+            xr[k] = 2.0 * xbar[k] - sim[n][k];
+        }
+        const double fxr = f(data, xr);
+        int shrink = 0;
+        if (fxr < fsim[0]) {
+            for (int k = 0; k < n; ++k) xt[k] = 3.0 * xbar[k] - 2.0 * sim[n][k];
+            const double fxe = f(data, xt);
+            const double *keep = fxe < fxr ? xt : xr;
+            for (int k = 0; k < n; ++k) sim[n][k] = keep[k];
+            fsim[n] = fxe < fxr ? fxe : fxr;
+        } else if (fxr < fsim[n - 1]) {
+            for (int k = 0; k < n; ++k) sim[n][k] = xr[k];
+            fsim[n] = fxr;
+        } else if (fxr < fsim[n]) { /* outside contraction */
+            for (int k = 0; k < n; ++k) xt[k] = 1.5 * xbar[k] - 0.5 * sim[n][k];
+            const double fxc = f(data, xt);
+            if (fxc <= fxr) {
+                for (int k = 0; k < n; ++k) sim[n][k] = xt[k];
+                fsim[n] = fxc;
+            } else {
+                shrink = 1;
+            }
+        } else { /* inside contraction */
+            for (int k = 0; k < n; ++k) xt[k] = 0.5 * xbar[k] + 0.5 * sim[n][k];
+            const double fxcc = f(data, xt);
+            if (fxcc < fsim[n]) {
+                for (int k = 0; k < n; ++k) sim[n][k] = xt[k];
+                fsim[n] = fxcc;
+            } else {
+                shrink = 1;
+            }
+        }
+        if (shrink) {
+            for (int j = 1; j <= n; ++j) {
+                for (int k = 0; k < n; ++k) sim[j][k] = sim[0][k] + 0.5 * (sim[j][k] - sim[0][k]);
+                fsim[j] = f(data, sim[j]);
+            }
+        }
+        ++iterations;
+        sort_simplex(n, sim, fsim);
+    }
+    for (int k = 0; k < n; ++k) x[k] = sim[0][k];
+    *best = fsim[0];
+    return iterations;
 }
 
 void bz_shaped_peaks(double m_t, double m_p, double duration, int n_impulses,
