@@ -107,3 +107,29 @@ def test_too_many_impulses_is_refused_naming_the_shaper() -> None:
     with pytest.raises(ValueError, match="^shaper:"):
         unit_shaped_peaks(0.3, 0.4, 1.0, shaper)
     assert issubclass(InputError, ValueError)
+
+
+def test_compiled_nelder_mead_is_scipys_step_for_step() -> None:
+    """The planner's compiled Nelder-Mead against scipy's on the same objective: the
+    same best shape and value to the bit, and the same evaluations and iterations."""
+    from scipy.optimize import minimize
+
+    rng = np.random.default_rng(1330)
+    bounds = ((0.0, 0.75), (0.0, 1.5))
+    for k in range(12):
+        shaper = make_shaper(["zv", "zvd"][k % 2], rng.uniform(0.5, 200.0), rng.uniform(0, 0.1))
+        dist, v, a, j = rng.uniform(0.1, 3.0), rng.uniform(0.5, 10), rng.uniform(0.5, 20), 50.0
+        # Two objectives with the same (empty) history: each remembers its last answer.
+        ours, theirs = (
+            kernel.shaped_objective(dist, [v, a, j], shaper.amplitudes, shaper.times, bounds)
+            for _ in range(2)
+        )
+        x0 = np.array([rng.uniform(0.0, 0.75), rng.uniform(0.0, 1.5)])
+        if k == 0:
+            x0[0] = 0.0  # a zero coordinate: scipy's initial step 0.00025
+        ref = minimize(
+            theirs, x0, method="Nelder-Mead", options={"xatol": 1e-7, "fatol": 1e-11, "maxiter": 300}
+        )
+        x, value, iterations = ours.minimize(x0, 1e-7, 1e-11, 300)
+        assert tuple(ref.x) == x and ref.fun == value
+        assert (ref.nit, ref.nfev) == (iterations, ours.calls)
