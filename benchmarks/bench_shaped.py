@@ -144,7 +144,9 @@ def main() -> None:
             f"p90 {p90 * 1e3:.1f}), {cpu * 1e3:6.1f} ms CPU{target}; {calls} objective "
             f"calls, {trials} search trials ({trials / calls:.2f} per call)"
         )
-    print(f"ZVD, first plan in a fresh interpreter: {first_plan_in_fresh_interpreter() * 1e3:.1f} ms")
+    print(
+        f"ZVD, first plan in a fresh interpreter: {first_plan_in_fresh_interpreter() * 1e3:.1f} ms"
+    )
 
     print("\n# the Table 4 stage (1 joint; docs/vibration.md: 0.99459 s, 1.01211 s)")
     for shaper in ("zv", "zvd"):

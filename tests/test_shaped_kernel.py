@@ -93,8 +93,8 @@ def test_duration_search_is_feasible_and_tight() -> None:
         assert 0.0 < found <= plain and 2 <= trials <= 100
 
         def ratio(duration: float) -> float:
-            unit = unit_shaped_peaks(m_t, m_p, duration, shaper)
-            return float(np.max(dist * unit / limits[:, 0]))
+            unit = unit_shaped_peaks(m_t, m_p, duration, shaper)  # noqa: B023 (used at once)
+            return float(np.max(dist * unit / limits[:, 0]))  # noqa: B023
 
         assert ratio(found) <= 1.0
         # (The shaped peaks are not monotone in T everywhere, but they are near the
@@ -128,7 +128,10 @@ def test_compiled_nelder_mead_is_scipys_step_for_step() -> None:
         if k == 0:
             x0[0] = 0.0  # a zero coordinate: scipy's initial step 0.00025
         ref = minimize(
-            theirs, x0, method="Nelder-Mead", options={"xatol": 1e-7, "fatol": 1e-11, "maxiter": 300}
+            theirs,
+            x0,
+            method="Nelder-Mead",
+            options={"xatol": 1e-7, "fatol": 1e-11, "maxiter": 300},
         )
         x, value, iterations = ours.minimize(x0, 1e-7, 1e-11, 300)
         assert tuple(ref.x) == x and ref.fun == value

@@ -27,6 +27,7 @@ def shaped_peaks(
     n_samples: int,
     out: _F,
 ) -> None: ...
+
 MAX_IMPULSES: int
 
 def unit_shaped_peaks(

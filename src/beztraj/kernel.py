@@ -259,7 +259,7 @@ def shortest_shaped_duration(
     mt, mp, dist = _flat(m_t), _flat(m_p), np.abs(_flat(distance))
     lim = np.ascontiguousarray(np.asarray(limits, dtype=np.float64).reshape(3, -1).T)
     known = np.ascontiguousarray(normalized_peaks(mt, mp).T)
-    return _ckernel.shortest_shaped(  # type: ignore[no-any-return]
+    return _ckernel.shortest_shaped(
         mt, mp, dist, lim, known, _flat(amplitudes), _flat(times), bool(refine),
         float(bracket[0]), float(bracket[1]), float(first),
     )  # fmt: skip
