@@ -35,23 +35,28 @@ typedef struct {
     double delay[BZ_MAX_IMPULSES];
 } shaped_piece;
 
-/* Derivatives 0..5 of the piece's sum at x. Each copy's argument is clamped to its
- * support [0, 1], where it rests at the ends: orders 0-3 are exact there (eq 12:
- * s = 0 or 1, no velocity, acceleration or jerk), orders 4, 5 the one-sided limits
- * from inside the piece. */
-static void eval_piece(const void *data, double x, double out[6]) {
-    const shaped_piece *piece = data;
-    for (int r = 0; r <= MAX_ORDER; ++r) out[r] = 0.0;
+/* Derivatives 0..max_order of the piece's sum at x (out has 6 slots). Each copy's
+ * argument is clamped to its support [0, 1], where it rests at the ends: orders 0-3
+ * are exact there (eq 12: s = 0 or 1, no velocity, acceleration or jerk), orders 4,
+ * 5 the one-sided limits from inside the piece. */
+static inline void eval_piece_to(const shaped_piece *piece, double x, int max_order,
+                                 double out[6]) {
+    for (int r = 0; r <= max_order; ++r) out[r] = 0.0;
     for (int k = 0; k < piece->n; ++k) {
         double d[6];
         const double arg = fmin(fmax(x - piece->delay[k], 0.0), 1.0);
-        shape_eval(piece->rows, arg, d);
+        shape_eval_to(piece->rows, arg, max_order, d);
         if (arg <= 0.0 || arg >= 1.0) {
             d[0] = arg <= 0.0 ? 0.0 : 1.0;
             d[1] = d[2] = d[3] = 0.0;
         }
-        for (int r = 0; r <= MAX_ORDER; ++r) out[r] += piece->weight[k] * d[r];
+        for (int r = 0; r <= max_order; ++r) out[r] += piece->weight[k] * d[r];
     }
+}
+
+/* All orders 0..5, as a bz_eval_fn (for refine_maximum). */
+static void eval_piece(const void *data, double x, double out[6]) {
+    eval_piece_to(data, x, MAX_ORDER, out);
 }
 
 /* The local maxima of |f^(r)|, r = 1..3, on one piece [lo, lo + width] of cells
@@ -63,7 +68,7 @@ static void piece_peaks(const shaped_piece *piece, double lo, double width, int 
     for (int g = 0; g <= cells; ++g) {
         double d[6];
         x[g] = lo + width * ((double)g / (double)cells);
-        eval_piece(piece, x[g], d);
+        eval_piece_to(piece, x[g], 4, d);
         for (int r = 0; r < 3; ++r) {
             slope[r][g] = d[r + 1] < 0.0 ? -d[r + 2] : d[r + 2];
             if (fabs(d[r + 1]) > peaks[r]) peaks[r] = fabs(d[r + 1]);
@@ -84,11 +89,11 @@ static void piece_peaks(const shaped_piece *piece, double lo, double width, int 
                 /* One Newton step on f^(r+1) = 0 from the secant estimate (quadratic
                  * convergence): a lower bound close to the supremum. */
                 double d[6];
-                eval_piece(piece, start, d);
+                eval_piece_to(piece, start, 5, d);
                 const double trial = start - d[r + 2] / d[r + 3];
                 const double newton = isnan(trial) ? start : fmin(fmax(trial, a), b);
                 best = fabs(d[r + 1]);
-                eval_piece(piece, newton, d);
+                eval_piece_to(piece, newton, 3, d);
                 if (fabs(d[r + 1]) > best) best = fabs(d[r + 1]);
             }
             if (best > peaks[r]) peaks[r] = best;
