@@ -208,9 +208,10 @@ double bz_shortest_shaped(const bz_shaped_problem *p, double lo, double hi, doub
         prev_x = x;
         prev_phi = phi;
         have_prev = 1;
-        /* A proposal at hi itself (phi = 0: exactly at the binding limit) is tried just
-         * below it by the clamp, which ends the search if that is infeasible. */
-        if (step >= FIXED_POINT_STEPS || !(lo < proposal && proposal <= hi))
+        /* A proposal at a bracket end itself (phi = 0: the binding ratio is 1 to
+         * rounding, at a feasible or an infeasible trial) is tried just inside it by
+         * the clamp, which ends the search if the other side is met there. */
+        if (step >= FIXED_POINT_STEPS || !(lo <= proposal && proposal <= hi))
             proposal = lo > 0.0 ? sqrt(lo * hi) : 0.5 * hi;
         /* Never closer than the tolerance to a bracket end, so the bracket shrinks. */
         duration = fmin(fmax(proposal, lo * (1.0 + 0.5 * SEARCH_RTOL)),
