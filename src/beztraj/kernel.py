@@ -224,8 +224,9 @@ def shortest_shaped_duration(
     trial the root stretch ``T exp(phi)`` (exact when the shaped peaks scale like the
     unshaped ones, ``T**-r``; velocity-limited shaped moves do not, as the impulses
     spread a longer move less); a trial outside the bracket is replaced by its
-    geometric middle, and after 20 trials only the middle is taken, so the bracket
-    always shrinks.
+    geometric middle, one at a bracket end (``phi = 0``: the binding ratio is 1 to
+    rounding) is tried just inside it, and after 20 trials only the middle is
+    taken, so the bracket always shrinks.
 
     Parameters
     ----------

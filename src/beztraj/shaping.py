@@ -29,7 +29,10 @@ local maximum is refined by golden-section search (:func:`certified_suprema`).
 unshaped motion may be faster than eq 14 allows before shaping. It minimizes
 ``T_u + t_last`` over ``(m_t, m_p, T_u)`` subject to the shaped peaks being within
 the limits, then certifies the synchronized result by a final correction that
-converges whichever limit binds (:func:`_certified_shaped`).
+converges whichever limit binds (:func:`_certified_shaped`). The shaped peaks, the
+duration search and the shape search (a grid and Nelder-Mead) are compiled
+(:mod:`beztraj.kernel`, ``csrc/bz_shaped.c``): a 2-joint shaped plan takes tens of
+milliseconds (``benchmarks/bench_shaped.py``).
 """
 
 from __future__ import annotations

@@ -90,12 +90,14 @@ typedef struct {
 } bz_shaped_problem;
 
 /* Shrink a bracket (lo, hi] of unshaped durations (s) onto the shortest feasible one
- * met (shaping.shortest_feasible): T is feasible when every shaped peak / limit is
+ * met (the shaped planner's one duration search: its objective and its final
+ * certified correction): T is feasible when every shaped peak / limit is
  * <= 1. On entry hi is feasible and lo >= 0 infeasible or not of interest; first is the
  * first trial. Each later trial is a secant step on phi(ln T) = ln max_r ratio_r^(1/r)
  * through the last two trials, or with one trial the root stretch T exp(phi); a trial
  * outside the bracket is replaced by its geometric middle (or hi / 2 while lo = 0),
- * and after 20 trials only the middle is taken. Returns hi once hi <= lo (1 + 1e-12),
+ * one at a bracket end (phi = 0) is tried just inside it, and after 20 trials only
+ * the middle is taken; no trial is closer than 1e-12 / 2 to a bracket end. Returns hi once hi <= lo (1 + 1e-12),
  * after at most 100 trials; *trials (if not NULL) their count. */
 double bz_shortest_shaped(const bz_shaped_problem *problem, double lo, double hi,
                           double first, int *trials);
