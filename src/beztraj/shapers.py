@@ -187,7 +187,11 @@ def certified_suprema(motion: Motion, cuts: FloatArray) -> FloatArray:
     values = np.abs(np.stack([qd, qdd, qddd]))  # (3, pieces, samples, n_dof)
     best = values.max(axis=(1, 2))
     mid = values[:, :, 1:-1, :]
-    is_max = (mid >= values[:, :, :-2, :]) & (mid >= values[:, :, 2:, :]) & (mid > 0.0)
+    left, right = values[:, :, :-2, :], values[:, :, 2:, :]
+    # A sample equal to both neighbours lies on a plateau (a piece where the
+    # derivative is constant, as the jerk of an S-curve): its value is attained and
+    # sampled already, so only the plateau's ends are refined.
+    is_max = (mid >= left) & (mid >= right) & ((mid > left) | (mid > right)) & (mid > 0.0)
     order, piece, sample, joint = np.nonzero(is_max)
     if order.size:
         lo = t[piece, sample]
