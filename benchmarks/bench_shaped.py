@@ -11,7 +11,7 @@ and CPU time of this process, with p10 / p90 of the wall time):
    calls and the duration search's trials per plan, and the first such plan in a
    fresh interpreter (import excluded);
 2. the Table 4 stage (1 joint), ZV and ZVD, with the shaped durations printed to the
-   digits docs/vibration.md gives (0.99459 s, 1.01211 s);
+   digits docs/vibration.md gives (0.99459 s, 1.01210 s);
 3. the wall time of ``beztraj vibration`` (a fresh process each run, median), and
    the share of its Bezier ZV / ZVD rows (``plan_shaped`` and the 1-s shaped copies).
 
@@ -148,7 +148,7 @@ def main() -> None:
         f"ZVD, first plan in a fresh interpreter: {first_plan_in_fresh_interpreter() * 1e3:.1f} ms"
     )
 
-    print("\n# the Table 4 stage (1 joint; docs/vibration.md: 0.99459 s, 1.01211 s)")
+    print("\n# the Table 4 stage (1 joint; docs/vibration.md: 0.99459 s, 1.01210 s)")
     for shaper in ("zv", "zvd"):
         m = plan_shaped(*TABLE4, shaper=shaper, **MODE)  # type: ignore[arg-type]
         wall, _, _, cpu = timed(
