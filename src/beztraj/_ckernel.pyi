@@ -29,6 +29,7 @@ def shaped_peaks(
 ) -> None: ...
 
 MAX_IMPULSES: int
+SHAPED_SEARCH_RTOL: float
 
 def unit_shaped_peaks(
     m_t: float,

@@ -54,6 +54,7 @@ cdef extern from "bz_kernel.h" nogil:
                          int n_samples, double *out)
     double BZ_REACHED_RTOL
     int BZ_MAX_IMPULSES
+    double BZ_SHAPED_SEARCH_RTOL
     int bz_unit_shaped_peaks(double m_t, double m_p, double duration, int n_impulses,
                              const double *amplitudes, const double *times,
                              const double *normalized, int refine, double *out)
@@ -99,6 +100,7 @@ DURATION_ROUND_UP = BZ_DURATION_ROUND_UP
 MAX_PIECES = BZ_MAX_PIECES
 REACHED_RTOL = BZ_REACHED_RTOL
 MAX_IMPULSES = BZ_MAX_IMPULSES
+SHAPED_SEARCH_RTOL = BZ_SHAPED_SEARCH_RTOL
 
 
 def normalized_peaks(const double[::1] m_t, const double[::1] m_p, double[:, ::1] out):

@@ -25,6 +25,7 @@ except ImportError as exc:  # pragma: no cover - only without a build
 
 __all__ = [
     "DURATION_ROUND_UP",
+    "SHAPED_SEARCH_RTOL",
     "cbrt",
     "duration_from_peaks",
     "limit_terms",
@@ -41,6 +42,9 @@ FloatArray = NDArray[np.float64]
 #: Durations are rounded up by this factor (about 45 ulp) so that peaks recomputed
 #: from them, ``|D| S_r / T**r``, never exceed a limit through rounding alone.
 DURATION_ROUND_UP: float = _ckernel.DURATION_ROUND_UP
+#: The shaped duration search (:func:`shortest_shaped_duration`) stops when its
+#: feasible/infeasible bracket is this tight (relative).
+SHAPED_SEARCH_RTOL: float = _ckernel.SHAPED_SEARCH_RTOL
 
 
 def _flat(x: ArrayLike) -> FloatArray:
@@ -246,8 +250,9 @@ def shortest_shaped_duration(
     Returns
     -------
     tuple of (float, int)
-        ``hi`` once it is within ``1e-12`` (relative) of ``lo`` (feasible, and no
-        more than that above an infeasible duration), s; and the trials made (<= 100).
+        ``hi`` once it is within :data:`SHAPED_SEARCH_RTOL` (``1e-12``, relative)
+        of ``lo`` (feasible, and no more than that above an infeasible duration),
+        s; and the trials made (<= 100).
 
     Examples
     --------

@@ -280,8 +280,8 @@ class ShapedTrajectory(WrappedMotion):
 # ----------------------------------------------------------------- re-optimization
 
 #: The duration search stops when its feasible/infeasible bracket is this tight
-#: (relative): far below the 6 digits any table prints (the C search's SEARCH_RTOL).
-_SEARCH_RTOL = 1e-12
+#: (relative): far below the 6 digits any table prints.
+_SEARCH_RTOL = kernel.SHAPED_SEARCH_RTOL
 #: Nelder-Mead's stop: the simplex within this of its best shape (m_t, m_p) ...
 _NM_XATOL = 1e-7
 #: ... and of its best unshaped duration, s; or after this many iterations.

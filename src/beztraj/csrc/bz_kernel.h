@@ -59,6 +59,10 @@ void bz_shaped_peaks(double m_t, double m_p, double duration, int n_impulses,
                      const double *amplitudes, const double *times, double stop, int n_samples,
                      double out[3]);
 
+/* The shaped duration search stops when its bracket is this tight (relative): far
+ * below the 6 digits any table prints. */
+#define BZ_SHAPED_SEARCH_RTOL 1e-12
+
 /* Impulses of one shaper at most (ZV has 2, ZVD 3). */
 #define BZ_MAX_IMPULSES 16
 

@@ -22,10 +22,10 @@
 /* A piece lies inside one copy's support [d_i, d_i + 1], so it has at most this many
  * cells. */
 #define MAX_CELLS CELLS_PER_UNIT
-/* The search stops when its bracket is this tight (relative; shaping._SEARCH_RTOL),
- * and takes root-stretch and secant steps this many times before it only bisects,
- * for at most this many bisections more. */
-#define SEARCH_RTOL 1e-12
+/* The search stops when its bracket is this tight (relative), and takes root-stretch
+ * and secant steps this many times before it only bisects, for at most this many
+ * bisections more. */
+#define SEARCH_RTOL BZ_SHAPED_SEARCH_RTOL
 #define FIXED_POINT_STEPS 20
 #define BISECTION_STEPS 80
 
