@@ -116,9 +116,10 @@ class Case:
 
 def _plan_bezier(problem: Problem, case: Case, rng: np.random.Generator) -> Any:
     if case.shaper is not None:
-        # A mode between a tenth and ten times the move's own frequency scale.
+        # A mode between a tenth and ten times the move's own frequency scale (a
+        # move that stays at rest has none: 1 rad/s, inside the valid range).
         plain = beztraj.plan(*problem)
-        scale = 2.0 * math.pi / max(plain.duration, 1e-300)
+        scale = 2.0 * math.pi / plain.duration if plain.duration > 0.0 else 1.0
         omega = scale * 10.0 ** rng.uniform(-1.0, 1.0)
         return beztraj.plan(
             *problem,
