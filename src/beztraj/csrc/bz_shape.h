@@ -33,12 +33,12 @@ static inline double horner5(const double *p, double x) {
     return (((p[4] * x + p[3]) * x + p[2]) * x + p[1]) * x + p[0];
 }
 
-/* Position and derivatives 0..max_order at t (eq 11 and Faa di Bruno; out has 6
- * slots, those above max_order untouched). Inlined with a constant max_order, the
- * orders not asked for cost nothing; each one asked for is the same arithmetic
- * whatever max_order is. */
-static inline void shape_eval_to(const shape_rows *rows, double t, int max_order,
-                                 double out[6]) {
+/* Derivatives lowest..highest (0 the position, <= 5) at t (eq 11 and Faa di Bruno;
+ * out has 6 slots, the others untouched). Inlined with constant orders, those not
+ * asked for cost nothing; each one asked for is the same arithmetic whatever the
+ * range is. */
+static inline void shape_eval_range(const shape_rows *rows, double t, int lowest,
+                                    int highest, double out[6]) {
     const double tau = t - 0.5, tau2 = tau * tau;
     const double u1 = rows->t1 + 3.0 * rows->t3 * tau2;
     const double u2 = 6.0 * rows->t3 * tau;
@@ -51,14 +51,14 @@ static inline void shape_eval_to(const shape_rows *rows, double t, int max_order
     const double s2 = w * (((p2[4] * w2 + p2[3]) * w2 + p2[2]) * w2 + p2[1]);
     const double s3 = ((p3[4] * w2 + p3[3]) * w2 + p3[2]) * w2 + p3[1];
     const double u1_2 = u1 * u1, u1_3 = u1_2 * u1, u1u2 = u1 * u2, u2_2 = u2 * u2;
-    out[0] = 0.5 + w * horner5(p0, w2);
+    if (lowest <= 0) out[0] = 0.5 + w * horner5(p0, w2);
     out[1] = s1 * u1;
     out[2] = s2 * u1_2 + s1 * u2;
     out[3] = s3 * u1_3 + 3.0 * s2 * u1u2 + s1 * u3;
-    if (max_order < 4) return;
+    if (highest < 4) return;
     const double s4 = w * ((p4[4] * w2 + p4[3]) * w2 + p4[2]);
     out[4] = s4 * (u1_2 * u1_2) + 6.0 * s3 * (u1_2 * u2) + s2 * (4.0 * u1 * u3 + 3.0 * u2_2);
-    if (max_order < 5) return;
+    if (highest < 5) return;
     const double s5 = (p5[4] * w2 + p5[3]) * w2 + p5[2];
     out[5] = s5 * (u1_3 * u1_2) + 10.0 * s4 * (u1_3 * u2) +
              s3 * (10.0 * u1_2 * u3 + 15.0 * u1u2 * u2) + s2 * (10.0 * u2 * u3);
@@ -66,7 +66,7 @@ static inline void shape_eval_to(const shape_rows *rows, double t, int max_order
 
 /* Position and derivatives 0..5 at t. */
 static inline void shape_eval(const shape_rows *rows, double t, double out[6]) {
-    shape_eval_to(rows, t, MAX_ORDER, out);
+    shape_eval_range(rows, t, 0, MAX_ORDER, out);
 }
 
 /* A smooth function's derivatives 0..5 at x (6 slots), given its data. */

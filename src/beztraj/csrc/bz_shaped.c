@@ -37,26 +37,30 @@ typedef struct {
     double delay[BZ_MAX_IMPULSES];
 } shaped_piece;
 
-/* Derivatives 0..max_order of the piece's sum at x (out has 6 slots). Each copy's
- * argument is clamped to its support [0, 1], where it rests at the ends: orders 0-3
- * are exact there (eq 12: s = 0 or 1, no velocity, acceleration or jerk), orders 4,
- * 5 the one-sided limits from inside the piece. */
-static inline void eval_piece_to(const shaped_piece *piece, double x, int max_order,
+/* Derivatives 1..highest of one copy, s(u(x - delay)), at x. Its argument is clamped
+ * to its support [0, 1], where it rests at the ends: orders 1-3 are exact there
+ * (eq 12: no velocity, acceleration or jerk), orders 4, 5 the one-sided limits from
+ * inside the piece. */
+static inline void copy_derivatives(const shape_rows *rows, double x, double delay,
+                                    int highest, double d[6]) {
+    const double arg = fmin(fmax(x - delay, 0.0), 1.0);
+    shape_eval_range(rows, arg, 1, highest, d);
+    if (arg <= 0.0 || arg >= 1.0) d[1] = d[2] = d[3] = 0.0;
+}
+
+/* Derivatives 1..highest of the piece's sum at x, in copy order (out has 6 slots;
+ * out[0], the position, is not computed: 0). */
+static inline void eval_piece_to(const shaped_piece *piece, double x, int highest,
                                  double out[6]) {
-    for (int r = 0; r <= max_order; ++r) out[r] = 0.0;
+    for (int r = 0; r <= highest; ++r) out[r] = 0.0;
     for (int k = 0; k < piece->n; ++k) {
         double d[6];
-        const double arg = fmin(fmax(x - piece->delay[k], 0.0), 1.0);
-        shape_eval_to(piece->rows, arg, max_order, d);
-        if (arg <= 0.0 || arg >= 1.0) {
-            d[0] = arg <= 0.0 ? 0.0 : 1.0;
-            d[1] = d[2] = d[3] = 0.0;
-        }
-        for (int r = 0; r <= max_order; ++r) out[r] += piece->weight[k] * d[r];
+        copy_derivatives(piece->rows, x, piece->delay[k], highest, d);
+        for (int r = 1; r <= highest; ++r) out[r] += piece->weight[k] * d[r];
     }
 }
 
-/* All orders 0..5, as a bz_eval_fn (for refine_maximum). */
+/* Orders 1..5, as a bz_eval_fn (for refine_maximum, which reads orders >= 1). */
 static void eval_piece(const void *data, double x, double out[6]) {
     eval_piece_to(data, x, MAX_ORDER, out);
 }
@@ -66,14 +70,25 @@ static void eval_piece(const void *data, double x, double out[6]) {
  * <= 0 at its end) refined; peaks[r - 1] takes the largest. */
 static void piece_peaks(const shaped_piece *piece, double lo, double width, int cells,
                         int refine, double peaks[3]) {
-    double x[MAX_CELLS + 1], slope[3][MAX_CELLS + 1];
+    double x[MAX_CELLS + 1], slope[3][MAX_CELLS + 1], sum[4][MAX_CELLS + 1];
     for (int g = 0; g <= cells; ++g) {
-        double d[6];
         x[g] = lo + width * ((double)g / (double)cells);
-        eval_piece_to(piece, x[g], 4, d);
+        sum[0][g] = sum[1][g] = sum[2][g] = sum[3][g] = 0.0;
+    }
+    /* Orders 1-4 on the grid, copy by copy (independent points, so the evaluations
+     * overlap), each point's sum in copy order as eval_piece_to adds them. */
+    for (int k = 0; k < piece->n; ++k) {
+        const double weight = piece->weight[k];
+        for (int g = 0; g <= cells; ++g) {
+            double d[6];
+            copy_derivatives(piece->rows, x[g], piece->delay[k], 4, d);
+            for (int r = 0; r < 4; ++r) sum[r][g] += weight * d[r + 1];
+        }
+    }
+    for (int g = 0; g <= cells; ++g) {
         for (int r = 0; r < 3; ++r) {
-            slope[r][g] = d[r + 1] < 0.0 ? -d[r + 2] : d[r + 2];
-            if (fabs(d[r + 1]) > peaks[r]) peaks[r] = fabs(d[r + 1]);
+            slope[r][g] = sum[r][g] < 0.0 ? -sum[r + 1][g] : sum[r + 1][g];
+            if (fabs(sum[r][g]) > peaks[r]) peaks[r] = fabs(sum[r][g]);
         }
     }
     for (int r = 0; r < 3; ++r) {
