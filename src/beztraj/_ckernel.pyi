@@ -27,6 +27,47 @@ def shaped_peaks(
     n_samples: int,
     out: _F,
 ) -> None: ...
+
+MAX_IMPULSES: int
+SHAPED_SEARCH_RTOL: float
+
+def unit_shaped_peaks(
+    m_t: float,
+    m_p: float,
+    duration: float,
+    amplitudes: _F,
+    times: _F,
+    normalized: _F,
+    refine: bool,
+    out: _F,
+) -> None: ...
+def shortest_shaped(
+    m_t: _F,
+    m_p: _F,
+    distance: _F,
+    limits: _F,
+    normalized: _F,
+    amplitudes: _F,
+    times: _F,
+    refine: bool,
+    lo: float,
+    hi: float,
+    first: float,
+) -> tuple[float, int]: ...
+
+class ShapedObjective:
+    @property
+    def calls(self) -> int: ...
+    @property
+    def trials(self) -> int: ...
+    def __init__(
+        self, distance: float, limits: _F, amplitudes: _F, times: _F, bounds: _F
+    ) -> None: ...
+    def __call__(self, x: _F) -> float: ...
+    def minimize(
+        self, x0: _F, xatol: float, fatol: float, maxiter: int
+    ) -> tuple[tuple[float, float], float, int]: ...
+
 def cbrt(x: _F, out: _F) -> None: ...
 
 class ExactSolver:
