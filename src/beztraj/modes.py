@@ -15,6 +15,16 @@ duration ``T`` the mode rings freely with the amplitude
 
 its *residual*; the peak-to-peak of the free ringing is at most ``2 R``.
 
+A :class:`Mode` is the one description of a mode everywhere: the optimal planner's
+``modes=``, the ZV/ZVD shapers (:func:`beztraj.shapers.make_shaper`), the flexible
+base of the simulation (:class:`beztraj.vibration.FlexibleBase` holds one) and the
+CLI's ``--mode``, ``--natural-frequency``, ``--damping``/``--damping-ratio`` all build
+one, so one validation and one numerical range serve them all
+(docs/numerical_range.md): ``natural_frequency`` in
+:data:`~beztraj.option_ranges.NATURAL_FREQUENCY_RANGE` (``[1e-30, 1e30]`` rad/s),
+``damping_ratio`` in ``[0, DAMPING_RATIO_MAX]`` (``[0, 0.99]``), ``tolerance`` in
+``[0, 0.5)``.
+
 ``tolerance`` ``tau`` says the frequency is only known to ``+-tau``: a planner must
 then keep the residual small over the whole band ``[(1 - tau) omega, (1 + tau) omega]``
 (same damping ratio), not only at ``omega``. A nominal mode (``tolerance == 0``)
@@ -40,6 +50,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from beztraj.errors import InputError
+from beztraj.option_ranges import DAMPING_RATIO_MAX, NATURAL_FREQUENCY_RANGE
 
 __all__ = ["DEFAULT_RESIDUAL_RATIO", "Mode", "as_modes"]
 
@@ -68,9 +79,10 @@ class Mode:
     Parameters
     ----------
     natural_frequency : float
-        Undamped angular frequency :math:`\omega`, rad/s, finite and ``> 0``.
+        Undamped angular frequency :math:`\omega`, rad/s, in
+        :data:`~beztraj.option_ranges.NATURAL_FREQUENCY_RANGE` (``[1e-30, 1e30]``).
     damping_ratio : float
-        :math:`\xi`, dimensionless, ``0 <= xi < 1``.
+        :math:`\xi`, dimensionless, ``0 <= xi <= DAMPING_RATIO_MAX`` (0.99).
     tolerance : float
         Relative uncertainty of the frequency, ``0 <= tau < 0.5``: the residual is
         bounded over ``[(1 - tau) omega, (1 + tau) omega]``. 0: zero residual at
@@ -88,10 +100,10 @@ class Mode:
     >>> m = Mode(150.8, 0.03, tolerance=0.1)
     >>> round(m.damped_frequency, 3), [round(w, 6) for w in m.band]
     (150.732, [135.72, 165.88])
-    >>> Mode(-1.0)
+    >>> Mode(-1.0)  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
-    beztraj.errors.InputError: natural_frequency: must be a finite number > 0, got -1.0
+    beztraj.errors.InputError: natural_frequency: must be in [1e-30, 1e+30] rad/s ...
     """
 
     natural_frequency: float
@@ -103,11 +115,18 @@ class Mode:
     def __post_init__(self) -> None:
         set_ = object.__setattr__
         w = _number("natural_frequency", self.natural_frequency)
-        if not math.isfinite(w) or w <= 0.0:
-            raise InputError(f"natural_frequency: must be a finite number > 0, got {w!r}")
+        low, high = NATURAL_FREQUENCY_RANGE
+        if not (low <= w <= high):  # also refuses nan and inf
+            raise InputError(
+                f"natural_frequency: must be in [{low:g}, {high:g}] rad/s "
+                f"(certified numerical range), got {w!r}"
+            )
         xi = _number("damping_ratio", self.damping_ratio)
-        if not (0.0 <= xi < 1.0):
-            raise InputError(f"damping_ratio: must be in [0, 1), got {xi!r}")
+        if not (0.0 <= xi <= DAMPING_RATIO_MAX):
+            raise InputError(
+                f"damping_ratio: must be in [0, {DAMPING_RATIO_MAX:g}] "
+                f"(underdamped; certified numerical range), got {xi!r}"
+            )
         tol = _number("tolerance", self.tolerance)
         if not (0.0 <= tol < MAX_TOLERANCE):
             raise InputError(f"tolerance: must be in [0, {MAX_TOLERANCE:g}), got {tol!r}")
@@ -138,6 +157,11 @@ class Mode:
     def damped_frequency(self) -> float:
         r""":math:`\omega_d = \omega\sqrt{1 - \xi^2}`, rad/s."""
         return self.natural_frequency * math.sqrt(1.0 - self.damping_ratio**2)
+
+    @property
+    def damped_period(self) -> float:
+        r""":math:`2\pi / \omega_d`, s."""
+        return 2.0 * math.pi / self.damped_frequency
 
     @property
     def pole(self) -> complex:

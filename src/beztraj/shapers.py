@@ -27,6 +27,7 @@ from numpy.typing import NDArray
 from beztraj import bezier_profile, kernel
 from beztraj._types import FloatArray
 from beztraj.errors import InputError
+from beztraj.modes import Mode
 from beztraj.motion import Motion
 
 __all__ = [
@@ -84,23 +85,33 @@ class Shaper:
     damping_ratio: float
 
     @property
+    def mode(self) -> Mode:
+        """The nominal mode the shaper is designed for."""
+        return Mode(self.natural_frequency, self.damping_ratio)
+
+    @property
     def delay(self) -> float:
         """Duration added to the motion, s (the last impulse time)."""
         return self.times[-1]
 
 
-def make_shaper(name: str, natural_frequency: float, damping_ratio: float = 0.0) -> Shaper:
+def make_shaper(
+    name: str, natural_frequency: float | Mode, damping_ratio: float | None = None
+) -> Shaper:
     r"""Build the ZV or ZVD shaper for the mode :math:`(\omega_n, \xi)` (Singer & Seering 1990).
 
     Parameters
     ----------
     name : {"zv", "zvd"}
         Shaper type.
-    natural_frequency : float
-        :math:`\omega_n`, rad/s, in
-        :data:`beztraj.vibration.NATURAL_FREQUENCY_RANGE` (``[1e-30, 1e30]``).
-    damping_ratio : float
-        :math:`\xi`, ``0 <= xi <= 0.99`` (:data:`beztraj.vibration.DAMPING_RATIO_MAX`).
+    natural_frequency : Mode or float
+        The mode (a nominal :class:`~beztraj.modes.Mode`: tolerance 0, every joint),
+        or its :math:`\omega_n`, rad/s: the number form builds
+        ``Mode(natural_frequency, damping_ratio)``, whose validation (one range for
+        every use of a mode, docs/numerical_range.md) applies either way:
+        :math:`\omega_n` in ``[1e-30, 1e30]`` rad/s, :math:`\xi` in ``[0, 0.99]``.
+    damping_ratio : float, optional
+        :math:`\xi` with a number ``natural_frequency`` (default 0); not with a Mode.
 
     Returns
     -------
@@ -113,12 +124,22 @@ def make_shaper(name: str, natural_frequency: float, damping_ratio: float = 0.0)
     ((0.5, 0.5), (0.0, 0.5))
     >>> sum(make_shaper("zvd", 150.8, 0.03).amplitudes)
     1.0
+    >>> make_shaper("zvd", Mode(150.8, 0.03)) == make_shaper("zvd", 150.8, 0.03)
+    True
     """
-    from beztraj.vibration import FlexibleBase  # validation only
-
     if name not in SHAPER_NAMES:
         raise InputError(f"shaper: must be one of {', '.join(SHAPER_NAMES)}, got {name!r}")
-    mode = FlexibleBase(1.0, natural_frequency, damping_ratio)  # validates both numbers
+    if isinstance(natural_frequency, Mode):
+        mode = natural_frequency
+        if damping_ratio is not None:
+            raise InputError("damping_ratio: give the mode once (a Mode or the two numbers)")
+        if not mode.is_nominal or mode.joints is not None:
+            raise InputError(
+                "mode: a ZV/ZVD shaper takes a nominal mode for every joint "
+                "(no tolerance, no joints)"
+            )
+    else:
+        mode = Mode(natural_frequency, 0.0 if damping_ratio is None else damping_ratio)
     xi = mode.damping_ratio
     k = math.exp(-xi * math.pi / math.sqrt(1.0 - xi * xi))
     half = mode.damped_period / 2.0

@@ -39,6 +39,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from beztraj._types import FloatArray
 from beztraj.errors import InputError
+from beztraj.modes import Mode
 from beztraj.motion import Motion
 from beztraj.option_ranges import (
     DAMPING_RATIO_MAX,
@@ -80,38 +81,30 @@ _PHI_SERIES_TERMS = 20
 _MAX_SAMPLES = 20_000_000
 
 
-def _finite_number(
-    name: str,
-    value: object,
-    *,
-    lower: float,
-    upper: float = math.inf,
-    lower_open: bool = True,
-    upper_open: bool = False,
-) -> float:
-    """Validate a real number in an interval; returns it as float."""
+def _finite_number(name: str, value: object, *, lower: float, upper: float = math.inf) -> float:
+    """Validate a real number in ``(lower, upper]``; returns it as float."""
     if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
         raise InputError(f"{name}: must be a number, got {type(value).__name__}")
     out = float(value)
-    low_ok = out > lower if lower_open else out >= lower
-    up_ok = out < upper if upper_open else out <= upper
-    if not math.isfinite(out) or not low_ok or not up_ok:
-        lo = "(" if lower_open else "["
-        hi = ")" if upper_open else "]"
-        raise InputError(
-            f"{name}: must be a finite number in {lo}{lower:g}, {upper:g}{hi}, got {out!r}"
-        )
+    if not math.isfinite(out) or not lower < out <= upper:
+        raise InputError(f"{name}: must be a finite number in ({lower:g}, {upper:g}], got {out!r}")
     return out
 
 
 @dataclass(frozen=True)
 class FlexibleBase:
-    r"""The flexible base of eq 21-22: mass ratio, natural frequency, damping ratio.
+    r"""The flexible base of eq 21-22: a mass ratio and a :class:`~beztraj.modes.Mode`.
+
+    The base's mode (natural frequency and damping ratio) is a
+    :class:`~beztraj.modes.Mode`, validated by it (one range for every use of a mode,
+    docs/numerical_range.md); :attr:`mode` holds it. Build from a mode with
+    :meth:`from_mode`.
 
     Parameters
     ----------
     mass_ratio : float
-        :math:`m_2 / m_1`, moving mass over base mass, dimensionless, ``> 0``.
+        :math:`m_2 / m_1`, moving mass over base mass, dimensionless, in
+        :data:`MASS_RATIO_RANGE`.
     natural_frequency : float
         Undamped angular natural frequency :math:`\omega_n`, rad/s, in
         :data:`NATURAL_FREQUENCY_RANGE`.
@@ -125,47 +118,47 @@ class FlexibleBase:
     24.001
     >>> round(base.damped_period, 6)
     0.041684
+    >>> FlexibleBase.from_mode(Mode(150.8, 0.03)) == base
+    True
     """
 
     mass_ratio: float = 0.1
     natural_frequency: float = 150.8
     damping_ratio: float = 0.03
+    #: The base's mode (derived from the two numbers above; a nominal Mode).
+    mode: Mode = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         set_ = object.__setattr__
-        for name, (lo, hi) in (
-            ("mass_ratio", MASS_RATIO_RANGE),
-            ("natural_frequency", NATURAL_FREQUENCY_RANGE),
-        ):
-            value = _finite_number(name, getattr(self, name), lower=0.0)
-            set_(self, name, check_in_range(name, value, lo, hi))
-        set_(
-            self,
-            "damping_ratio",
-            _finite_number(
-                "damping_ratio",
-                self.damping_ratio,
-                lower=0.0,
-                upper=DAMPING_RATIO_MAX,
-                lower_open=False,
-                upper_open=False,
-            ),
-        )
+        low, high = MASS_RATIO_RANGE
+        ratio = _finite_number("mass_ratio", self.mass_ratio, lower=0.0)
+        set_(self, "mass_ratio", check_in_range("mass_ratio", ratio, low, high))
+        mode = Mode(self.natural_frequency, self.damping_ratio)  # the one validation
+        set_(self, "mode", mode)
+        set_(self, "natural_frequency", mode.natural_frequency)
+        set_(self, "damping_ratio", mode.damping_ratio)
+
+    @classmethod
+    def from_mode(cls, mode: Mode, mass_ratio: float = 0.1) -> FlexibleBase:
+        """The base of ``mass_ratio`` whose mode is ``mode`` (its tolerance and joints unused)."""
+        if not isinstance(mode, Mode):
+            raise InputError(f"mode: must be a beztraj.Mode, got {type(mode).__name__}")
+        return cls(mass_ratio, mode.natural_frequency, mode.damping_ratio)
 
     @property
     def damped_frequency(self) -> float:
         r""":math:`\omega_d = \omega_n \sqrt{1 - \xi^2}`, rad/s."""
-        return self.natural_frequency * math.sqrt(1.0 - self.damping_ratio**2)
+        return self.mode.damped_frequency
 
     @property
     def damped_period(self) -> float:
         r""":math:`2\pi / \omega_d`, s."""
-        return 2.0 * math.pi / self.damped_frequency
+        return self.mode.damped_period
 
     @property
     def pole(self) -> complex:
         r"""The modal pole :math:`\lambda = -\xi\omega_n + i\omega_d`, 1/s."""
-        return complex(-self.damping_ratio * self.natural_frequency, self.damped_frequency)
+        return self.mode.pole
 
     def with_natural_frequency(self, natural_frequency: float) -> FlexibleBase:
         """The same base with another natural frequency, rad/s."""

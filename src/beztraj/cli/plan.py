@@ -34,7 +34,7 @@ from beztraj.errors import InputError
 from beztraj.io.atomic import Content, write_files
 from beztraj.io.export import SAMPLE_SUFFIXES, check_output_path, sample_motion, samples_content
 from beztraj.io.moveit import LimitsFile, load_joint_limits, merge_limits, scaling_defaults
-from beztraj.io.optimal_input import PROFILES, mode_from_spec
+from beztraj.io.optimal_input import PROFILES, mode_from_options, mode_from_spec
 from beztraj.io.problem_file import (
     ProblemFile,
     load_problem_file,
@@ -49,6 +49,7 @@ from beztraj.io.ros import (
 )
 from beztraj.io.urdf import load_urdf_limits
 from beztraj.limits import check_scaling, robot_problem
+from beztraj.modes import Mode
 from beztraj.motion import Motion, sample_times
 from beztraj.optimal.trajectory import OptimalMotion
 from beztraj.problem import as_seed
@@ -125,11 +126,11 @@ def add_problem_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--shaper",
         choices=_SHAPERS,
-        help="input shaper for one vibration mode (needs --natural-frequency)",
+        help="input shaper for one vibration mode (needs --natural-frequency or --mode)",
     )
     p.add_argument(
         "--natural-frequency",
-        type=_positive_float,
+        type=_float,
         metavar="W",
         help="the mode's undamped natural frequency, rad/s (with --shaper)",
     )
@@ -137,7 +138,7 @@ def add_problem_arguments(p: argparse.ArgumentParser) -> None:
         "--damping-ratio",
         type=_float,
         metavar="Z",
-        help="the mode's damping ratio, 0 <= Z < 1 (with --shaper; default 0)",
+        help="the mode's damping ratio, 0 <= Z <= 0.99 (with --shaper; default 0)",
     )
     p.add_argument(
         "--joint-limits",
@@ -176,7 +177,8 @@ def add_problem_arguments(p: argparse.ArgumentParser) -> None:
         action="append",
         metavar="FREQ[:DAMPING[:TOL]]",
         help="with --profile optimal: a vibration mode to leave at rest, rad/s, damping "
-        "ratio, relative band (repeatable; replaces the file's modes)",
+        "ratio, relative band (repeatable; replaces the file's modes); with --shaper: "
+        "the shaper's mode, FREQ[:DAMPING] (instead of --natural-frequency)",
     )
     p.add_argument(
         "--max-snap",
@@ -462,7 +464,13 @@ def _write_all(outputs: dict[str, tuple[str, Content]]) -> None:
         raise InputError(f"{fields}: cannot write {names}: {err.strerror or err}") from None
 
 
-def _check_shaper_options(args: argparse.Namespace) -> None:
+def _cli_modes(args: argparse.Namespace) -> list[Mode]:
+    """The modes the options give (:class:`~beztraj.modes.Mode`, the one validation).
+
+    ``--mode`` (repeatable) and, with ``--shaper``, ``--natural-frequency`` /
+    ``--damping-ratio``; a shaper takes one nominal mode.
+    """
+    modes = [mode_from_spec(text) for text in args.mode or ()]
     if args.shaper is None:
         for option, value in (
             ("--natural-frequency", args.natural_frequency),
@@ -470,8 +478,20 @@ def _check_shaper_options(args: argparse.Namespace) -> None:
         ):
             if value is not None:
                 raise InputError(f"{option}: only used with --shaper")
-    elif args.natural_frequency is None:
-        raise InputError("--natural-frequency: required with --shaper (rad/s)")
+        return modes
+    if args.natural_frequency is None:
+        if args.damping_ratio is not None:
+            raise InputError("--damping-ratio: only used with --natural-frequency")
+        if not modes:
+            raise InputError("--natural-frequency: required with --shaper (rad/s), or --mode")
+    elif modes:
+        raise InputError("--mode: give the shaper's mode once (--mode or --natural-frequency)")
+    else:
+        options = {"natural_frequency": "--natural-frequency", "damping_ratio": "--damping-ratio"}
+        modes = [mode_from_options(args.natural_frequency, args.damping_ratio, options)]
+    if len(modes) != 1 or not modes[0].is_nominal:
+        raise InputError("--mode: a shaper takes one nominal mode, FREQ[:DAMPING]")
+    return modes
 
 
 def plan_from_args(args: argparse.Namespace) -> CliPlan:
@@ -482,8 +502,7 @@ def plan_from_args(args: argparse.Namespace) -> CliPlan:
     ``--velocity-scaling`` / ``--acceleration-scaling`` override the YAML's
     defaults. A file with ``waypoints`` goes to :func:`beztraj.plan_waypoints`.
     """
-    _check_shaper_options(args)
-    modes = [mode_from_spec(text) for text in args.mode or ()]
+    modes = _cli_modes(args)
     loaded = load_problem_with_limits(args.problem, args.joint_limits, args.urdf)
     problem = loaded.problem
     solver = args.solver or loaded.solver or DEFAULT_SOLVER
@@ -493,7 +512,10 @@ def plan_from_args(args: argparse.Namespace) -> CliPlan:
     profile = args.profile or loaded.profile or "bezier"
     max_snap = loaded.max_snap if args.max_snap is None else args.max_snap
     if profile != "optimal":
-        for flag, given in (("--mode", args.mode), ("--max-snap", args.max_snap)):
+        for flag, given in (
+            ("--mode", args.mode and args.shaper is None),
+            ("--max-snap", args.max_snap),
+        ):
             if given:
                 raise InputError(f"{flag}: needs --profile optimal")
     options: dict[str, Any] = {
@@ -502,15 +524,13 @@ def plan_from_args(args: argparse.Namespace) -> CliPlan:
         "joint_names": problem.joint_names,
         "sync": args.sync,
         "shaper": args.shaper,
-        "natural_frequency": args.natural_frequency,
-        "damping_ratio": args.damping_ratio,
         "min_position": loaded.min_position,
         "max_position": loaded.max_position,
         "velocity_scaling": velocity_scaling,
         "acceleration_scaling": acceleration_scaling,
         "profile": profile,
         "max_snap": None if max_snap is None else _one_or_per_joint(max_snap),
-        "modes": tuple(modes) if args.mode else loaded.modes,
+        "modes": tuple(modes) if modes else loaded.modes,
     }
     limits = (problem.max_velocity, problem.max_acceleration, problem.max_jerk)
     motion: Motion

@@ -19,6 +19,7 @@ import sys
 from typing import Any
 
 from beztraj.errors import InputError
+from beztraj.modes import Mode
 from beztraj.motion import Motion
 from beztraj.paper.cases import TABLE4
 from beztraj.paper.comparison import (
@@ -122,7 +123,8 @@ def _build(args: argparse.Namespace) -> tuple[FlexibleBase, list[Motion], list[M
     _positive("--window", args.window)
     if args.window > 1e3:
         raise InputError(f"--window: must be <= 1000 s, got {args.window!r}")
-    base = FlexibleBase(args.mass_ratio, args.natural_frequency, args.damping)
+    mode = Mode(args.natural_frequency, args.damping)  # the one validation of a mode
+    base = FlexibleBase.from_mode(mode, args.mass_ratio)
     own, common = comparison_motions(distance, v, a, j, base)
     return base, own, common
 

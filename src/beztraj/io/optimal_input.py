@@ -32,6 +32,7 @@ __all__ = [
     "PROFILES",
     "check_profile",
     "max_snap_from_value",
+    "mode_from_options",
     "mode_from_spec",
     "modes_from_tables",
 ]
@@ -73,6 +74,31 @@ def mode_from_spec(text: str, field: str = "--mode") -> Mode:
         return Mode(frequency, damping, tolerance)
     except InputError as err:
         raise InputError(f"{field}: {err}") from None
+
+
+def mode_from_options(
+    natural_frequency: float, damping_ratio: float | None, options: dict[str, str]
+) -> Mode:
+    """A nominal :class:`Mode` from two command-line numbers; an error names the option.
+
+    ``options`` maps the Mode's field names to the options that set them.
+
+    Examples
+    --------
+    >>> opts = {"natural_frequency": "--natural-frequency", "damping_ratio": "--damping"}
+    >>> mode_from_options(150.8, None, opts).damping_ratio
+    0.0
+    >>> mode_from_options(150.8, 1.5, opts)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    beztraj.errors.InputError: --damping: must be in [0, 0.99] ...
+    """
+    try:
+        return Mode(natural_frequency, 0.0 if damping_ratio is None else damping_ratio)
+    except InputError as err:
+        message = str(err)
+        name = message.split(":", 1)[0]
+        raise InputError(options.get(name, name) + message[len(name) :]) from None
 
 
 def modes_from_tables(value: Any, field: str = "modes") -> tuple[Mode, ...]:

@@ -16,13 +16,13 @@ re-solved (a time stretch would detune their zero-residual frequencies).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
 from beztraj.api import plan
 from beztraj.baselines import BASELINE_NAMES, SCurve, TimeScaled, make_baseline
-from beztraj.modes import Mode
 from beztraj.motion import Motion
 from beztraj.optimal.trajectory import OptimalMotion
 from beztraj.optimal.vibration import DurationTooShortError, solve_joint
@@ -103,17 +103,13 @@ def comparison_motions(
             )
         )
     own += [make_baseline(name, *move) for name in BASELINE_NAMES]
-    nominal = Mode(base.natural_frequency, base.damping_ratio)
-    band = Mode(base.natural_frequency, base.damping_ratio, BAND_TOLERANCE)
+    nominal = base.mode
+    band = dataclasses.replace(nominal, tolerance=BAND_TOLERANCE)
     own.append(plan(*move, profile="optimal", modes=[nominal]))
     own.append(plan(*move, profile="optimal", modes=[band]))
     own.append(plan(*move, profile="optimal", max_snap=SMOOTH_SNAP, modes=[band]))
     for shaper in ("zv", "zvd"):
-        own.append(
-            ShapedTrajectory(
-                SCurve(*move), make_shaper(shaper, base.natural_frequency, base.damping_ratio)
-            )
-        )
+        own.append(ShapedTrajectory(SCurve(*move), make_shaper(shaper, base.mode)))
     common: list[Motion] = []
     for motion in own:
         if isinstance(motion, OptimalMotion):
