@@ -50,6 +50,7 @@ def test_json_schema_and_values(json_doc: dict[str, list[dict[str, object]]]) ->
         "residual_p2p",
         "residual_p2p_low",
         "residual_p2p_high",
+        "residual_p2p_band_max",
     }
     by_name = {r["name"]: r for r in rows}
     for r in rows:
@@ -75,6 +76,9 @@ def test_json_schema_and_values(json_doc: dict[str, list[dict[str, object]]]) ->
     for row in (band, smooth):
         for key in ("residual_p2p", "residual_p2p_low", "residual_p2p_high"):
             assert row[key] <= 0.01e-6  # type: ignore[operator]
+        assert row["residual_p2p_band_max"] <= 0.01e-6  # type: ignore[operator]
+    for r in rows:  # the band's ends are among its samples
+        assert r["residual_p2p_band_max"] >= max(r["residual_p2p_low"], r["residual_p2p_high"])  # type: ignore[operator]
     # The shaped S-curves of the table (0.94766 s there, truncated; 0.947670 s),
     # +2.25 % and +4.50 % over Ruckig's 0.92683 s.
     assert abs(by_name["scurve-zv"]["duration"] - 0.94767) < 1e-5  # type: ignore[operator]

@@ -4,8 +4,11 @@ Prints two tables, each profile at its own minimal time and every profile at the
 paper's common 1.0 s, with the paper's reported figures beside; ``--json`` prints
 the own-minimal-time table as ``{"profiles": [{"name", "duration", "peak_velocity",
 "peak_acceleration", "peak_jerk", "residual_p2p", "residual_p2p_low",
-"residual_p2p_high"}]}`` in SI units (m, s); ``_low`` and ``_high`` are the residuals
-with the base's frequency at 0.9 and 1.1 omega_n (closed form). ``peak_jerk`` is
+"residual_p2p_high", "residual_p2p_band_max"}]}`` in SI units (m, s); ``_low`` and
+``_high`` are the residuals with the base's frequency at 0.9 and 1.1 omega_n (closed
+form), ``_band_max`` the worst over that band (sampled,
+:data:`beztraj.paper.comparison.BAND_SAMPLES`; the Pareto figure of ``beztraj paper
+--out`` plots it against the duration). ``peak_jerk`` is
 ``null`` for the trapezoid, whose jerk is impulsive. The rows of the ``optimal``
 family are described in :mod:`beztraj.paper.comparison`.
 """
@@ -27,8 +30,10 @@ from beztraj.paper.comparison import (
     PAPER_FIGURES,
     PROFILE_NAMES,
     ResidualRow,
-    comparison_motions,
+    common_motions,
+    own_motions,
     residual_rows,
+    row_summary,
 )
 from beztraj.vibration import FlexibleBase
 
@@ -114,8 +119,8 @@ def _positive(name: str, value: float) -> float:
     return value
 
 
-def _build(args: argparse.Namespace) -> tuple[FlexibleBase, list[Motion], list[Motion]]:
-    """Validate the options; return the base, the own-time and the 1-s motions."""
+def _build(args: argparse.Namespace) -> tuple[FlexibleBase, list[Motion]]:
+    """Validate the options; return the base and the motions at their own minimal times."""
     distance = _positive("--distance", args.distance)
     v = _positive("--max-velocity", args.max_velocity)
     a = _positive("--max-acceleration", args.max_acceleration)
@@ -125,8 +130,7 @@ def _build(args: argparse.Namespace) -> tuple[FlexibleBase, list[Motion], list[M
         raise InputError(f"--window: must be <= 1000 s, got {args.window!r}")
     mode = Mode(args.natural_frequency, args.damping)  # the one validation of a mode
     base = FlexibleBase.from_mode(mode, args.mass_ratio)
-    own, common = comparison_motions(distance, v, a, j, base)
-    return base, own, common
+    return base, own_motions(distance, v, a, j, base)
 
 
 def _jerk(motion: Motion) -> float | None:
@@ -189,27 +193,13 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _run(args: argparse.Namespace) -> int:
-    base, own, common = _build(args)
+    base, own = _build(args)
     own_rows = residual_rows(own, base, args.window)
     if args.json:
-        doc = {
-            "profiles": [
-                {
-                    "name": row.name,
-                    "duration": row.motion.duration,
-                    "peak_velocity": float(row.motion.peak_velocity[0]),
-                    "peak_acceleration": float(row.motion.peak_acceleration[0]),
-                    "peak_jerk": _jerk(row.motion),
-                    "residual_p2p": row.residual,
-                    "residual_p2p_low": row.residual_low,
-                    "residual_p2p_high": row.residual_high,
-                }
-                for row in own_rows
-            ]
-        }
+        doc = {"profiles": [row_summary(row) for row in own_rows]}
         sys.stdout.write(json.dumps(doc, indent=2, allow_nan=False) + "\n")
         return 0
-    common_rows = residual_rows(common, base, args.window)
+    common_rows = residual_rows(common_motions(own), base, args.window)
     limits = (args.max_velocity, args.max_acceleration, args.max_jerk)
     header = [
         "beztraj vibration: residual vibration of a flexible base (Han et al. 2026, §4.2)",

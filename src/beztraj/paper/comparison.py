@@ -20,14 +20,18 @@ import dataclasses
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
+import numpy as np
+from numpy.typing import ArrayLike
+
+from beztraj._types import BoolArray
 from beztraj.api import plan
 from beztraj.baselines import BASELINE_NAMES, SCurve, TimeScaled, make_baseline
 from beztraj.motion import Motion
 from beztraj.optimal.trajectory import OptimalMotion
-from beztraj.optimal.vibration import DurationTooShortError, solve_joint
 from beztraj.paper.cases import TABLE4, VIBRATION_PRINTED_UM
-from beztraj.shaping import ShapedTrajectory, make_shaper, plan_shaped
+from beztraj.shaping import ShapedTrajectory, make_shaper
 from beztraj.vibration import FlexibleBase, residual_vibration, sensitivity_curve
 
 __all__ = [
@@ -37,9 +41,15 @@ __all__ = [
     "PAPER_DURATION",
     "PAPER_FIGURES",
     "PROFILE_NAMES",
+    "BAND_SAMPLES",
     "ResidualRow",
+    "common_motions",
     "comparison_motions",
+    "own_motions",
+    "pareto_document",
+    "pareto_front",
     "residual_rows",
+    "row_summary",
 ]
 
 #: The rows of the ``optimal`` family and the shaped 7-segment profiles (issue 12).
@@ -53,6 +63,11 @@ BAND_TOLERANCE = 0.1
 SMOOTH_SNAP = 5287.0
 #: Relative base frequencies of the two off-nominal residual columns.
 OFF_NOMINAL = (1.0 - BAND_TOLERANCE, 1.0 + BAND_TOLERANCE)
+#: Frequencies, evenly spaced, ends and omega_n included, at which the worst residual
+#: over the band is taken (``residual_band_max``): a 0.5 % step. It is a sampled
+#: maximum (a lower bound of the band's supremum); on the Table 4 stage it is within
+#: 2 % of a 20x finer sampling for every profile (``optimal-band`` 2.0 %, others < 0.4 %).
+BAND_SAMPLES = 41
 _MICRO = 1e6
 #: The paper's common duration for the comparison (§4.2, Figure 7), s.
 PAPER_DURATION = TABLE4["duration"]
@@ -68,7 +83,8 @@ class ResidualRow:
     """One profile of the comparison: its motion and residual peak-to-peak (m).
 
     ``residual_low`` and ``residual_high`` are the closed-form residuals with the
-    base's frequency at 0.9 and 1.1 omega_n.
+    base's frequency at 0.9 and 1.1 omega_n, ``residual_band_max`` the largest over
+    :data:`BAND_SAMPLES` frequencies evenly covering that band (ends included).
     """
 
     name: str
@@ -77,31 +93,33 @@ class ResidualRow:
     residual_closed_form: float
     residual_low: float
     residual_high: float
+    residual_band_max: float
 
 
 def comparison_motions(
     distance: float, v: float, a: float, j: float, base: FlexibleBase
 ) -> tuple[list[Motion], list[Motion]]:
-    """Every profile of :data:`PROFILE_NAMES` for a move of ``distance`` under the limits.
+    """Every profile of :data:`PROFILE_NAMES`, at its own minimal time and at the common one.
 
     Returns
     -------
     own, common : list of Motion
-        Each profile at its own minimal time, and stretched to
-        :data:`PAPER_DURATION` (a shaped profile keeps its shaper tuned: its unshaped
-        part is stretched, then shaped).
+        :func:`own_motions` and :func:`common_motions` of them.
+    """
+    own = own_motions(distance, v, a, j, base)
+    return own, common_motions(own)
+
+
+def own_motions(distance: float, v: float, a: float, j: float, base: FlexibleBase) -> list[Motion]:
+    """Every profile of :data:`PROFILE_NAMES` for a move of ``distance`` under the limits.
+
+    Each at its own minimal time (s); ``v, a, j`` in m/s, m/s², m/s³; the shapers and
+    the optimal rows take the base's :class:`~beztraj.modes.Mode`.
     """
     move = ([0.0], [distance], [v], [a], [j])
     own: list[Motion] = [plan(*move)]
     for shaper in ("zv", "zvd"):
-        own.append(
-            plan_shaped(
-                *move,
-                shaper=shaper,
-                natural_frequency=base.natural_frequency,
-                damping_ratio=base.damping_ratio,
-            )
-        )
+        own.append(plan(*move, shaper=shaper, modes=[base.mode]))
     own += [make_baseline(name, *move) for name in BASELINE_NAMES]
     nominal = base.mode
     band = dataclasses.replace(nominal, tolerance=BAND_TOLERANCE)
@@ -110,17 +128,26 @@ def comparison_motions(
     own.append(plan(*move, profile="optimal", max_snap=SMOOTH_SNAP, modes=[band]))
     for shaper in ("zv", "zvd"):
         own.append(ShapedTrajectory(SCurve(*move), make_shaper(shaper, base.mode)))
+    return own
+
+
+def common_motions(own: Sequence[Motion]) -> list[Motion]:
+    """The motions of :func:`own_motions` stretched to :data:`PAPER_DURATION`.
+
+    A shaped profile keeps its shaper tuned (its unshaped part is stretched, then
+    shaped); an optimal one is re-solved at that duration (a time stretch would
+    detune its zero-residual frequencies).
+    """
     common: list[Motion] = []
     for motion in own:
         if isinstance(motion, OptimalMotion):
             common.append(_optimal_at(motion, PAPER_DURATION))
         elif isinstance(motion, ShapedTrajectory):
-            # Keep the shaper tuned: stretch the unshaped part, then shape.
             inner = max(PAPER_DURATION - motion.shaper.delay, 1e-6)
             common.append(ShapedTrajectory(TimeScaled(motion.inner, inner), motion.shaper))
         else:
             common.append(TimeScaled(motion, PAPER_DURATION))
-    return own, common
+    return common
 
 
 def _optimal_at(motion: OptimalMotion, duration: float) -> Motion:
@@ -129,6 +156,9 @@ def _optimal_at(motion: OptimalMotion, duration: float) -> Motion:
     A duration below its own minimal one leaves the time stretch (flagged by the
     table as over its limits).
     """
+    # Lazy: the LP solver (scipy) only when a comparison runs, not for ``beztraj --help``.
+    from beztraj.optimal.vibration import DurationTooShortError, solve_joint
+
     problem = motion.problem
     snap = None if motion.max_snap is None else float(motion.max_snap[0])
     try:
@@ -159,10 +189,11 @@ def residual_rows(
 ) -> list[ResidualRow]:
     """The residual vibration of ``base`` after each motion (in :data:`PROFILE_NAMES` order)."""
     rows = []
-    off = [base.natural_frequency * f / (2.0 * math.pi) for f in OFF_NOMINAL]
+    relative = np.linspace(OFF_NOMINAL[0], OFF_NOMINAL[1], BAND_SAMPLES)
+    band = base.natural_frequency * relative / (2.0 * math.pi)  # Hz, ends 0.9 and 1.1 wn
     for name, motion in zip(PROFILE_NAMES, motions, strict=True):
         r = residual_vibration(motion, base, window=window)
-        side = sensitivity_curve(motion, base, off, window=window).peak_to_peak
+        side = sensitivity_curve(motion, base, band, window=window).peak_to_peak
         rows.append(
             ResidualRow(
                 name,
@@ -170,7 +201,74 @@ def residual_rows(
                 r.peak_to_peak,
                 r.peak_to_peak_closed_form,
                 float(side[0]),
-                float(side[1]),
+                float(side[-1]),
+                float(side.max()),
             )
         )
     return rows
+
+
+def row_summary(row: ResidualRow) -> dict[str, str | float | None]:
+    """One row as ``beztraj vibration --json`` prints it: SI units (m, s).
+
+    ``peak_jerk`` is ``None`` for a motion whose jerk is impulsive (the trapezoid).
+    """
+    m = row.motion
+    return {
+        "name": row.name,
+        "duration": m.duration,
+        "peak_velocity": float(m.peak_velocity[0]),
+        "peak_acceleration": float(m.peak_acceleration[0]),
+        "peak_jerk": float(m.peak_jerk[0]) if m.jerk_is_bounded else None,
+        "residual_p2p": row.residual,
+        "residual_p2p_low": row.residual_low,
+        "residual_p2p_high": row.residual_high,
+        "residual_p2p_band_max": row.residual_band_max,
+    }
+
+
+def pareto_front(durations: ArrayLike, residuals: ArrayLike) -> BoolArray:
+    """Which points no other point beats in both duration and residual (both minimized).
+
+    Parameters
+    ----------
+    durations, residuals : array_like, shape (n,)
+        Duration (s) and worst residual (m) of each profile.
+
+    Returns
+    -------
+    ndarray of bool, shape (n,)
+        ``True`` where no other point is at least as good in both and better in one.
+
+    Examples
+    --------
+    >>> pareto_front([1.0, 2.0, 3.0, 2.5], [3.0, 1.0, 0.5, 2.0]).tolist()
+    [True, True, True, False]
+    """
+    d = np.asarray(durations, dtype=np.float64)
+    r = np.asarray(residuals, dtype=np.float64)
+    no_worse = (d[None, :] <= d[:, None]) & (r[None, :] <= r[:, None])  # [i, j]: j vs i
+    better = (d[None, :] < d[:, None]) | (r[None, :] < r[:, None])
+    out: BoolArray = ~np.any(no_worse & better, axis=1)
+    return out
+
+
+def pareto_document(rows: Sequence[ResidualRow], window: float) -> dict[str, Any]:
+    """The Pareto figure's numbers: :func:`row_summary` of each row and ``pareto_front``.
+
+    ``residual_p2p_band_max`` (m) is the worst closed-form residual over
+    :data:`BAND_SAMPLES` frequencies covering ±10 % of omega_n (``band``), over a
+    ``window`` (s) after the motion; ``pareto_front`` is :func:`pareto_front` of it and
+    the duration (s). ``beztraj paper --out`` writes it beside the figure.
+    """
+    front = pareto_front(
+        [r.motion.duration for r in rows], [r.residual_band_max for r in rows]
+    ).tolist()
+    return {
+        "band": list(OFF_NOMINAL),
+        "band_samples": BAND_SAMPLES,
+        "window": window,
+        "profiles": [
+            {**row_summary(r), "pareto_front": f} for r, f in zip(rows, front, strict=True)
+        ],
+    }

@@ -14,6 +14,7 @@ from __future__ import annotations
 import base64
 import datetime
 import html
+import json
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -29,6 +30,13 @@ from beztraj.errors import InputError
 from beztraj.motion import Motion
 from beztraj.paper import cases as paper
 from beztraj.paper.cases import ERRATA
+from beztraj.paper.comparison import (
+    BAND_SAMPLES,
+    ResidualRow,
+    own_motions,
+    pareto_document,
+    residual_rows,
+)
 from beztraj.trajectory import Trajectory
 from beztraj.vibration import (
     BaseResponse,
@@ -46,6 +54,7 @@ if TYPE_CHECKING:
 __all__ = [
     "ERRATA",
     "FIGURES",
+    "PARETO_DATA",
     "PaperResults",
     "paper_results",
     "render_html",
@@ -73,7 +82,15 @@ FIGURES = (
     ("fig8_residual_vibration.png", "Fig 8 — base vibration against time"),
     ("apso_convergence.png", "APSO convergence (cost history)"),
     ("vibration_sensitivity.png", "Residual vibration against the base natural frequency"),
+    (
+        "pareto_duration_residual.png",
+        "Beyond the paper — every profile of beztraj vibration on the Table 4 stage: duration "
+        "against the worst residual over ±10 % of ω_n, Pareto front marked",
+    ),
 )
+#: The numbers of the Pareto figure, written beside it (JSON, SI units): the rows of
+#: ``beztraj vibration --json`` plus ``pareto_front`` per profile.
+PARETO_DATA = "pareto_duration_residual.json"
 
 
 @dataclass(frozen=True, eq=False)
@@ -100,6 +117,9 @@ class PaperResults:
         Residual vibration of each ``table4`` profile over :data:`WINDOW`.
     sensitivity : dict of str to SensitivityCurve
         Residual vibration against natural frequency, each ``table4`` profile.
+    comparison : list of ResidualRow
+        Every profile of ``beztraj vibration`` on the Table 4 stage at its own
+        minimal time, with its residuals (:mod:`beztraj.paper.comparison`).
     seed : int
         APSO seed.
     """
@@ -114,6 +134,7 @@ class PaperResults:
     responses: dict[str, BaseResponse]
     residuals: dict[str, ResidualVibration]
     sensitivity: dict[str, SensitivityCurve]
+    comparison: list[ResidualRow]
     seed: int
 
 
@@ -143,6 +164,8 @@ def paper_results(seed: int = 0) -> PaperResults:
     responses = {k: simulate_base(m, base, window=WINDOW) for k, m in common.items()}
     residuals = {k: residual_vibration(m, base, window=WINDOW) for k, m in common.items()}
     sensitivity = {k: sensitivity_curve(m, base, window=WINDOW) for k, m in common.items()}
+    stage = (t4["distance"], t4["max_velocity"], t4["max_acceleration"], t4["max_jerk"])
+    comparison = residual_rows(own_motions(*stage, base), base, WINDOW)
     return PaperResults(
         trajectory=traj,
         apso=apso,
@@ -154,12 +177,16 @@ def paper_results(seed: int = 0) -> PaperResults:
         responses=responses,
         residuals=residuals,
         sensitivity=sensitivity,
+        comparison=comparison,
         seed=seed,
     )
 
 
 def _figure_makers(r: PaperResults) -> dict[str, Callable[[], Figure]]:
     from beztraj import plots
+    from beztraj.plot_pareto import plot_pareto
+
+    pareto = pareto_document(r.comparison, WINDOW)["profiles"]
 
     traj, problem = r.trajectory, r.trajectory.problem
     k = FIG_JOINT
@@ -227,6 +254,13 @@ def _figure_makers(r: PaperResults) -> dict[str, Callable[[], Figure]]:
             {f"{n} at {t4['duration']:g} s": c for n, c in r.sensitivity.items()},
             mark_hz=t4["natural_frequency"] / (2 * math.pi),
             title="Residual vibration against the base natural frequency (Table 4 move)",
+        ),
+        "pareto_duration_residual.png": lambda: plot_pareto(
+            [p["name"] for p in pareto],
+            [p["duration"] for p in pareto],
+            [p["residual_p2p_band_max"] for p in pareto],
+            [p["pareto_front"] for p in pareto],
+            title=f"Table 4 stage, each profile at its own minimal time (window {WINDOW:g} s)",
         ),
     }
 
@@ -398,6 +432,29 @@ def _table4(r: PaperResults) -> str:
     )
 
 
+def _pareto_table(r: PaperResults) -> str:
+    rows = [
+        [
+            p["name"],
+            f"{p['duration']:.5f}",
+            f"{p['residual_p2p'] * 1e6:.4g}",
+            f"{p['residual_p2p_band_max'] * 1e6:.4g}",
+            "yes" if p["pareto_front"] else "",
+        ]
+        for p in pareto_document(r.comparison, WINDOW)["profiles"]
+    ]
+    return _table(
+        [
+            "profile",
+            "own minimal T [s]",
+            "residual p-p at ω_n [µm]",
+            "worst over ±10 % of ω_n [µm]",
+            "Pareto front",
+        ],
+        rows,
+    )
+
+
 def render_html(r: PaperResults, images: dict[str, bytes]) -> str:
     """The report as one HTML document; ``images`` maps figure file names to PNG bytes."""
     traj = r.trajectory
@@ -457,6 +514,12 @@ j = {t4["max_jerk"]} m/s³; base m₂/m₁ = {t4["mass_ratio"]}, ω_n = {t4["nat
 Both profiles are stretched to the paper's common {t4["duration"]:g} s.</p>
 {_table4(r)}
 
+<h2>Beyond the paper: every profile of <code>beztraj vibration</code></h2>
+<p>The same stage and base, each profile at its own minimal time; the worst residual is
+sampled at {BAND_SAMPLES} frequencies over ±10 % of ω_n (closed form, window {WINDOW:g} s).
+Numbers: <code>{PARETO_DATA}</code>; figure: <code>pareto_duration_residual.png</code>.</p>
+{_pareto_table(r)}
+
 <h2>Figures</h2>
 {"".join(figures)}
 
@@ -483,7 +546,8 @@ def write_paper_outputs(
     Returns
     -------
     list of Path
-        The PNG files in :data:`FIGURES` order, then ``report.html``.
+        The PNG files in :data:`FIGURES` order, :data:`PARETO_DATA`, then
+        ``report.html``.
 
     Raises
     ------
@@ -511,6 +575,10 @@ def write_paper_outputs(
         path = plots.save_figure(fig, out / name)
         images[name] = path.read_bytes()
         written.append(path)
+    data = out / PARETO_DATA
+    text = json.dumps(pareto_document(results.comparison, WINDOW), indent=2, allow_nan=False) + "\n"
+    write_file(data, text.encode("utf-8"), field)
+    written.append(data)
     report = out / "report.html"
     write_file(report, render_html(results, images).encode("utf-8"), field)
     written.append(report)
