@@ -91,3 +91,20 @@ def test_missing_matplotlib_message(monkeypatch, traj):
     monkeypatch.setattr(builtins, "__import__", no_matplotlib)
     with pytest.raises(ImportError, match=r"pip install 'beztraj\[plot\]'"):
         traj.plot()
+
+
+def test_png_layout_once_gives_the_same_bytes(tmp_path, traj):
+    """``save_figure`` runs a PNG's layout once (no dry draw): the same file as savefig's."""
+    import io
+
+    from beztraj.io.figure_file import DPI, save_figure
+
+    for make in (traj.plot, plots.plot_time_law):
+        reference, fig = make(), make()
+        buf = io.BytesIO()
+        reference.savefig(buf, format="png", dpi=DPI, metadata={"Software": None})
+        engine = fig.get_layout_engine()
+        assert engine is not None
+        save_figure(fig, tmp_path / "f.png")
+        assert (tmp_path / "f.png").read_bytes() == buf.getvalue()
+        assert fig.get_layout_engine() is engine  # put back

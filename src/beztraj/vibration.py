@@ -39,6 +39,8 @@ from numpy.typing import ArrayLike, NDArray
 
 from beztraj._types import FloatArray
 from beztraj.errors import InputError
+from beztraj.modal import _phi12 as _phi12  # re-exported: the optimal family imports it here
+from beztraj.modal import modal_response_foh
 from beztraj.modes import Mode
 from beztraj.motion import Motion
 from beztraj.option_ranges import (
@@ -74,9 +76,6 @@ _GAUSS_NODES = 16
 #: Panels per damped period: with 16 nodes on a panel of 1/8 period the rule is
 #: exact to rounding for the smooth integrands here (checked against solve_ivp).
 _PANELS_PER_PERIOD = 8
-#: Below this |x|, phi-functions use their Taylor series (no cancellation).
-_PHI_SERIES_RADIUS = 0.5
-_PHI_SERIES_TERMS = 20
 #: Most samples one simulation may use.
 _MAX_SAMPLES = 20_000_000
 
@@ -237,74 +236,6 @@ class SensitivityCurve:
 
 
 # --------------------------------------------------------------------------- kernels
-
-
-def _phi12(x: ComplexArray) -> tuple[ComplexArray, ComplexArray]:
-    r"""The phi-functions :math:`\varphi_1 = (e^x - 1)/x`, :math:`\varphi_2 = (e^x - 1 - x)/x^2`.
-
-    Taylor series near 0 (no cancellation), direct formula elsewhere; shape of ``x``.
-    """
-    small = np.abs(x) < _PHI_SERIES_RADIUS
-    xs = np.where(small, x, 0.0)
-    phi1 = np.zeros_like(x)
-    phi2 = np.zeros_like(x)
-    term1 = np.ones_like(x)  # x^n / (n + 1)!
-    term2 = np.full_like(x, 0.5)  # x^n / (n + 2)!
-    for n in range(_PHI_SERIES_TERMS):
-        phi1 = phi1 + term1
-        phi2 = phi2 + term2
-        term1 = term1 * xs / (n + 2)
-        term2 = term2 * xs / (n + 3)
-    xl = np.where(small, 1.0, x)
-    with np.errstate(all="ignore"):
-        em1 = np.exp(xl) - 1.0
-        phi1 = np.where(small, phi1, em1 / xl)
-        phi2 = np.where(small, phi2, (em1 - xl) / xl**2)
-    return phi1, phi2
-
-
-def modal_response_foh(t: FloatArray, f: FloatArray, pole: complex) -> ComplexArray:
-    r"""Exact solution of :math:`z' = \lambda z + f`, ``z(t[0]) = 0``, for piecewise-linear ``f``.
-
-    On each step ``h`` the first-order hold gives
-    :math:`z_{k+1} = e^{\lambda h} z_k + h(\varphi_1 - \varphi_2) f_k + h\varphi_2 f_{k+1}`,
-    exact when ``f`` is linear on the step. The recurrence is solved in closed form
-    with a cumulative product (``z_n = P_n \sum_k w_k / P_{k+1}``), so the whole
-    response is vectorized.
-
-    Parameters
-    ----------
-    t : ndarray, shape (n,)
-        Nondecreasing times, s; equal neighbours carry a jump of ``f``.
-    f : ndarray, shape (n,)
-        Forcing at ``t`` (m/s² for the base model).
-    pole : complex
-        :math:`\lambda`, 1/s, with ``Re <= 0``.
-
-    Returns
-    -------
-    ndarray, shape (n,)
-        ``z`` at ``t``.
-
-    Examples
-    --------
-    >>> t = np.linspace(0.0, 1.0, 11)
-    >>> z = modal_response_foh(t, np.ones(11), -2.0 + 0.0j)   # z' = -2 z + 1
-    >>> bool(abs(z[-1] - (1 - np.exp(-2.0)) / 2) < 1e-14)
-    True
-    """
-    h = np.diff(t)
-    x = pole * h
-    phi1, phi2 = _phi12(x.astype(np.complex128))
-    step = np.exp(x)
-    w = h * (phi1 - phi2) * f[:-1] + h * phi2 * f[1:]
-    # The decay over the horizon is at most exp(-xi omega_n t_end); the quotient
-    # w / P grows as its inverse, which stays far from overflow for t_end < 1e3 / (xi wn).
-    growth = np.cumprod(step)
-    z = np.empty(t.size, dtype=np.complex128)
-    z[0] = 0.0
-    z[1:] = growth * np.cumsum(w / growth)
-    return z
 
 
 def _grid(duration: float, horizon: float, dt: float, breakpoints: FloatArray) -> FloatArray:
