@@ -96,10 +96,14 @@ def modal_response_foh(t: FloatArray, f: FloatArray, pole: complex) -> ComplexAr
     True
     """
     h = np.diff(t)
-    x = pole * h
-    phi1, phi2 = _phi12(x.astype(np.complex128))
-    step = np.exp(x)
-    w = h * (phi1 - phi2) * f[:-1] + h * phi2 * f[1:]
+    # A grid has few distinct steps (a uniform one and the pieces at breakpoints):
+    # the per-step coefficients are computed once per distinct step, bit for bit the same.
+    steps, which = np.unique(h, return_inverse=True)
+    x = (pole * steps).astype(np.complex128)
+    phi1_u, phi2_u = _phi12(x)
+    hold_lo, hold_hi = steps * (phi1_u - phi2_u), steps * phi2_u
+    step = np.exp(x)[which]
+    w = hold_lo[which] * f[:-1] + hold_hi[which] * f[1:]
     # The decay over the horizon is at most exp(-xi omega_n t_end); the quotient
     # w / P grows as its inverse, which stays far from overflow for t_end < 1e3 / (xi wn).
     growth = np.cumprod(step)

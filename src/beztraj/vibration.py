@@ -336,36 +336,50 @@ def simulate_base(
     return BaseResponse(t=t, x=x, xd=xd, motion_duration=motion.duration, dt=dt)
 
 
-def _quadrature_nodes(motion: Motion, shortest_period: float) -> tuple[FloatArray, FloatArray]:
-    """Gauss-Legendre nodes and weights on ``[0, T]``, panels split at breakpoints, s."""
+def _quadrature_panels(motion: Motion, shortest_period: float) -> list[tuple[FloatArray, float]]:
+    """Gauss-Legendre panels on ``[0, T]``, split at breakpoints: (centers (s), half-width (s)).
+
+    Between two breakpoints the panels are equal, at most 1/8 of ``shortest_period``.
+    """
     duration = motion.duration
     cuts = np.asarray(motion.breakpoints, dtype=np.float64)
     edges = np.union1d(np.clip(cuts, 0.0, duration), [0.0, duration])
     panel = shortest_period / _PANELS_PER_PERIOD
-    nodes_std, weights_std = np.polynomial.legendre.leggauss(_GAUSS_NODES)
-    nodes = []
-    weights = []
+    out = []
     for lo, hi in zip(edges[:-1], edges[1:], strict=False):
         if hi <= lo:
             continue
-        cuts = np.linspace(lo, hi, int(math.ceil((hi - lo) / panel)) + 1)
-        a, b = cuts[:-1, None], cuts[1:, None]
-        nodes.append((0.5 * (a + b) + 0.5 * (b - a) * nodes_std).ravel())
-        weights.append((0.5 * (b - a) * weights_std).ravel())
-    if not nodes:
-        return np.zeros(0), np.zeros(0)
-    return np.concatenate(nodes), np.concatenate(weights)
+        count = int(math.ceil((hi - lo) / panel))
+        half = 0.5 * (hi - lo) / count
+        out.append((lo + half * (2.0 * np.arange(count) + 1.0), half))
+    return out
 
 
 def _end_states(motion: Motion, joint: int, mass_ratio: float, poles: ComplexArray) -> ComplexArray:
-    r"""Duhamel integral :math:`z(T) = \int_0^T e^{\lambda (T - \tau)} f(\tau) d\tau` per pole."""
+    r"""Duhamel integral :math:`z(T) = \int_0^T e^{\lambda (T - \tau)} f(\tau) d\tau` per pole.
+
+    Gauss-Legendre, :data:`_GAUSS_NODES` nodes on each panel of
+    :func:`_quadrature_panels`. With the nodes :math:`\tau = c_p + h s_k` of the panels
+    of one half-width :math:`h`, the kernel factors as
+    :math:`e^{\lambda (T - c_p)} e^{-\lambda h s_k}`: one exponential per panel and
+    per node offset instead of one per node, and a matrix product.
+    """
     shortest = 2.0 * math.pi / float(np.max(np.abs(poles.imag)))
-    tau, w = _quadrature_nodes(motion, shortest)
-    if tau.size == 0:
-        return np.zeros(poles.shape, dtype=np.complex128)
+    panels = _quadrature_panels(motion, shortest)
+    out = np.zeros(poles.shape, dtype=np.complex128)
+    if not panels:
+        return out
+    nodes_std, weights_std = np.polynomial.legendre.leggauss(_GAUSS_NODES)
+    tau = np.concatenate([(c[:, None] + h * nodes_std[None, :]).ravel() for c, h in panels])
     force = mass_ratio * motion.rates_unchecked(tau)[1][:, joint]
-    kernel = np.exp(poles[:, None] * (motion.duration - tau)[None, :])
-    out: ComplexArray = (kernel @ (w * force)).astype(np.complex128)
+    start = 0
+    for centers, half in panels:
+        stop = start + centers.size * _GAUSS_NODES
+        weighted = force[start:stop].reshape(centers.size, _GAUSS_NODES) * (half * weights_std)
+        start = stop
+        across = np.exp(poles[:, None] * (motion.duration - centers)[None, :])  # (poles, P)
+        within = np.exp(-poles[:, None] * (half * nodes_std)[None, :])  # (poles, nodes)
+        out += np.sum(across * (within @ weighted.T), axis=1)
     return out
 
 
