@@ -9,7 +9,7 @@ This module sits above everything it calls: the planner (problem -> shape solver
 from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
-from typing import Literal, overload
+from typing import TYPE_CHECKING, Literal, overload
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -23,9 +23,11 @@ from beztraj.optimal.trajectory import OptimalMotion
 from beztraj.planner import DEFAULT_SOLVER, plan_validated
 from beztraj.planner import plan_problem as plan_bezier
 from beztraj.problem import Problem, as_seed, check_problem
-from beztraj.shaping import ShapedTrajectory, plan_shaped
 from beztraj.solvers import APSOSettings
 from beztraj.trajectory import Trajectory
+
+if TYPE_CHECKING:
+    from beztraj.shaping import ShapedTrajectory
 
 __all__ = ["DEFAULT_SOLVER", "plan", "plan_problem"]
 
@@ -174,6 +176,8 @@ def plan(
     _check_shaped_options(solver, seed, rng, apso, sync)
     if natural_frequency is None:
         raise InputError("natural_frequency: required with shaper (rad/s)")
+    from beztraj.shaping import plan_shaped  # lazy: a plain plan needs no shaper code
+
     shaped = plan_shaped(
         problem.start,
         problem.goal,

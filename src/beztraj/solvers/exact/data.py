@@ -6,7 +6,6 @@ The file is rebuilt by ``benchmarks/build_exact_table.py``; at run time it is on
 from __future__ import annotations
 
 import functools
-from importlib import resources
 
 import numpy as np
 
@@ -41,6 +40,8 @@ TABLE_FILE = "exact_table.npz"
 @functools.cache
 def table_file() -> dict[str, FloatArray]:
     """Every array of the shipped table file, read once."""
+    from importlib import resources  # lazy: ~7 ms of import, needed on the first plan only
+
     with resources.files("beztraj").joinpath("data").joinpath(TABLE_FILE).open("rb") as f:
         with np.load(f) as data:
             return {key: np.array(data[key]) for key in data.files}
