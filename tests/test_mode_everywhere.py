@@ -161,7 +161,15 @@ def test_cli_shaper_mode_two_ways(capsys, problem_file) -> None:
         code, out, _ = run(capsys, "plan", problem_file, "--shaper", "zv", "--json", *args)
         assert code == 0
         docs.append(json.loads(out))
-    assert docs[0] == docs[1]
+    # The problem file's [[modes]] table is the third way.
+    with_mode = problem_file.with_name("m.toml")
+    with_mode.write_text(
+        problem_file.read_text() + "[[modes]]\nnatural_frequency = 150.8\ndamping_ratio = 0.03\n"
+    )
+    code, out, _ = run(capsys, "plan", with_mode, "--shaper", "zv", "--json")
+    assert code == 0
+    docs.append(json.loads(out))
+    assert docs[0] == docs[1] == docs[2]
     expected = beztraj.plan(
         [0.0], [0.8], [1.24], [6.0], [80.0], shaper="zv", modes=[Mode(150.8, 0.03)]
     )

@@ -465,10 +465,9 @@ def _write_all(outputs: dict[str, tuple[str, Content]]) -> None:
 
 
 def _cli_modes(args: argparse.Namespace) -> list[Mode]:
-    """The modes the options give (:class:`~beztraj.modes.Mode`, the one validation).
+    """The modes of ``--mode`` and (with ``--shaper``) ``--natural-frequency``/``--damping-ratio``.
 
-    ``--mode`` (repeatable) and, with ``--shaper``, ``--natural-frequency`` /
-    ``--damping-ratio``; a shaper takes one nominal mode.
+    Each a :class:`~beztraj.modes.Mode` (the one validation); a shaper takes one nominal mode.
     """
     modes = [mode_from_spec(text) for text in args.mode or ()]
     if args.shaper is None:
@@ -483,7 +482,7 @@ def _cli_modes(args: argparse.Namespace) -> list[Mode]:
         if args.damping_ratio is not None:
             raise InputError("--damping-ratio: only used with --natural-frequency")
         if not modes:
-            raise InputError("--natural-frequency: required with --shaper (rad/s), or --mode")
+            return modes  # the file's [[modes]], checked once it is loaded
     elif modes:
         raise InputError("--mode: give the shaper's mode once (--mode or --natural-frequency)")
     else:
@@ -504,6 +503,8 @@ def plan_from_args(args: argparse.Namespace) -> CliPlan:
     """
     modes = _cli_modes(args)
     loaded = load_problem_with_limits(args.problem, args.joint_limits, args.urdf)
+    if args.shaper is not None and not modes and not loaded.modes:
+        raise InputError("--natural-frequency: required with --shaper (rad/s), or --mode")
     problem = loaded.problem
     solver = args.solver or loaded.solver or DEFAULT_SOLVER
     seed = as_seed(args.seed if args.seed is not None else loaded.seed)
