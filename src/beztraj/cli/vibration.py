@@ -30,6 +30,7 @@ from beztraj.paper.comparison import (
     PAPER_FIGURES,
     PROFILE_NAMES,
     ResidualRow,
+    bounded_peak_jerk,
     common_motions,
     own_motions,
     residual_rows,
@@ -133,12 +134,6 @@ def _build(args: argparse.Namespace) -> tuple[FlexibleBase, list[Motion]]:
     return base, own_motions(distance, v, a, j, base)
 
 
-def _jerk(motion: Motion) -> float | None:
-    if not motion.jerk_is_bounded:
-        return None
-    return float(motion.peak_jerk[0])
-
-
 def _table(rows: list[ResidualRow], limits: tuple[float, float, float], title: str) -> list[str]:
     out = [
         title,
@@ -150,7 +145,7 @@ def _table(rows: list[ResidualRow], limits: tuple[float, float, float], title: s
     for row in rows:
         m = row.motion
         cells = []
-        peaks = [float(m.peak_velocity[0]), float(m.peak_acceleration[0]), _jerk(m)]
+        peaks = [float(m.peak_velocity[0]), float(m.peak_acceleration[0]), bounded_peak_jerk(m)]
         for peak, limit, width in zip(peaks, limits, (10, 10, 11), strict=True):
             if peak is None:
                 cells.append(f"{'impulsive':>{width}}")

@@ -43,6 +43,7 @@ __all__ = [
     "PROFILE_NAMES",
     "BAND_SAMPLES",
     "ResidualRow",
+    "bounded_peak_jerk",
     "common_motions",
     "comparison_motions",
     "own_motions",
@@ -208,6 +209,11 @@ def residual_rows(
     return rows
 
 
+def bounded_peak_jerk(motion: Motion) -> float | None:
+    """The motion's (first joint's) certified peak jerk, units/s³; ``None`` if impulsive."""
+    return float(motion.peak_jerk[0]) if motion.jerk_is_bounded else None
+
+
 def row_summary(row: ResidualRow) -> dict[str, str | float | None]:
     """One row as ``beztraj vibration --json`` prints it: SI units (m, s).
 
@@ -219,7 +225,7 @@ def row_summary(row: ResidualRow) -> dict[str, str | float | None]:
         "duration": m.duration,
         "peak_velocity": float(m.peak_velocity[0]),
         "peak_acceleration": float(m.peak_acceleration[0]),
-        "peak_jerk": float(m.peak_jerk[0]) if m.jerk_is_bounded else None,
+        "peak_jerk": bounded_peak_jerk(m),
         "residual_p2p": row.residual,
         "residual_p2p_low": row.residual_low,
         "residual_p2p_high": row.residual_high,
