@@ -3,7 +3,7 @@
 Run from the repository root (issue 13 item 5: ``import beztraj`` <= 0.2 s,
 ``beztraj paper --out`` <= 6 s)::
 
-    PYTHONPATH=src .venv/bin/python benchmarks/bench_paper.py [--imports N] [--runs R]
+    PYTHONPATH=src .venv/bin/python benchmarks/bench_paper.py [--imports N] [--runs R] [--no-split]
 
 1. ``import beztraj``: ``N`` fresh interpreters (default 20), each timing the import
    statement itself (``time.perf_counter`` around it); median and p90.
@@ -38,7 +38,10 @@ from typing import Any
 import numpy as np
 from _common import machine
 
-_IMPORT = "import time; t = time.perf_counter(); import beztraj; print(time.perf_counter() - t)"
+_IMPORT = (
+    "import time; t, c = time.perf_counter(), time.process_time(); import beztraj; "
+    "print(time.perf_counter() - t, time.process_time() - c)"
+)
 
 
 def _load() -> str:
@@ -46,14 +49,15 @@ def _load() -> str:
     return f"load average {one:.2f} {five:.2f} {fifteen:.2f} on {os.cpu_count()} cores"
 
 
-def import_times(n: int) -> list[float]:
-    """``n`` fresh interpreters' ``import beztraj``, s each."""
+def import_times(n: int) -> list[tuple[float, float]]:
+    """``n`` fresh interpreters' ``import beztraj``: (wall, CPU), s each."""
     out = []
     for _ in range(n):
         res = subprocess.run(
             [sys.executable, "-c", _IMPORT], capture_output=True, text=True, check=True
         )
-        out.append(float(res.stdout.strip()))
+        wall, cpu = res.stdout.split()
+        out.append((float(wall), float(cpu)))
     return out
 
 
@@ -154,17 +158,28 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--imports", type=int, default=20, help="fresh interpreters (20)")
     parser.add_argument("--runs", type=int, default=3, help="paper --out runs (3)")
+    parser.add_argument(
+        "--no-split", action="store_true", help="sections 1 and 2 only (e.g. for older code)"
+    )
     args = parser.parse_args()
     print(f"machine: {machine()}")
-    print(f"python: {sys.executable}")
+    where = subprocess.run(
+        [sys.executable, "-c", "import beztraj; print(beztraj.__file__)"],
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout.strip()
+    print(f"python: {sys.executable}; beztraj from {where}")
     print(f"start {time.strftime('%Y-%m-%d %H:%M:%S', time.gmtime())} UTC; {_load()}")
 
     times = np.array(import_times(args.imports))
-    print(
-        f"\n# import beztraj, {args.imports} fresh interpreters ({_load()})\n"
-        f"  median {np.median(times):.3f} s  p90 {np.percentile(times, 90):.3f} s  "
-        f"min {times.min():.3f} s  (target <= 0.2 s)"
-    )
+    print(f"\n# import beztraj, {args.imports} fresh interpreters ({_load()})")
+    for col, label in ((0, "wall"), (1, "CPU ")):
+        x = times[:, col]
+        print(
+            f"  {label} median {np.median(x):.3f} s  p90 {np.percentile(x, 90):.3f} s  "
+            f"min {x.min():.3f} s  (target <= 0.2 s)"
+        )
     runs = np.array(paper_runs(args.runs))
     print(
         f"\n# beztraj paper --out DIR, {args.runs} fresh runs ({_load()})\n"
@@ -172,6 +187,9 @@ def main() -> None:
         + ", ".join(f"{w:.2f}" for w in runs[:, 0])
         + f")  CPU median {np.median(runs[:, 1]):.2f} s  (target <= 6 s)"
     )
+    if args.no_split:
+        print(f"\nend {time.strftime('%Y-%m-%d %H:%M:%S', time.gmtime())} UTC; {_load()}")
+        return
     timers, cpu, wall = split()
     print(f"\n# where the time goes, one cold in-process run ({_load()})")
     print(f"  {'stage':<58}{'CPU (s)':>9}{'wall (s)':>10}")
