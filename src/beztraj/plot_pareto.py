@@ -26,9 +26,10 @@ __all__ = ["RESIDUAL_FLOOR", "plot_pareto"]
 #: log axis instead of at minus infinity.
 RESIDUAL_FLOOR = 1e-15
 _MICRO = 1e6
-#: Points closer than this in duration (s), and within a factor 2 in residual, get
-#: their labels on opposite sides.
+#: Points closer than this in duration (s) and in residual (decades) get their labels
+#: on opposite sides.
 _NEAR_S = 0.03
+_NEAR_DECADES = 0.3
 
 
 def plot_pareto(
@@ -74,23 +75,22 @@ def plot_pareto(
         ax.step(d[order], r[order], where="post", color="C3", lw=1.2, label="Pareto front")
         ax.scatter(d[~on], r[~on], s=28, facecolors="none", edgecolors="0.35", label="dominated")
         ax.scatter(d[on], r[on], s=40, color="C3", zorder=3, label="on the front")
-        # Two points close in both axes get their labels on leader lines, the first
-        # up-left and the second down-right, so each label is next to its own point.
+        # Of two points close in both axes, the shorter one has its label on its left.
         close_d = np.abs(d[:, None] - d[None, :]) < _NEAR_S
-        close_r = np.abs(np.log10(r[:, None] / r[None, :])) < 0.3
-        near = np.asarray(close_d & close_r, dtype=bool)
-        first = np.asarray(np.triu(near, 1).any(axis=1), dtype=bool).tolist()
-        second = np.asarray(np.tril(near, -1).any(axis=1), dtype=bool).tolist()
-        for name, x, y, up, down in zip(names, d, r, first, second, strict=True):
-            offset, align = ((-14, 12), "right") if up else ((14, -16), "left")
+        close_r = np.abs(np.log10(r[:, None] / r[None, :])) < _NEAR_DECADES
+        shorter = (d[:, None] < d[None, :]) | (
+            (d[:, None] == d[None, :]) & np.tri(d.size, k=-1, dtype=bool).T
+        )
+        left = np.asarray(np.any(close_d & close_r & shorter, axis=1), dtype=bool).tolist()
+        for name, x, y, on_left in zip(names, d, r, left, strict=True):
             ax.annotate(
                 name,
                 (x, y),
-                xytext=offset if up or down else (5, 2),
+                xytext=(-6, 0) if on_left else (5, 2),
                 textcoords="offset points",
-                ha=align,
+                ha="right" if on_left else "left",
+                va="center" if on_left else "bottom",
                 fontsize=8,
-                arrowprops={"arrowstyle": "-", "lw": 0.6, "color": "0.4"} if up or down else None,
             )
         ax.margins(x=0.08, y=0.1)
         ax.set_xlabel("duration T [s]")

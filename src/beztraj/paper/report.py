@@ -85,7 +85,8 @@ FIGURES = (
     (
         "pareto_duration_residual.png",
         "Beyond the paper — every profile of beztraj vibration on the Table 4 stage: duration "
-        "against the worst residual over ±10 % of ω_n, Pareto front marked",
+        "against the worst residual over ±10 % of ω_n, Pareto front marked (the trapezoid's "
+        "jerk is impulsive: it ignores the jerk limit)",
     ),
 )
 #: The numbers of the Pareto figure, written beside it (JSON, SI units): the rows of
