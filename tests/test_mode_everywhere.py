@@ -174,3 +174,13 @@ def test_cli_shaper_mode_two_ways(capsys, problem_file) -> None:
         [0.0], [0.8], [1.24], [6.0], [80.0], shaper="zv", modes=[Mode(150.8, 0.03)]
     )
     assert docs[0]["duration"] == expected.duration
+
+
+@pytest.mark.parametrize("hz", [0.0, -1.0, math.nan, math.inf, 1e-32, 1e30])
+def test_sensitivity_frequencies_in_the_range_of_a_mode(hz: float) -> None:
+    from beztraj.baselines import SCurve
+    from beztraj.vibration import sensitivity_curve
+
+    move = SCurve([0.0], [0.8], [1.24], [6.0], [80.0])
+    message = _message(lambda: sensitivity_curve(move, frequencies_hz=[24.0, hz]))
+    assert message.startswith("frequencies_hz: ") and "[1e-30, 1e+30] rad/s" in message

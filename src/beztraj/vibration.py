@@ -500,7 +500,8 @@ def sensitivity_curve(
     model : FlexibleBase
         Supplies mass ratio and damping ratio.
     frequencies_hz : array_like, shape (n,), optional
-        Natural frequencies, Hz, each ``> 0``.
+        Natural frequencies, Hz, each in the range of a :class:`~beztraj.modes.Mode`
+        (``2 pi f`` in :data:`NATURAL_FREQUENCY_RANGE`, ``[1e-30, 1e30]`` rad/s).
     joint : int
         Driving joint.
     window : float
@@ -527,9 +528,13 @@ def sensitivity_curve(
             freqs = np.asarray(frequencies_hz, dtype=np.float64).ravel()
         except (TypeError, ValueError):
             raise InputError("frequencies_hz: must be an array of numbers") from None
-        if freqs.size == 0 or not np.all(np.isfinite(freqs)) or np.any(freqs <= 0.0):
-            raise InputError("frequencies_hz: must be a non-empty array of finite numbers > 0")
     wn = 2.0 * math.pi * freqs
+    low, high = NATURAL_FREQUENCY_RANGE  # a Mode's range
+    if freqs.size == 0 or not np.all((wn >= low) & (wn <= high)):  # nan fails too
+        raise InputError(
+            "frequencies_hz: must be a non-empty array, each 2 pi f in "
+            f"[{low:g}, {high:g}] rad/s (certified numerical range)"
+        )
     xi = model.damping_ratio
     poles = (-xi * wn + 1j * wn * math.sqrt(1.0 - xi**2)).astype(np.complex128)
     z0 = _end_states(motion, joint, model.mass_ratio, poles)
