@@ -51,7 +51,7 @@ def _layout_done(fig: Figure, suffix: str) -> Iterator[None]:
     bytes (checked on every figure of ``beztraj paper --out``). The engine is put back.
     """
     engine = fig.get_layout_engine()
-    if suffix != ".png" or engine is None or fig.get_dpi() != DPI:
+    if suffix != ".png" or engine is None or not fig.axes or fig.get_dpi() != DPI:
         yield
         return
     engine.execute(fig)
