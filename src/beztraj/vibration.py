@@ -39,6 +39,9 @@ from numpy.typing import ArrayLike, NDArray
 
 from beztraj._types import FloatArray
 from beztraj.errors import InputError
+from beztraj.modal import _phi12 as _phi12  # re-exported: the optimal family imports it here
+from beztraj.modal import modal_response_foh
+from beztraj.modes import Mode
 from beztraj.motion import Motion
 from beztraj.option_ranges import (
     DAMPING_RATIO_MAX,
@@ -73,45 +76,34 @@ _GAUSS_NODES = 16
 #: Panels per damped period: with 16 nodes on a panel of 1/8 period the rule is
 #: exact to rounding for the smooth integrands here (checked against solve_ivp).
 _PANELS_PER_PERIOD = 8
-#: Below this |x|, phi-functions use their Taylor series (no cancellation).
-_PHI_SERIES_RADIUS = 0.5
-_PHI_SERIES_TERMS = 20
 #: Most samples one simulation may use.
 _MAX_SAMPLES = 20_000_000
 
 
-def _finite_number(
-    name: str,
-    value: object,
-    *,
-    lower: float,
-    upper: float = math.inf,
-    lower_open: bool = True,
-    upper_open: bool = False,
-) -> float:
-    """Validate a real number in an interval; returns it as float."""
+def _finite_number(name: str, value: object, *, lower: float, upper: float = math.inf) -> float:
+    """Validate a real number in ``(lower, upper]``; returns it as float."""
     if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
         raise InputError(f"{name}: must be a number, got {type(value).__name__}")
     out = float(value)
-    low_ok = out > lower if lower_open else out >= lower
-    up_ok = out < upper if upper_open else out <= upper
-    if not math.isfinite(out) or not low_ok or not up_ok:
-        lo = "(" if lower_open else "["
-        hi = ")" if upper_open else "]"
-        raise InputError(
-            f"{name}: must be a finite number in {lo}{lower:g}, {upper:g}{hi}, got {out!r}"
-        )
+    if not math.isfinite(out) or not lower < out <= upper:
+        raise InputError(f"{name}: must be a finite number in ({lower:g}, {upper:g}], got {out!r}")
     return out
 
 
 @dataclass(frozen=True)
 class FlexibleBase:
-    r"""The flexible base of eq 21-22: mass ratio, natural frequency, damping ratio.
+    r"""The flexible base of eq 21-22: a mass ratio and a :class:`~beztraj.modes.Mode`.
+
+    The base's mode (natural frequency and damping ratio) is a
+    :class:`~beztraj.modes.Mode`, validated by it (one range for every use of a mode,
+    docs/numerical_range.md); :attr:`mode` holds it. Build from a mode with
+    :meth:`from_mode`.
 
     Parameters
     ----------
     mass_ratio : float
-        :math:`m_2 / m_1`, moving mass over base mass, dimensionless, ``> 0``.
+        :math:`m_2 / m_1`, moving mass over base mass, dimensionless, in
+        :data:`MASS_RATIO_RANGE`.
     natural_frequency : float
         Undamped angular natural frequency :math:`\omega_n`, rad/s, in
         :data:`NATURAL_FREQUENCY_RANGE`.
@@ -125,47 +117,47 @@ class FlexibleBase:
     24.001
     >>> round(base.damped_period, 6)
     0.041684
+    >>> FlexibleBase.from_mode(Mode(150.8, 0.03)) == base
+    True
     """
 
     mass_ratio: float = 0.1
     natural_frequency: float = 150.8
     damping_ratio: float = 0.03
+    #: The base's mode (derived from the two numbers above; a nominal Mode).
+    mode: Mode = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         set_ = object.__setattr__
-        for name, (lo, hi) in (
-            ("mass_ratio", MASS_RATIO_RANGE),
-            ("natural_frequency", NATURAL_FREQUENCY_RANGE),
-        ):
-            value = _finite_number(name, getattr(self, name), lower=0.0)
-            set_(self, name, check_in_range(name, value, lo, hi))
-        set_(
-            self,
-            "damping_ratio",
-            _finite_number(
-                "damping_ratio",
-                self.damping_ratio,
-                lower=0.0,
-                upper=DAMPING_RATIO_MAX,
-                lower_open=False,
-                upper_open=False,
-            ),
-        )
+        low, high = MASS_RATIO_RANGE
+        ratio = _finite_number("mass_ratio", self.mass_ratio, lower=0.0)
+        set_(self, "mass_ratio", check_in_range("mass_ratio", ratio, low, high))
+        mode = Mode(self.natural_frequency, self.damping_ratio)  # the one validation
+        set_(self, "mode", mode)
+        set_(self, "natural_frequency", mode.natural_frequency)
+        set_(self, "damping_ratio", mode.damping_ratio)
+
+    @classmethod
+    def from_mode(cls, mode: Mode, mass_ratio: float = 0.1) -> FlexibleBase:
+        """The base of ``mass_ratio`` whose mode is ``mode`` (its tolerance and joints unused)."""
+        if not isinstance(mode, Mode):
+            raise InputError(f"mode: must be a beztraj.Mode, got {type(mode).__name__}")
+        return cls(mass_ratio, mode.natural_frequency, mode.damping_ratio)
 
     @property
     def damped_frequency(self) -> float:
         r""":math:`\omega_d = \omega_n \sqrt{1 - \xi^2}`, rad/s."""
-        return self.natural_frequency * math.sqrt(1.0 - self.damping_ratio**2)
+        return self.mode.damped_frequency
 
     @property
     def damped_period(self) -> float:
         r""":math:`2\pi / \omega_d`, s."""
-        return 2.0 * math.pi / self.damped_frequency
+        return self.mode.damped_period
 
     @property
     def pole(self) -> complex:
         r"""The modal pole :math:`\lambda = -\xi\omega_n + i\omega_d`, 1/s."""
-        return complex(-self.damping_ratio * self.natural_frequency, self.damped_frequency)
+        return self.mode.pole
 
     def with_natural_frequency(self, natural_frequency: float) -> FlexibleBase:
         """The same base with another natural frequency, rad/s."""
@@ -244,74 +236,6 @@ class SensitivityCurve:
 
 
 # --------------------------------------------------------------------------- kernels
-
-
-def _phi12(x: ComplexArray) -> tuple[ComplexArray, ComplexArray]:
-    r"""The phi-functions :math:`\varphi_1 = (e^x - 1)/x`, :math:`\varphi_2 = (e^x - 1 - x)/x^2`.
-
-    Taylor series near 0 (no cancellation), direct formula elsewhere; shape of ``x``.
-    """
-    small = np.abs(x) < _PHI_SERIES_RADIUS
-    xs = np.where(small, x, 0.0)
-    phi1 = np.zeros_like(x)
-    phi2 = np.zeros_like(x)
-    term1 = np.ones_like(x)  # x^n / (n + 1)!
-    term2 = np.full_like(x, 0.5)  # x^n / (n + 2)!
-    for n in range(_PHI_SERIES_TERMS):
-        phi1 = phi1 + term1
-        phi2 = phi2 + term2
-        term1 = term1 * xs / (n + 2)
-        term2 = term2 * xs / (n + 3)
-    xl = np.where(small, 1.0, x)
-    with np.errstate(all="ignore"):
-        em1 = np.exp(xl) - 1.0
-        phi1 = np.where(small, phi1, em1 / xl)
-        phi2 = np.where(small, phi2, (em1 - xl) / xl**2)
-    return phi1, phi2
-
-
-def modal_response_foh(t: FloatArray, f: FloatArray, pole: complex) -> ComplexArray:
-    r"""Exact solution of :math:`z' = \lambda z + f`, ``z(t[0]) = 0``, for piecewise-linear ``f``.
-
-    On each step ``h`` the first-order hold gives
-    :math:`z_{k+1} = e^{\lambda h} z_k + h(\varphi_1 - \varphi_2) f_k + h\varphi_2 f_{k+1}`,
-    exact when ``f`` is linear on the step. The recurrence is solved in closed form
-    with a cumulative product (``z_n = P_n \sum_k w_k / P_{k+1}``), so the whole
-    response is vectorized.
-
-    Parameters
-    ----------
-    t : ndarray, shape (n,)
-        Nondecreasing times, s; equal neighbours carry a jump of ``f``.
-    f : ndarray, shape (n,)
-        Forcing at ``t`` (m/s² for the base model).
-    pole : complex
-        :math:`\lambda`, 1/s, with ``Re <= 0``.
-
-    Returns
-    -------
-    ndarray, shape (n,)
-        ``z`` at ``t``.
-
-    Examples
-    --------
-    >>> t = np.linspace(0.0, 1.0, 11)
-    >>> z = modal_response_foh(t, np.ones(11), -2.0 + 0.0j)   # z' = -2 z + 1
-    >>> bool(abs(z[-1] - (1 - np.exp(-2.0)) / 2) < 1e-14)
-    True
-    """
-    h = np.diff(t)
-    x = pole * h
-    phi1, phi2 = _phi12(x.astype(np.complex128))
-    step = np.exp(x)
-    w = h * (phi1 - phi2) * f[:-1] + h * phi2 * f[1:]
-    # The decay over the horizon is at most exp(-xi omega_n t_end); the quotient
-    # w / P grows as its inverse, which stays far from overflow for t_end < 1e3 / (xi wn).
-    growth = np.cumprod(step)
-    z = np.empty(t.size, dtype=np.complex128)
-    z[0] = 0.0
-    z[1:] = growth * np.cumsum(w / growth)
-    return z
 
 
 def _grid(duration: float, horizon: float, dt: float, breakpoints: FloatArray) -> FloatArray:
@@ -412,36 +336,50 @@ def simulate_base(
     return BaseResponse(t=t, x=x, xd=xd, motion_duration=motion.duration, dt=dt)
 
 
-def _quadrature_nodes(motion: Motion, shortest_period: float) -> tuple[FloatArray, FloatArray]:
-    """Gauss-Legendre nodes and weights on ``[0, T]``, panels split at breakpoints, s."""
+def _quadrature_panels(motion: Motion, shortest_period: float) -> list[tuple[FloatArray, float]]:
+    """Gauss-Legendre panels on ``[0, T]``, split at breakpoints: (centers (s), half-width (s)).
+
+    Between two breakpoints the panels are equal, at most 1/8 of ``shortest_period``.
+    """
     duration = motion.duration
     cuts = np.asarray(motion.breakpoints, dtype=np.float64)
     edges = np.union1d(np.clip(cuts, 0.0, duration), [0.0, duration])
     panel = shortest_period / _PANELS_PER_PERIOD
-    nodes_std, weights_std = np.polynomial.legendre.leggauss(_GAUSS_NODES)
-    nodes = []
-    weights = []
+    out = []
     for lo, hi in zip(edges[:-1], edges[1:], strict=False):
         if hi <= lo:
             continue
-        cuts = np.linspace(lo, hi, int(math.ceil((hi - lo) / panel)) + 1)
-        a, b = cuts[:-1, None], cuts[1:, None]
-        nodes.append((0.5 * (a + b) + 0.5 * (b - a) * nodes_std).ravel())
-        weights.append((0.5 * (b - a) * weights_std).ravel())
-    if not nodes:
-        return np.zeros(0), np.zeros(0)
-    return np.concatenate(nodes), np.concatenate(weights)
+        count = int(math.ceil((hi - lo) / panel))
+        half = 0.5 * (hi - lo) / count
+        out.append((lo + half * (2.0 * np.arange(count) + 1.0), half))
+    return out
 
 
 def _end_states(motion: Motion, joint: int, mass_ratio: float, poles: ComplexArray) -> ComplexArray:
-    r"""Duhamel integral :math:`z(T) = \int_0^T e^{\lambda (T - \tau)} f(\tau) d\tau` per pole."""
+    r"""Duhamel integral :math:`z(T) = \int_0^T e^{\lambda (T - \tau)} f(\tau) d\tau` per pole.
+
+    Gauss-Legendre, :data:`_GAUSS_NODES` nodes on each panel of
+    :func:`_quadrature_panels`. With the nodes :math:`\tau = c_p + h s_k` of the panels
+    of one half-width :math:`h`, the kernel factors as
+    :math:`e^{\lambda (T - c_p)} e^{-\lambda h s_k}`: one exponential per panel and
+    per node offset instead of one per node, and a matrix product.
+    """
     shortest = 2.0 * math.pi / float(np.max(np.abs(poles.imag)))
-    tau, w = _quadrature_nodes(motion, shortest)
-    if tau.size == 0:
-        return np.zeros(poles.shape, dtype=np.complex128)
+    panels = _quadrature_panels(motion, shortest)
+    out = np.zeros(poles.shape, dtype=np.complex128)
+    if not panels:
+        return out
+    nodes_std, weights_std = np.polynomial.legendre.leggauss(_GAUSS_NODES)
+    tau = np.concatenate([(c[:, None] + h * nodes_std[None, :]).ravel() for c, h in panels])
     force = mass_ratio * motion.rates_unchecked(tau)[1][:, joint]
-    kernel = np.exp(poles[:, None] * (motion.duration - tau)[None, :])
-    out: ComplexArray = (kernel @ (w * force)).astype(np.complex128)
+    start = 0
+    for centers, half in panels:
+        stop = start + centers.size * _GAUSS_NODES
+        weighted = force[start:stop].reshape(centers.size, _GAUSS_NODES) * (half * weights_std)
+        start = stop
+        across = np.exp(poles[:, None] * (motion.duration - centers)[None, :])  # (poles, P)
+        within = np.exp(-poles[:, None] * (half * nodes_std)[None, :])  # (poles, nodes)
+        out += np.sum(across * (within @ weighted.T), axis=1)
     return out
 
 
@@ -562,7 +500,8 @@ def sensitivity_curve(
     model : FlexibleBase
         Supplies mass ratio and damping ratio.
     frequencies_hz : array_like, shape (n,), optional
-        Natural frequencies, Hz, each ``> 0``.
+        Natural frequencies, Hz, each in the range of a :class:`~beztraj.modes.Mode`
+        (``2 pi f`` in :data:`NATURAL_FREQUENCY_RANGE`, ``[1e-30, 1e30]`` rad/s).
     joint : int
         Driving joint.
     window : float
@@ -589,9 +528,13 @@ def sensitivity_curve(
             freqs = np.asarray(frequencies_hz, dtype=np.float64).ravel()
         except (TypeError, ValueError):
             raise InputError("frequencies_hz: must be an array of numbers") from None
-        if freqs.size == 0 or not np.all(np.isfinite(freqs)) or np.any(freqs <= 0.0):
-            raise InputError("frequencies_hz: must be a non-empty array of finite numbers > 0")
     wn = 2.0 * math.pi * freqs
+    low, high = NATURAL_FREQUENCY_RANGE  # a Mode's range
+    if freqs.size == 0 or not np.all((wn >= low) & (wn <= high)):  # nan fails too
+        raise InputError(
+            "frequencies_hz: must be a non-empty array, each 2 pi f in "
+            f"[{low:g}, {high:g}] rad/s (certified numerical range)"
+        )
     xi = model.damping_ratio
     poles = (-xi * wn + 1j * wn * math.sqrt(1.0 - xi**2)).astype(np.complex128)
     z0 = _end_states(motion, joint, model.mass_ratio, poles)
