@@ -8,15 +8,18 @@ fine grid; it is only a guess of the optimal structure. Here:
    integral (a switch inside the interval); equal neighbours merge. The result is a
    bang-bang sequence of levels with approximate durations ``h``.
 2. **Switch times.** With the levels fixed, the durations are the unknowns of a
-   small nonlinear program solved by SLSQP: minimize ``sum(h)`` (or, for a given
-   duration, keep it) subject to the exact end state, the exact modal end states
+   small nonlinear program solved by sequential linear programming (HiGHS, a trust
+   region, an exact L1 penalty and a second-order correction): minimize ``sum(h)``
+   (or, for a given duration, keep it) subject to the exact end state, the exact modal end states
    (:mod:`beztraj.optimal.residual`; zero for a nominal mode, inside the bound at
    every frequency of the band's set), and the limits at each segment's ends and at
    the closed-form interior extremum of each derivative, ``h >= 0``.
 3. **Polish.** Newton steps (least-norm, on the segments of positive length) on the
    equalities and the active limits make the end state and the nominal modes hold to
    ``1e-12`` relative; active limits are met at ``(1 - 1e-12)`` of the limit so the
-   certified peaks never exceed it.
+   certified peaks never exceed it. The active set is the limits within ``1e-7`` of
+   active whose gradients are independent (duplicates dropped), grown by any limit
+   the polished point violates.
 
 The caller certifies the peaks and the band on a denser frequency set and falls back
 to a shaped profile if anything fails (:mod:`beztraj.optimal.vibration`).
@@ -29,7 +32,6 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.sparse as sp
 from numpy.typing import NDArray
 from scipy.optimize import linprog
 
@@ -59,6 +61,13 @@ _LIMIT_MARGIN = 1e-12
 #: A limit counts as active in the polish when within this relative slack.
 _ACTIVE_RTOL = 1e-7
 _POLISH_STEPS = 12
+#: A segment shorter than this (relative to the duration) enters the polish at length 0.
+_DROP_LENGTH = 1e-6
+#: An active limit's gradient counts as independent of the others' when its
+#: component outside their span is at least this fraction of its norm.
+_INDEPENDENT_RTOL = 1e-6
+#: Rounds of the polish, each adding the limits the last one violated.
+_ACTIVE_ROUNDS = 4
 #: Sequential LP: iterations, penalty on the L1 constraint violation (above any
 #: multiplier of the scaled constraints), trust radius (in units of the starting
 #: duration) first, largest and smallest, and the relative predicted decrease below
@@ -67,8 +76,8 @@ _SLP_ITERATIONS = 60
 _SLP_PENALTY = 1e4
 _SLP_FIRST_RADIUS = 1e-3
 _SLP_MAX_RADIUS = 0.1
-_SLP_MIN_RADIUS = 1e-14
-_SLP_STOP = 1e-15
+_SLP_MIN_RADIUS = 1e-7
+_SLP_STOP = 1e-7
 _TRACE: list[tuple[float, ...]] | None = None
 
 
@@ -426,28 +435,95 @@ class _Evaluator:
         return z, dz * self.scale_t
 
 
-def _polish(problem: _Evaluator, x: FloatArray) -> FloatArray:
-    """Least-norm Newton steps on the equalities and the active limits (step 3)."""
-    x = np.maximum(x, 0.0)
+def _independent_rows(
+    problem: _Evaluator, x: FloatArray, live: NDArray[np.bool_], candidates: NDArray[np.intp]
+) -> NDArray[np.intp]:
+    """The candidate limits (in order) whose gradients are independent of those before.
+
+    Independent of the equalities' gradients and of the candidates already taken, on
+    the live segments. A dependent one is a duplicate (a clipped interior extremum is
+    its segment's knot) or degenerate: it is left to the check after the polish.
+    """
+    jg = problem.inequality_jacobian(x)[:, live]
+    taken = problem.equality_jacobian(x)[:, live]
+    chosen: list[int] = []
+    for k in candidates:
+        if taken.shape[0] >= taken.shape[1]:
+            break
+        row = jg[k]
+        coef, *_ = np.linalg.lstsq(taken.T, row, rcond=None)
+        if np.linalg.norm(row - taken.T @ coef) > _INDEPENDENT_RTOL * np.linalg.norm(row):
+            chosen.append(int(k))
+            taken = np.vstack([taken, row])
+    return np.array(chosen, dtype=np.intp)
+
+
+def _newton(problem: _Evaluator, x: FloatArray, active: NDArray[np.intp]) -> FloatArray:
+    """Least-norm Newton steps on the equalities and the given limits (at the margin).
+
+    A segment that a step would make negative is removed (its length fixed at 0).
+    Returns the iterate with the smallest residual.
+    """
     live = x > 0.0
-    active = problem.inequalities(x) < _ACTIVE_RTOL
+    best, best_x = math.inf, x
     for _ in range(_POLISH_STEPS):
         r = np.concatenate([problem.equalities(x), problem.inequalities(x)[active] - _LIMIT_MARGIN])
-        if np.max(np.abs(r)) <= 0.25 * EQUALITY_RTOL:
+        size = float(np.max(np.abs(r)))
+        if size < best:
+            best, best_x = size, x
+        if size <= 0.25 * EQUALITY_RTOL:
             break
         jac = np.concatenate(
             [problem.equality_jacobian(x), problem.inequality_jacobian(x)[active]], axis=0
         )[:, live]
         delta, *_ = np.linalg.lstsq(jac, -r, rcond=None)
         x = x.copy()
-        x[live] = np.maximum(x[live] + delta, 0.0)
-    return x
+        x[live] += delta
+        live &= x > 0.0
+        x = np.where(live, x, 0.0)
+    return best_x
+
+
+def _polish(problem: _Evaluator, x: FloatArray) -> FloatArray:
+    """Newton on the equalities and the active limits, the active set grown (step 3).
+
+    Segments shorter than :data:`_DROP_LENGTH` start at length 0. The limits within
+    :data:`_ACTIVE_RTOL` of active start the active set; a limit that the polished
+    point violates joins it and the polish is repeated from ``x``.
+    """
+    x = np.where(x > _DROP_LENGTH, x, 0.0)
+    live = x > 0.0
+    g = problem.inequalities(x)
+    order = np.argsort(g)
+    candidates = order[g[order] < _ACTIVE_RTOL]
+    out = x
+    for _ in range(_ACTIVE_ROUNDS):
+        active = _independent_rows(problem, x, live, candidates)
+        out = _newton(problem, x, active)
+        g_out = problem.inequalities(out)
+        violated = np.nonzero(g_out < -_LIMIT_MARGIN)[0]
+        violated = violated[~np.isin(violated, active)]
+        if not violated.size:
+            break
+        candidates = np.concatenate([active, violated[np.argsort(g_out[violated])]])
+    return out
 
 
 def _violation(problem: _Evaluator, x: FloatArray) -> float:
     return float(
         np.sum(np.abs(problem.equalities(x))) + np.sum(np.maximum(-problem.inequalities(x), 0.0))
     )
+
+
+def _corrected(problem: _Evaluator, x: FloatArray) -> FloatArray:
+    """``x`` moved by the least-norm step that zeroes the linearized equalities."""
+    live = x > 0.0
+    delta, *_ = np.linalg.lstsq(
+        problem.equality_jacobian(x)[:, live], -problem.equalities(x), rcond=None
+    )
+    out: FloatArray = x.copy()
+    out[live] = np.maximum(out[live] + delta, 0.0)
+    return out
 
 
 def _sequential_lp(problem: _Evaluator, x0: FloatArray, *, minimize_time: bool) -> FloatArray:
@@ -457,8 +533,12 @@ def _sequential_lp(problem: _Evaluator, x0: FloatArray, *, minimize_time: bool) 
     minimize ``sum(d) + mu (|e| + g-)`` subject to ``E + J_E d = e``,
     ``G + J_G d >= -g-``, ``|d| <= radius``, ``x + d >= 0`` (rows that cannot become
     active inside the trust region are left out). A step is accepted when the merit
-    ``sum(x) + mu * violation`` falls by at least a tenth of the predicted decrease;
-    the radius grows after a good step and shrinks after a bad one. The optimum of a
+    ``sum(x) + mu * violation`` falls by at least a tenth of the predicted decrease
+    (a rejected step is first corrected by one least-norm Newton step onto the
+    equalities, which removes most of the curvature error); the radius doubles after
+    a step that gets three quarters of the predicted decrease and shrinks after a bad
+    one. It stops when the predicted decrease is below ``1e-7`` relative (HiGHS's
+    tolerance makes smaller steps noise) or the radius below ``1e-7``. The optimum of a
     time-optimal structure is a vertex (as many active constraints as segments), where
     these steps converge fast; the Newton polish then finishes the active set.
     """
@@ -475,11 +555,10 @@ def _sequential_lp(problem: _Evaluator, x0: FloatArray, *, minimize_time: bool) 
         m_e, m_i = e.size, g.size
         # Variables: d (n), e+ (m_e), e- (m_e), g- (m_i).
         cost = np.concatenate([np.full(n, weight), np.full(2 * m_e + m_i, _SLP_PENALTY)])
-        eye_e = sp.identity(m_e, format="csr")
-        a_eq = sp.hstack([sp.csr_array(je), -eye_e, eye_e, sp.csr_array((m_e, m_i))])
-        a_ub = sp.hstack(
-            [sp.csr_array(-jg), sp.csr_array((m_i, 2 * m_e)), -sp.identity(m_i, format="csr")]
-        )
+        # Dense: the program is small, and building sparse blocks costs more than it saves.
+        eye_e = np.eye(m_e)
+        a_eq = np.hstack([je, -eye_e, eye_e, np.zeros((m_e, m_i))])
+        a_ub = np.hstack([-jg, np.zeros((m_i, 2 * m_e)), -np.eye(m_i)])
         lower = np.concatenate([np.maximum(-radius, -x), np.zeros(2 * m_e + m_i)])
         upper = np.concatenate([np.full(n, radius), np.full(2 * m_e + m_i, np.inf)])
         res = linprog(
@@ -507,9 +586,19 @@ def _sequential_lp(problem: _Evaluator, x0: FloatArray, *, minimize_time: bool) 
             break
         if _TRACE is not None:
             _TRACE.append((merit, trial_merit, predicted, radius, size, m_i))
+        if merit - trial_merit < 0.1 * predicted:
+            # Second-order correction: the linearization missed the curvature of the
+            # equalities; one least-norm Newton step back onto them, then judge again.
+            corrected = _corrected(problem, trial)
+            corrected_merit = weight * float(np.sum(corrected)) + _SLP_PENALTY * _violation(
+                problem, corrected
+            )
+            if corrected_merit < trial_merit:
+                trial, trial_merit = corrected, corrected_merit
         if merit - trial_merit >= 0.1 * predicted:
+            good = merit - trial_merit >= 0.75 * predicted
             x, merit = trial, trial_merit
-            if size >= 0.5 * radius:
+            if good and size >= 0.5 * radius:
                 radius = min(2.0 * radius, _SLP_MAX_RADIUS)
         else:
             radius = 0.25 * size
