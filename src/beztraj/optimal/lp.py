@@ -437,10 +437,18 @@ def minimal_grid_duration(
         else:
             root = _secant_root(points, nominal_only)
             trial = 0.5 * (lo + hi)
-            if root is not None and hi - lo <= 0.5 * widths[-2]:
-                aim = root * (1.0 - _AIM * rtol if last_feasible else 1.0 + _AIM * rtol)
+            # Without a band the secant runs on the infeasible side only (``rho`` has
+            # a kink at the root), where it approaches the root monotonically: it
+            # always aims just past it, so one feasible step can close the bracket.
+            if root is not None and (nominal_only or hi - lo <= 0.5 * widths[-2]):
+                past = 1.0 + _AIM * rtol if nominal_only or not last_feasible else 1.0 - _AIM * rtol
+                aim = root * past
                 if lo < aim < hi:
                     trial = aim
+                elif nominal_only and lo < root and aim >= hi:
+                    # The root is just below the feasible end: probe just below it,
+                    # which closes the bracket when infeasible.
+                    trial = max(hi * (1.0 - 0.9 * rtol), trial)
             widths = [widths[-1], hi - lo]
         if not lo < trial <= hi:
             trial = 0.5 * (lo + hi)
