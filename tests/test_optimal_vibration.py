@@ -188,10 +188,10 @@ def test_band_table4(band):
     # The chosen bound: amplitude <= 1e-4 a_max / wn^2 at every frequency of the band,
     # so p2p <= 2 * mass_ratio * bound (the ringing decays inside the window).
     assert np.all(p2p <= 2.0 * MASS_RATIO * mode.residual_bound(A) * (1 + 1e-6))
-    # Ten times denser than the solver's own check (4001 points): the residual
-    # between its points exceeds them by ~1e-6 relative, inside the LP's 1e-5 margin.
+    # The solver certifies the band between its samples too (beztraj.optimal.band):
+    # no frequency of a dense set exceeds the bound beyond rounding.
     dense = residual_amplitude(seg.h, seg.jerk0, seg.snap, mode.band_frequencies(40001), XI)
-    assert dense.max() <= mode.residual_bound(A) * (1 + 1e-6)
+    assert dense.max() <= mode.residual_bound(A) * (1 + 1e-9)
 
 
 def test_snap_limit_alone_is_no_slower_than_the_cascade():

@@ -17,9 +17,12 @@ modes are given (the plain 7-segment case is closed form,
    program on the segment durations with the exact end state, modal end states and
    limits, then Newton polishing to ``1e-12``.
 4. **Certification.** Peaks by :func:`~beztraj.optimal.segments.certified_peaks`;
-   end state and nominal residual to ``1e-12`` relative; a band's residual on a
-   frequency set a hundred times denser than the one the program used (the worst
-   frequencies are added and step 3 repeated when it fails). If anything fails, or
+   end state and nominal residual to ``1e-12`` relative; a band's residual at
+   every frequency of the band, not only at samples
+   (:func:`~beztraj.optimal.band.band_certificate`: samples plus a bound on the
+   residual's curvature in the frequency between them); when it fails, the worst
+   frequencies of a set a hundred times denser than the program's are added and
+   the program repeated (the exchange). If anything fails, or
    the result is not faster, the shaped profile of step 1 is returned: "infeasible"
    never happens.
 
@@ -37,6 +40,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from beztraj.modes import Mode
+from beztraj.optimal.band import band_certificate
 from beztraj.optimal.lp import GridProfile, ModeRows, grid_lp, minimal_grid_duration
 from beztraj.optimal.recovery import (
     EQUALITY_RTOL,
@@ -65,12 +69,12 @@ _BISECTION_RTOL = 2e-5
 _STRUCTURE_SLACK = 1e-5
 #: Frequencies per band in the LP and the nonlinear program.
 BAND_POINTS = 41
-#: Frequencies per band in the certification (100x denser than the program's set;
-#: spacing 5e-5 of the band for +-10 %). The residual is smooth in the frequency on
-#: the scale 1/T, so between these points it exceeds the larger neighbour by about
-#: 1e-6 relative (measured on Table 4: 6.5e-5 between 401 points, shrinking as the
-#: square of the spacing); the LP's bound carries a 1e-5 margin for it.
+#: Frequencies per band where the exchange looks for the worst ones (100x denser
+#: than the program's set; spacing 5e-5 of the band for +-10 %).
 BAND_CHECK_POINTS = 4001
+#: Evenly spaced frequencies the band certificate starts from; it halves the gaps
+#: it cannot certify yet (:mod:`beztraj.optimal.band`).
+BAND_CERTIFICATE_POINTS = 1001
 #: Rounds of adding the worst band frequencies when the dense check fails, and
 #: frequencies added per band and round.
 _EXCHANGE_ROUNDS = 4
@@ -135,14 +139,26 @@ def _mode_rows(modes: Sequence[Mode], max_acceleration: float, points: int) -> l
 def _band_excess(
     profile: Profile, modes: Sequence[Mode], max_acceleration: float
 ) -> list[FloatArray]:
-    """Per band mode: the check frequencies where the residual exceeds the bound."""
+    """Per band mode: frequencies where the residual is not certified below the bound.
+
+    Empty arrays when every band holds at every frequency, not only at samples
+    (:func:`beztraj.optimal.band.band_certificate`).
+    """
     out = []
     for m in modes:
         if m.is_nominal:
             continue
-        freqs = m.band_frequencies(BAND_CHECK_POINTS)
-        r = residual_amplitude(*profile, freqs, m.damping_ratio)
-        out.append(freqs[r > m.residual_bound(max_acceleration) * (1.0 + _BAND_RTOL)])
+        low, high = m.band
+        cert = band_certificate(
+            *profile,
+            low,
+            high,
+            m.damping_ratio,
+            m.residual_bound(max_acceleration),
+            BAND_CERTIFICATE_POINTS,
+            _BAND_RTOL,
+        )
+        out.append(cert.excess)
     return out
 
 
@@ -268,8 +284,9 @@ def _grid_solution(
 ) -> tuple[Profile, GridProfile, list[ModeRows]] | None:
     """Step 2: the LP (bisected unless ``duration``), its grid profile made exact.
 
-    A band is checked on the dense set; the worst frequencies join the LP and the
-    bisection resumes above the last infeasible duration (the exchange).
+    A band is certified over the whole band; when that fails, the worst frequencies
+    of the dense set join the LP and the bisection resumes above the last
+    infeasible duration (the exchange).
     """
     a_max = limits[1]
     rows = _mode_rows(modes, a_max, BAND_POINTS)
