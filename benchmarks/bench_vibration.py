@@ -11,7 +11,9 @@ Run in one process (ratios are measured in the same run)::
    one mode of 5-50 Hz, damping 0-0.1): the median and p90 of each profile's duration
    over Ruckig's (the time-optimal 7-segment) and of its worst residual over the +-10 %
    band (2001 frequencies, relative to the static deflection a_max / omega^2), and how
-   each joint was solved. ``optimal`` must never be slower than ``scurve-zv``.
+   each joint was solved and how long it took (``scurve-zv`` and ``scurve-zvd`` are the
+   7-segment convolved with the shapers). ``optimal`` must never be slower than
+   ``scurve-zv``.
 3. Latency (medians over ``R`` calls): one nominal mode, a +-10 % band, no mode, on the
    Table 4 stage, with Ruckig's single call measured in the same run.
 
@@ -22,6 +24,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import time
 
 import numpy as np
@@ -33,6 +36,7 @@ from beztraj.optimal.residual import residual_amplitude
 from beztraj.optimal.seven_segment import seven_segment
 from beztraj.optimal.shaped import convolve_impulses, zv_impulses
 from beztraj.optimal.vibration import _own_solution, solve_joint, solve_joint_detailed
+from beztraj.shapers import make_shaper
 
 STAGE = (0.8, 1.24, 6.0, 80.0)
 WN, XI, MASS_RATIO = 150.8, 0.03, 0.1
@@ -99,9 +103,15 @@ def table4() -> None:
 
 def random_stages(n: int, seed: int) -> None:
     rng = np.random.default_rng(seed)
-    ratios: dict[str, list[float]] = {"optimal": [], "optimal-band": [], "scurve-zv": []}
+    ratios: dict[str, list[float]] = {
+        "optimal": [],
+        "optimal-band": [],
+        "scurve-zv": [],
+        "scurve-zvd": [],
+    }
     worst: dict[str, list[float]] = {k: [] for k in ratios}
     methods: dict[str, dict[str, int]] = {k: {} for k in ("optimal", "optimal-band")}
+    times: dict[str, list[float]] = {k: [] for k in ("optimal", "optimal-band")}
     slower_than_zv = 0
     t0 = time.perf_counter()
     for _ in range(n):
@@ -115,10 +125,16 @@ def random_stages(n: int, seed: int) -> None:
         band = Mode(w, xi, 0.1)
         freqs = band.band_frequencies(2001)
         static = a / w**2
-        zv = convolve_impulses(*seven_segment(d, v, a, j), *zv_impulses(w, xi))
-        profiles = {"scurve-zv": zv}
+        seven = seven_segment(d, v, a, j)
+        zv = convolve_impulses(*seven, *zv_impulses(w, xi))
+        zvd_shaper = make_shaper("zvd", w, xi)
+        zvd = convolve_impulses(*seven, np.array(zvd_shaper.amplitudes), np.array(zvd_shaper.times))
+        profiles = {"scurve-zv": zv, "scurve-zvd": zvd}
         for name, mode in (("optimal", Mode(w, xi)), ("optimal-band", band)):
+            clear_solution_cache()
+            t1 = time.perf_counter()
             sol = solve_joint_detailed(d, v, a, j, modes=[mode])
+            times[name].append(time.perf_counter() - t1)
             methods[name][sol.method] = methods[name].get(sol.method, 0) + 1
             seg = sol.segments
             profiles[name] = (seg.h, seg.jerk0, seg.snap)
@@ -138,6 +154,11 @@ def random_stages(n: int, seed: int) -> None:
             f"{np.median(b):14.3g}{np.percentile(b, 90):12.3g}"
         )
     print(f"methods: {methods}")
+    for name, spent in times.items():
+        print(
+            f"{name} plan time (wall, cache cleared): median {np.median(spent) * 1e3:.0f} ms,"
+            f" p90 {np.percentile(spent, 90) * 1e3:.0f} ms"
+        )
     print(f"optimal slower than scurve-zv on {slower_than_zv} of {n} stages (target: 0)")
     print()
 
@@ -174,10 +195,12 @@ def main() -> None:
     parser.add_argument("--reps", type=int, default=5)
     args = parser.parse_args()
     print(machine())
+    print("load average at start: {:.2f} {:.2f} {:.2f}".format(*os.getloadavg()))
     print()
     table4()
     random_stages(args.stages, args.seed)
     latency(args.reps)
+    print("load average at end: {:.2f} {:.2f} {:.2f}".format(*os.getloadavg()))
 
 
 if __name__ == "__main__":

@@ -161,7 +161,9 @@ def grid_lp(
     n = intervals
     dt = duration / n
     scale = _scales(distance, limits, order)  # length order + 1; last is the control's
-    n_state = order * (n + 1)
+    # States: velocity, acceleration (and jerk) at the knots. The position only
+    # enters through its end value, one dense row (the sum of its Taylor steps).
+    n_state = (order - 1) * (n + 1)
     ctrl0 = n_state
     n_base = n_state + n
     band = [c for c in constraints if c.bound is not None]
@@ -175,14 +177,14 @@ def grid_lp(
     rho = n_var - 1  # the phase-1 variable (objective "excess")
 
     def state(d: int) -> NDArray[np.intp]:
-        return d * (n + 1) + np.arange(n + 1)
+        return (d - 1) * (n + 1) + np.arange(n + 1)
 
     rows: list[NDArray[np.intp]] = []
     cols: list[NDArray[np.intp]] = []
     vals: list[FloatArray] = []
     row = 0
     idx = np.arange(n)
-    for d in range(order):
+    for d in range(1, order):
         r = row + idx
         rows.append(r)
         cols.append(state(d)[1:])
@@ -196,8 +198,18 @@ def grid_lp(
         k = order - d
         vals.append(np.full(n, -scale[order] / scale[d] * dt**k / math.factorial(k)))
         row += n
+    # The position's Taylor step over interval i, per variable: (columns, coefficients).
+    step_cols = [state(m)[:-1] for m in range(1, order)] + [ctrl0 + idx]
+    step_coef = [
+        np.full(n, scale[m] / scale[0] * dt**m / math.factorial(m)) for m in range(1, order + 1)
+    ]
+    for c_m, v_m in zip(step_cols, step_coef, strict=True):
+        rows.append(np.full(n, row))
+        cols.append(c_m)
+        vals.append(v_m)
+    row += 1
     eq_rows, eq_cols, eq_vals = [np.concatenate(x) for x in (rows, cols, vals)]
-    b_eq = [np.zeros(row)]
+    b_eq = [np.zeros(row - 1), np.ones(1)]
     ub_parts: list[tuple[FloatArray, FloatArray, FloatArray]] = []
     b_ub: list[FloatArray] = []
     n_ub = 0
@@ -299,7 +311,9 @@ def grid_lp(
     a_eq = sp.csr_array((eq_vals, (eq_rows, eq_cols)), shape=(n_eq, n_var))
     cost = np.zeros(n_var)
     if objective == "time":
-        cost[state(0)] = -1.0 / n
+        # The sum of the knot positions: step i counts at the n - i knots after it.
+        for c_m, v_m in zip(step_cols, step_coef, strict=True):
+            cost[c_m] -= v_m * (n - idx) / n
     elif objective == "excess":
         cost[rho] = 1.0
     elif objective == "effort":
@@ -331,8 +345,6 @@ def grid_lp(
         n_ub += 2 * (n + 1)
     lower = np.full(n_var, -1.0)
     upper = np.full(n_var, 1.0)
-    lower[state(0)] = -np.inf
-    upper[state(0)] = np.inf
     lower[n_base:] = -np.inf
     upper[n_base:] = np.inf
     # Knot bounds that hold between the knots too: a derivative whose next one is
@@ -343,10 +355,9 @@ def grid_lp(
         bound = (1.0 - KNOT_MARGIN) - inner / scale[d]
         lower[state(d)] = -bound
         upper[state(d)] = bound
-    for d in range(order):
+    for d in range(1, order):
         i0, i1 = state(d)[0], state(d)[-1]
-        lower[i0] = upper[i0] = 0.0
-        lower[i1] = upper[i1] = 1.0 if d == 0 else 0.0
+        lower[i0] = upper[i0] = lower[i1] = upper[i1] = 0.0
     if objective == "velocity":
         lower[-1], upper[-1] = 0.0, 1.0
     if phase1:
