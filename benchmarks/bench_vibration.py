@@ -13,7 +13,7 @@ Run in one process (ratios are measured in the same run)::
    band (2001 frequencies, relative to the static deflection a_max / omega^2), and how
    each joint was solved and how long it took (``scurve-zv`` and ``scurve-zvd`` are the
    7-segment convolved with the shapers). ``optimal`` must never be slower than
-   ``scurve-zv``.
+   ``scurve-zv``, and within 0.5 % of the fine-grid LP's optimum (printed).
 3. Latency (medians over ``R`` calls): one nominal mode, a +-10 % band, no mode, on the
    Table 4 stage, with Ruckig's single call measured in the same run.
 
@@ -32,10 +32,18 @@ import ruckig
 from _common import machine, median_time
 
 from beztraj.modes import Mode
+from beztraj.optimal.lp import minimal_grid_duration
 from beztraj.optimal.residual import residual_amplitude
 from beztraj.optimal.seven_segment import seven_segment
 from beztraj.optimal.shaped import convolve_impulses, zv_impulses
-from beztraj.optimal.vibration import _own_solution, solve_joint, solve_joint_detailed
+from beztraj.optimal.vibration import (
+    _BISECTION_RTOL,
+    LP_INTERVALS,
+    _mode_rows,
+    _own_solution,
+    solve_joint,
+    solve_joint_detailed,
+)
 from beztraj.shapers import make_shaper
 
 STAGE = (0.8, 1.24, 6.0, 80.0)
@@ -113,6 +121,7 @@ def random_stages(n: int, seed: int) -> None:
     methods: dict[str, dict[str, int]] = {k: {} for k in ("optimal", "optimal-band")}
     times: dict[str, list[float]] = {k: [] for k in ("optimal", "optimal-band")}
     slower_than_zv = 0
+    over_lp: list[float] = []
     t0 = time.perf_counter()
     for _ in range(n):
         d = 10.0 ** rng.uniform(-2.0, 0.0)
@@ -140,6 +149,17 @@ def random_stages(n: int, seed: int) -> None:
             profiles[name] = (seg.h, seg.jerk0, seg.snap)
         if sum(profiles["optimal"][0]) > sum(zv[0]) * (1 + 1e-12):
             slower_than_zv += 1
+        # The fine-grid LP's own optimum (200 intervals, the planner's search).
+        grid = minimal_grid_duration(
+            d,
+            (v, a, j),
+            _mode_rows([Mode(w, xi)], a, 1),
+            sum(seven[0]),
+            sum(zv[0]),
+            LP_INTERVALS,
+            _BISECTION_RTOL,
+        )
+        over_lp.append(sum(profiles["optimal"][0]) / grid.duration - 1.0)
         for name, profile in profiles.items():
             ratios[name].append(sum(profile[0]) / ref)
             worst[name].append(float(residual_amplitude(*profile, freqs, xi).max()) / static)
@@ -160,6 +180,11 @@ def random_stages(n: int, seed: int) -> None:
             f" p90 {np.percentile(spent, 90) * 1e3:.0f} ms"
         )
     print(f"optimal slower than scurve-zv on {slower_than_zv} of {n} stages (target: 0)")
+    gap = np.array(over_lp)
+    print(
+        "optimal / the grid LP's optimum - 1: median "
+        f"{np.median(gap):.2e}, max {gap.max():.2e}, min {gap.min():.2e} (target: max <= 5e-3)"
+    )
     print()
 
 
