@@ -2,7 +2,7 @@
 
 Run in one process (ratios are measured in the same run)::
 
-    .venv/bin/python benchmarks/bench_vibration.py [--stages N] [--seed S] [--reps R]
+    .venv/bin/python benchmarks/bench_vibration.py [--stages N] [--seed S] [--reps R] [--latency]
 
 1. The Table 4 stage: each profile's duration and residual (peak-to-peak over 1 s of the
    paper's base, m2/m1 0.1) at 0.9, 1.0 and 1.1 omega_n, printed beside issue 12's
@@ -14,8 +14,9 @@ Run in one process (ratios are measured in the same run)::
    each joint was solved and how long it took (``scurve-zv`` and ``scurve-zvd`` are the
    7-segment convolved with the shapers). ``optimal`` must never be slower than
    ``scurve-zv``, and within 0.5 % of the fine-grid LP's optimum (printed).
-3. Latency (medians over ``R`` calls): one nominal mode, a +-10 % band, no mode, on the
-   Table 4 stage, with Ruckig's single call measured in the same run.
+3. Latency (medians over ``R`` calls, wall and CPU time, the solution cache cleared):
+   one nominal mode, a +-10 % band, with a snap limit, no mode, on the Table 4 stage,
+   with Ruckig's single call measured in the same run. ``--latency``: this section only.
 
 Needs the ``compare`` extra (ruckig).
 """
@@ -207,10 +208,21 @@ def latency(reps: int) -> None:
         ("+-10 % band, snap", dict(modes=[Mode(WN, XI, 0.1)], max_snap=SNAP), "none set"),
         ("no mode (7-segment)", {}, "<= 20 us"),
     )
-    print(f"latency, Table 4 stage, median of {reps} calls (Ruckig single call {rk * 1e6:.1f} us)")
+    print(
+        f"latency, Table 4 stage, median of {reps} calls (Ruckig single call {rk * 1e6:.1f} us);"
+        " wall and this process's CPU time"
+    )
     for name, kwargs, target in cases:
         med = median_time(lambda kw=kwargs: _uncached(d, v, a, j, kw), reps)
-        print(f"  {name:<22}{med * 1e3:10.3f} ms  ({med / rk:.0f}x Ruckig; target {target})")
+        cpu = []
+        for _ in range(reps):
+            c0 = time.process_time()
+            _uncached(d, v, a, j, kwargs)
+            cpu.append(time.process_time() - c0)
+        print(
+            f"  {name:<22}{med * 1e3:10.3f} ms wall {np.median(cpu) * 1e3:10.3f} ms CPU"
+            f"  ({med / rk:.0f}x Ruckig; target {target})"
+        )
 
 
 def main() -> None:
@@ -218,12 +230,14 @@ def main() -> None:
     parser.add_argument("--stages", type=int, default=200)
     parser.add_argument("--seed", type=int, default=2026)
     parser.add_argument("--reps", type=int, default=5)
+    parser.add_argument("--latency", action="store_true", help="only the latency section")
     args = parser.parse_args()
     print(machine())
     print("load average at start: {:.2f} {:.2f} {:.2f}".format(*os.getloadavg()))
     print()
-    table4()
-    random_stages(args.stages, args.seed)
+    if not args.latency:
+        table4()
+        random_stages(args.stages, args.seed)
     latency(args.reps)
     print("load average at end: {:.2f} {:.2f} {:.2f}".format(*os.getloadavg()))
 
