@@ -417,6 +417,7 @@ def minimal_grid_duration(
     upper: float,
     intervals: int,
     rtol: float,
+    start: float | None = None,
 ) -> GridProfile:
     """The smallest feasible grid duration between an infeasible ``lower`` and ``upper``.
 
@@ -427,14 +428,17 @@ def minimal_grid_duration(
     not halve. It stops, like a bisection, when the bracket is ``rtol`` (relative)
     wide, and returns the LP's solution at its feasible end. ``upper`` must be
     feasible in continuous time (as the shaped profile that gives it is) and is
-    stretched a little if the grid misses it.
+    stretched a little if the grid misses it. The first two trials are
+    :data:`PROBE_FACTORS` above ``start`` (default ``lower``): a duration near which
+    the answer is expected, which need not be a bound.
     """
     nominal_only = all(c.bound is None for c in constraints)
     threshold = NOMINAL_EXCESS_TOL if nominal_only else 1.0
     lo, hi = lower, upper
     best: GridProfile | None = None
     points: list[tuple[float, float]] = []
-    probes = [lower * (1.0 + f) for f in PROBE_FACTORS]
+    base = lower if start is None else max(lower, start)
+    probes = [base * (1.0 + f) for f in PROBE_FACTORS]
     widths = [math.inf, math.inf]  # the bracket's width before the last two steps
     last_feasible = False
     for _ in range(_SEARCH_SOLVES):
@@ -442,6 +446,11 @@ def minimal_grid_duration(
             return best
         if probes:
             trial = probes.pop(0)
+        elif best is None and len(points) == 1 and lo > base:
+            # One phase-1 value, all below the root: step up from ``start`` three
+            # times as far for the secant's second point (a bisection towards a far
+            # ``upper`` lands where ``rho`` sits at its floor and tells nothing).
+            trial = min(base + 3.0 * (lo - base), 0.5 * (lo + hi))
         elif best is None and hi - lo <= rtol * hi:
             # The bracket closed below ``upper`` without a feasible grid: stretch it.
             trial = hi

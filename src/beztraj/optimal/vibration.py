@@ -290,10 +290,14 @@ def _grid_solution(
     """
     a_max = limits[1]
     rows = _mode_rows(modes, a_max, BAND_POINTS)
+    # With a snap limit the search starts at the cascade's time (the 7-segment and a
+    # moving average of J / S): the 7-segment's own time is far below what a snap
+    # limit allows, where the grid LP is infeasible and tells the search nothing.
+    start = float(np.sum(_base_profile(distance, limits, None)[0])) if len(limits) == 4 else None
     for _ in range(_EXCHANGE_ROUNDS + 1):
         if duration is None:
             grid = minimal_grid_duration(
-                distance, limits, rows, lower, upper, LP_INTERVALS, _BISECTION_RTOL
+                distance, limits, rows, lower, upper, LP_INTERVALS, _BISECTION_RTOL, start
             )
         else:
             found = grid_lp(distance, limits, rows, duration, LP_INTERVALS, "velocity")
