@@ -2,8 +2,9 @@ r"""A certified bound on a profile's residual over a whole frequency band, not o
 
 The residual amplitude of a mode at frequency :math:`\omega` is :math:`R(\omega) =
 |z(\omega)|/\omega_d` with :math:`z(\omega) = \int_0^T e^{\lambda (T-\tau)} a(\tau)\,d\tau`
-and :math:`\lambda = \omega\mu`, :math:`\mu = -\xi + i\sqrt{1-\xi^2}` (:mod:`beztraj.
-optimal.residual`; the damping ratio is the same across the band). With ``s = T - tau``,
+and :math:`\lambda = \omega\mu`, :math:`\mu = -\xi + i\sqrt{1-\xi^2}`
+(:mod:`beztraj.optimal.residual`; the damping ratio is the same across the band).
+With ``s = T - tau``,
 
 .. math:: \Big|\frac{d^2 z}{d\omega^2}\Big| = \Big|\mu^2\int_0^T s^2 e^{\lambda s}
           a(T - s)\,ds\Big| \le \int_0^T s^2 e^{-\xi\omega_{lo} s}\,|a(T-s)|\,ds = M_2
@@ -17,6 +18,11 @@ smallest at :math:`\omega_k`. Hence, for every :math:`\omega` of the gap,
 
 .. math:: R(\omega) \le U_k = \frac{\max(|z_k|, |z_{k+1}|) + M_2\Delta^2/8}
           {\omega_k\sqrt{1-\xi^2}}.
+
+Rounding in the evaluated ``|z_k|``: the closed form sums per-segment pieces of
+modulus at most :math:`h_k(|j_{0,k}| + |\sigma_k| h_k/2)` (``|phi_1| <= 1``,
+``|phi_2| <= 1/2`` when ``Re lambda <= 0``), so each ``|z_k|`` is raised by
+``1e-9`` relative plus ``16 n eps`` times their sum over ``|lambda|``.
 
 :math:`M_2` is bounded on :data:`SUBDIVISIONS` sub-intervals of every segment by the
 largest ``|a|`` there (its ends and, with a snap, the extremum where the jerk crosses
@@ -181,8 +187,18 @@ def band_certificate(
     root = math.sqrt(1.0 - xi * xi)
     m2 = curvature_bound(length, j0, s, xi * low)
     limit = bound * (1.0 + rtol)
+    pieces = float(np.sum(length * (np.abs(j0) + np.abs(s) * length / 2.0)))
+    slack = 16.0 * length.size * np.finfo(np.float64).eps * pieces / low
+
+    def modulus(w: FloatArray) -> FloatArray:
+        """``|z|`` at the frequencies ``w``, raised by its rounding allowance."""
+        out: FloatArray = (
+            np.abs(modal_end_state(length, j0, s, poles(w, xi))) * (1.0 + _ROUNDING) + slack
+        )
+        return out
+
     freqs = np.linspace(low, high, max(int(points), 2))
-    size = np.abs(modal_end_state(length, j0, s, poles(freqs, xi))) * (1.0 + _ROUNDING)
+    size = modulus(freqs)
     samples = freqs.size
     for _ in range(MAX_HALVINGS + 1):
         residual = size / (freqs * root)
@@ -195,7 +211,7 @@ def band_certificate(
         if not bad.size:
             return BandCertificate(float(np.max(upper)), np.zeros(0), samples)
         mid = 0.5 * (freqs[bad] + freqs[bad + 1])
-        mid_size = np.abs(modal_end_state(length, j0, s, poles(mid, xi))) * (1.0 + _ROUNDING)
+        mid_size = modulus(mid)
         samples += mid.size
         freqs = np.insert(freqs, bad + 1, mid)
         size = np.insert(size, bad + 1, mid_size)

@@ -10,10 +10,11 @@ fine grid; it is only a guess of the optimal structure. Here:
 2. **Switch times.** With the levels fixed, the durations are the unknowns of a
    small nonlinear program solved by sequential linear programming (HiGHS, a trust
    region, an exact L1 penalty and a second-order correction): minimize ``sum(h)``
-   (or, for a given duration, keep it) subject to the exact end state, the exact modal end states
-   (:mod:`beztraj.optimal.residual`; zero for a nominal mode, inside the bound at
-   every frequency of the band's set), and the limits at each segment's ends and at
-   the closed-form interior extremum of each derivative, ``h >= 0``.
+   (or, for a given duration, keep it) subject to the exact end state, the exact
+   modal end states (:mod:`beztraj.optimal.residual`; zero for a nominal mode,
+   inside the bound at every frequency of the band's set), and the limits at each
+   segment's ends and at the closed-form interior extremum of each derivative,
+   ``h >= 0`` (:class:`~beztraj.optimal.switch_program.SwitchProgram`).
 3. **Polish.** Newton steps (least-norm, on the segments of positive length) on the
    equalities and the active limits make the end state and the nominal modes hold to
    ``1e-12`` relative; active limits are met at ``(1 - 1e-12)`` of the limit so the
@@ -21,8 +22,9 @@ fine grid; it is only a guess of the optimal structure. Here:
    active whose gradients are independent (duplicates dropped), grown by any limit
    the polished point violates.
 
-The caller certifies the peaks and the band on a denser frequency set and falls back
-to a shaped profile if anything fails (:mod:`beztraj.optimal.vibration`).
+The caller certifies the peaks and a band at every frequency of it
+(:mod:`beztraj.optimal.band`) and falls back to a shaped profile if anything fails
+(:mod:`beztraj.optimal.vibration`).
 """
 
 from __future__ import annotations
