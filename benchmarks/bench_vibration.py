@@ -2,7 +2,7 @@
 
 Run in one process (ratios are measured in the same run)::
 
-    .venv/bin/python benchmarks/bench_vibration.py [--stages N] [--seed S] [--reps R]
+    .venv/bin/python benchmarks/bench_vibration.py [--stages N] [--seed S] [--reps R] [--latency]
 
 1. The Table 4 stage: each profile's duration and residual (peak-to-peak over 1 s of the
    paper's base, m2/m1 0.1) at 0.9, 1.0 and 1.1 omega_n, printed beside issue 12's
@@ -11,9 +11,12 @@ Run in one process (ratios are measured in the same run)::
    one mode of 5-50 Hz, damping 0-0.1): the median and p90 of each profile's duration
    over Ruckig's (the time-optimal 7-segment) and of its worst residual over the +-10 %
    band (2001 frequencies, relative to the static deflection a_max / omega^2), and how
-   each joint was solved. ``optimal`` must never be slower than ``scurve-zv``.
-3. Latency (medians over ``R`` calls): one nominal mode, a +-10 % band, no mode, on the
-   Table 4 stage, with Ruckig's single call measured in the same run.
+   each joint was solved and how long it took (``scurve-zv`` and ``scurve-zvd`` are the
+   7-segment convolved with the shapers). ``optimal`` must never be slower than
+   ``scurve-zv``, and within 0.5 % of the fine-grid LP's optimum (printed).
+3. Latency (medians over ``R`` calls, wall and CPU time, the solution cache cleared):
+   one nominal mode, a +-10 % band, with a snap limit, no mode, on the Table 4 stage,
+   with Ruckig's single call measured in the same run. ``--latency``: this section only.
 
 Needs the ``compare`` extra (ruckig).
 """
@@ -22,6 +25,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import time
 
 import numpy as np
@@ -29,10 +33,19 @@ import ruckig
 from _common import machine, median_time
 
 from beztraj.modes import Mode
+from beztraj.optimal.lp import minimal_grid_duration
 from beztraj.optimal.residual import residual_amplitude
 from beztraj.optimal.seven_segment import seven_segment
 from beztraj.optimal.shaped import convolve_impulses, zv_impulses
-from beztraj.optimal.vibration import _own_solution, solve_joint, solve_joint_detailed
+from beztraj.optimal.vibration import (
+    _BISECTION_RTOL,
+    LP_INTERVALS,
+    _mode_rows,
+    _own_solution,
+    solve_joint,
+    solve_joint_detailed,
+)
+from beztraj.shapers import make_shaper
 
 STAGE = (0.8, 1.24, 6.0, 80.0)
 WN, XI, MASS_RATIO = 150.8, 0.03, 0.1
@@ -99,10 +112,17 @@ def table4() -> None:
 
 def random_stages(n: int, seed: int) -> None:
     rng = np.random.default_rng(seed)
-    ratios: dict[str, list[float]] = {"optimal": [], "optimal-band": [], "scurve-zv": []}
+    ratios: dict[str, list[float]] = {
+        "optimal": [],
+        "optimal-band": [],
+        "scurve-zv": [],
+        "scurve-zvd": [],
+    }
     worst: dict[str, list[float]] = {k: [] for k in ratios}
     methods: dict[str, dict[str, int]] = {k: {} for k in ("optimal", "optimal-band")}
+    times: dict[str, list[float]] = {k: [] for k in ("optimal", "optimal-band")}
     slower_than_zv = 0
+    over_lp: list[float] = []
     t0 = time.perf_counter()
     for _ in range(n):
         d = 10.0 ** rng.uniform(-2.0, 0.0)
@@ -115,15 +135,32 @@ def random_stages(n: int, seed: int) -> None:
         band = Mode(w, xi, 0.1)
         freqs = band.band_frequencies(2001)
         static = a / w**2
-        zv = convolve_impulses(*seven_segment(d, v, a, j), *zv_impulses(w, xi))
-        profiles = {"scurve-zv": zv}
+        seven = seven_segment(d, v, a, j)
+        zv = convolve_impulses(*seven, *zv_impulses(w, xi))
+        zvd_shaper = make_shaper("zvd", w, xi)
+        zvd = convolve_impulses(*seven, np.array(zvd_shaper.amplitudes), np.array(zvd_shaper.times))
+        profiles = {"scurve-zv": zv, "scurve-zvd": zvd}
         for name, mode in (("optimal", Mode(w, xi)), ("optimal-band", band)):
+            clear_solution_cache()
+            t1 = time.perf_counter()
             sol = solve_joint_detailed(d, v, a, j, modes=[mode])
+            times[name].append(time.perf_counter() - t1)
             methods[name][sol.method] = methods[name].get(sol.method, 0) + 1
             seg = sol.segments
             profiles[name] = (seg.h, seg.jerk0, seg.snap)
         if sum(profiles["optimal"][0]) > sum(zv[0]) * (1 + 1e-12):
             slower_than_zv += 1
+        # The fine-grid LP's own optimum (200 intervals, the planner's search).
+        grid = minimal_grid_duration(
+            d,
+            (v, a, j),
+            _mode_rows([Mode(w, xi)], a, 1),
+            sum(seven[0]),
+            sum(zv[0]),
+            LP_INTERVALS,
+            _BISECTION_RTOL,
+        )
+        over_lp.append(sum(profiles["optimal"][0]) / grid.duration - 1.0)
         for name, profile in profiles.items():
             ratios[name].append(sum(profile[0]) / ref)
             worst[name].append(float(residual_amplitude(*profile, freqs, xi).max()) / static)
@@ -138,7 +175,17 @@ def random_stages(n: int, seed: int) -> None:
             f"{np.median(b):14.3g}{np.percentile(b, 90):12.3g}"
         )
     print(f"methods: {methods}")
+    for name, spent in times.items():
+        print(
+            f"{name} plan time (wall, cache cleared): median {np.median(spent) * 1e3:.0f} ms,"
+            f" p90 {np.percentile(spent, 90) * 1e3:.0f} ms"
+        )
     print(f"optimal slower than scurve-zv on {slower_than_zv} of {n} stages (target: 0)")
+    gap = np.array(over_lp)
+    print(
+        "optimal / the grid LP's optimum - 1: median "
+        f"{np.median(gap):.2e}, max {gap.max():.2e}, min {gap.min():.2e} (target: max <= 5e-3)"
+    )
     print()
 
 
@@ -161,10 +208,21 @@ def latency(reps: int) -> None:
         ("+-10 % band, snap", dict(modes=[Mode(WN, XI, 0.1)], max_snap=SNAP), "none set"),
         ("no mode (7-segment)", {}, "<= 20 us"),
     )
-    print(f"latency, Table 4 stage, median of {reps} calls (Ruckig single call {rk * 1e6:.1f} us)")
+    print(
+        f"latency, Table 4 stage, median of {reps} calls (Ruckig single call {rk * 1e6:.1f} us);"
+        " wall and this process's CPU time"
+    )
     for name, kwargs, target in cases:
         med = median_time(lambda kw=kwargs: _uncached(d, v, a, j, kw), reps)
-        print(f"  {name:<22}{med * 1e3:10.3f} ms  ({med / rk:.0f}x Ruckig; target {target})")
+        cpu = []
+        for _ in range(reps):
+            c0 = time.process_time()
+            _uncached(d, v, a, j, kwargs)
+            cpu.append(time.process_time() - c0)
+        print(
+            f"  {name:<22}{med * 1e3:10.3f} ms wall {np.median(cpu) * 1e3:10.3f} ms CPU"
+            f"  ({med / rk:.0f}x Ruckig; target {target})"
+        )
 
 
 def main() -> None:
@@ -172,12 +230,16 @@ def main() -> None:
     parser.add_argument("--stages", type=int, default=200)
     parser.add_argument("--seed", type=int, default=2026)
     parser.add_argument("--reps", type=int, default=5)
+    parser.add_argument("--latency", action="store_true", help="only the latency section")
     args = parser.parse_args()
     print(machine())
+    print("load average at start: {:.2f} {:.2f} {:.2f}".format(*os.getloadavg()))
     print()
-    table4()
-    random_stages(args.stages, args.seed)
+    if not args.latency:
+        table4()
+        random_stages(args.stages, args.seed)
     latency(args.reps)
+    print("load average at end: {:.2f} {:.2f} {:.2f}".format(*os.getloadavg()))
 
 
 if __name__ == "__main__":

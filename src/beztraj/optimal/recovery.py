@@ -8,18 +8,23 @@ fine grid; it is only a guess of the optimal structure. Here:
    integral (a switch inside the interval); equal neighbours merge. The result is a
    bang-bang sequence of levels with approximate durations ``h``.
 2. **Switch times.** With the levels fixed, the durations are the unknowns of a
-   small nonlinear program solved by SLSQP: minimize ``sum(h)`` (or, for a given
-   duration, keep it) subject to the exact end state, the exact modal end states
-   (:mod:`beztraj.optimal.residual`; zero for a nominal mode, inside the bound at
-   every frequency of the band's set), and the limits at each segment's ends and at
-   the closed-form interior extremum of each derivative, ``h >= 0``.
+   small nonlinear program solved by sequential linear programming (HiGHS, a trust
+   region, an exact L1 penalty and a second-order correction): minimize ``sum(h)``
+   (or, for a given duration, keep it) subject to the exact end state, the exact
+   modal end states (:mod:`beztraj.optimal.residual`; zero for a nominal mode,
+   inside the bound at every frequency of the band's set), and the limits at each
+   segment's ends and at the closed-form interior extremum of each derivative,
+   ``h >= 0`` (:class:`~beztraj.optimal.switch_program.SwitchProgram`).
 3. **Polish.** Newton steps (least-norm, on the segments of positive length) on the
    equalities and the active limits make the end state and the nominal modes hold to
    ``1e-12`` relative; active limits are met at ``(1 - 1e-12)`` of the limit so the
-   certified peaks never exceed it.
+   certified peaks never exceed it. The active set is the limits within ``1e-7`` of
+   active whose gradients are independent (duplicates dropped), grown by any limit
+   the polished point violates.
 
-The caller certifies the peaks and the band on a denser frequency set and falls back
-to a shaped profile if anything fails (:mod:`beztraj.optimal.vibration`).
+The caller certifies the peaks and a band at every frequency of it
+(:mod:`beztraj.optimal.band`) and falls back to a shaped profile if anything fails
+(:mod:`beztraj.optimal.vibration`).
 """
 
 from __future__ import annotations
@@ -29,20 +34,18 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.sparse as sp
 from numpy.typing import NDArray
 from scipy.optimize import linprog
 
 from beztraj.optimal.lp import GridProfile, ModeRows
 from beztraj.optimal.residual import modal_end_state
-from beztraj.optimal.segments import knot_states, knot_times
-from beztraj.vibration import _phi12
+from beztraj.optimal.segments import knot_states
+from beztraj.optimal.switch_program import SwitchProgram, profile_of
 
 __all__ = [
     "Structure",
     "exact_grid_profile",
     "levels_from_grid",
-    "profile_of",
     "solve_switch_times",
 ]
 
@@ -59,6 +62,13 @@ _LIMIT_MARGIN = 1e-12
 #: A limit counts as active in the polish when within this relative slack.
 _ACTIVE_RTOL = 1e-7
 _POLISH_STEPS = 12
+#: A segment shorter than this (relative to the duration) enters the polish at length 0.
+_DROP_LENGTH = 1e-6
+#: An active limit's gradient counts as independent of the others' when its
+#: component outside their span is at least this fraction of its norm.
+_INDEPENDENT_RTOL = 1e-6
+#: Rounds of the polish, each adding the limits the last one violated.
+_ACTIVE_ROUNDS = 4
 #: Sequential LP: iterations, penalty on the L1 constraint violation (above any
 #: multiplier of the scaled constraints), trust radius (in units of the starting
 #: duration) first, largest and smallest, and the relative predicted decrease below
@@ -67,8 +77,8 @@ _SLP_ITERATIONS = 60
 _SLP_PENALTY = 1e4
 _SLP_FIRST_RADIUS = 1e-3
 _SLP_MAX_RADIUS = 0.1
-_SLP_MIN_RADIUS = 1e-14
-_SLP_STOP = 1e-15
+_SLP_MIN_RADIUS = 1e-7
+_SLP_STOP = 1e-7
 _TRACE: list[tuple[float, ...]] | None = None
 
 
@@ -201,264 +211,110 @@ def exact_grid_profile(
     return profile_of(levels, h, order, limit)
 
 
-def profile_of(
-    levels: FloatArray, h: FloatArray, order: int, control_limit: float
-) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """Segments ``(h, jerk0, snap)`` of a level sequence with durations ``h``.
+def _independent_rows(
+    problem: SwitchProgram, x: FloatArray, live: NDArray[np.bool_], candidates: NDArray[np.intp]
+) -> NDArray[np.intp]:
+    """The candidate limits (in order) whose gradients are independent of those before.
 
-    Order 3: jerk ``levels * U``, no snap. Order 4: snap ``levels * U`` and the jerk
-    continuous from 0.
+    Independent of the equalities' gradients and of the candidates already taken, on
+    the live segments. A dependent one is a duplicate (a clipped interior extremum is
+    its segment's knot) or degenerate: it is left to the check after the polish.
     """
-    levels, h = np.broadcast_arrays(levels, h)
-    if order == 3:
-        return h, levels * control_limit, np.zeros_like(h)
-    snap = levels * control_limit
-    jerk_end = np.cumsum(snap * h, axis=-1)
-    jerk0 = np.concatenate([np.zeros(h.shape[:-1] + (1,)), jerk_end[..., :-1]], axis=-1)
-    return h, jerk0, snap
+    jg = problem.inequality_jacobian(x)[:, live]
+    taken = problem.equality_jacobian(x)[:, live]
+    chosen: list[int] = []
+    for k in candidates:
+        if taken.shape[0] >= taken.shape[1]:
+            break
+        row = jg[k]
+        coef, *_ = np.linalg.lstsq(taken.T, row, rcond=None)
+        if np.linalg.norm(row - taken.T @ coef) > _INDEPENDENT_RTOL * np.linalg.norm(row):
+            chosen.append(int(k))
+            taken = np.vstack([taken, row])
+    return np.array(chosen, dtype=np.intp)
 
 
-class _Evaluator:
-    """Constraint values and exact Jacobians of a level sequence, as functions of ``h``.
+def _newton(problem: SwitchProgram, x: FloatArray, active: NDArray[np.intp]) -> FloatArray:
+    """Least-norm Newton steps on the equalities and the given limits (at the margin).
 
-    The unknowns are ``x = h / scale_t``. Knot states follow :func:`knot_states`; a
-    longer segment ``i`` shifts its end state by the next derivative (``v, a, j`` or
-    the control) and the later segments carry the shift by their Taylor steps, so
-    ``d x^(e)_m / d h_i = sum_{f >= e} D_f(i) tau^(f-e) / (f-e)!``, ``tau = t_m -
-    t_{i+1}``. For a mode, with ``I = lambda z + a`` (the modal rate),
-    ``d z(T) / d h_i = e^{lambda L} I_{i+1} + D_2(i) L phi_1(lambda L)
-    + D_3(i) L^2 phi_2(lambda L)``, ``L = T - t_{i+1}``. Interior extrema of a
-    derivative are where the next one vanishes, so their gradient is the one at a
-    fixed local time (envelope theorem).
+    A segment that a step would make negative is removed (its length fixed at 0).
+    Returns the iterate with the smallest residual.
     """
-
-    def __init__(
-        self,
-        levels: FloatArray,
-        order: int,
-        limits: tuple[float, ...],
-        distance: float,
-        constraints: tuple[ModeRows, ...],
-        accel_limit: float,
-        scale_t: float,
-        duration: float | None,
-    ) -> None:
-        self.levels = levels
-        self.order = order
-        self.limits = limits
-        self.distance = distance
-        self.constraints = constraints
-        self.accel_limit = accel_limit
-        self.scale_t = scale_t
-        self.duration = duration
-        self._key = b""
-        self._eq: tuple[FloatArray, FloatArray] = (np.zeros(0), np.zeros((0, 0)))
-        self._ineq: tuple[FloatArray, FloatArray] = (np.zeros(0), np.zeros((0, 0)))
-
-    @property
-    def control_limit(self) -> float:
-        return self.limits[self.order - 1]
-
-    def segments(self, x: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
-        h = np.maximum(x, 0.0) * self.scale_t
-        return profile_of(self.levels, h, self.order, self.control_limit)
-
-    def equalities(self, x: FloatArray) -> FloatArray:
-        self._update(x)
-        return self._eq[0]
-
-    def equality_jacobian(self, x: FloatArray) -> FloatArray:
-        self._update(x)
-        return self._eq[1]
-
-    def inequalities(self, x: FloatArray) -> FloatArray:
-        self._update(x)
-        return self._ineq[0]
-
-    def inequality_jacobian(self, x: FloatArray) -> FloatArray:
-        self._update(x)
-        return self._ineq[1]
-
-    def _update(self, x: FloatArray) -> None:
-        key = np.asarray(x, dtype=np.float64).tobytes()
-        if key == self._key:
-            return
-        self._key = key
-        order = self.order
-        h, j0, snap = self.segments(np.asarray(x, dtype=np.float64))
-        n = h.size
-        p, v, a, j = knot_states(h, j0, snap)
-        t = knot_times(h)
-        ctrl = self.levels * self.control_limit
-        states = np.stack([p, v, a, j][:order])  # (order, n + 1)
-        # D_f(i): rate of x^(f) at the end of segment i.
-        rates = np.empty((order, n))
-        rates[: order - 1] = states[1:, 1:]
-        rates[order - 1] = ctrl
-        tau = t[:, None] - t[None, 1:]  # (n + 1, n)
-        later = np.arange(n)[None, :] < np.arange(n + 1)[:, None]
-        tau = np.where(later, tau, 0.0)
-        d_states = np.zeros((order, n + 1, n))
-        for e in range(order):
-            for f in range(e, order):
-                d_states[e] += rates[f][None, :] * tau ** (f - e) / math.factorial(f - e)
-            d_states[e] *= later
-        d_states *= self.scale_t
-        # Equalities: end state, nominal modes, duration.
-        eq_vals: list[FloatArray] = []
-        eq_jacs: list[FloatArray] = []
-        scales = (self.distance, *self.limits[: order - 1])
-        for e in range(order):
-            target = 1.0 if e == 0 else 0.0
-            eq_vals.append(np.array([states[e, -1] / scales[e] - target]))
-            eq_jacs.append(d_states[e, -1][None, :] / scales[e])
-        # Inequalities: knots and interior extrema, as 1 - (x / X)^2 >= 0.
-        in_vals: list[FloatArray] = []
-        in_jacs: list[FloatArray] = []
-        for e in range(1, order):
-            limit = self.limits[e - 1]
-            in_vals.append(1.0 - (states[e] / limit) ** 2)
-            in_jacs.append(-2.0 * states[e][:, None] / limit**2 * d_states[e])
-        for d, tau_star in self._interior(states, ctrl, h):
-            val, grad = self._taylor(d, tau_star, states, d_states, ctrl)
-            # A root beyond the segment is clipped to its end: the knot value, which
-            # also moves with the segment's own length.
-            at_end = (tau_star >= h) & (h > 0.0)
-            k = np.nonzero(at_end)[0]
-            grad[k, k] += rates[d, k] * self.scale_t
-            limit = self.limits[d - 1]
-            in_vals.append(1.0 - (val / limit) ** 2)
-            in_jacs.append(-2.0 * val[:, None] / limit**2 * grad)
-        for c in self.constraints:
-            z, dz = self._modal(c.poles, h, j0, snap, t, states, rates)
-            if c.bound is None:
-                scale = np.abs(c.poles) ** 2 / (c.poles.imag * self.accel_limit)
-                rel, drel = z * scale, dz * scale[:, None]
-                eq_vals += [rel.real, rel.imag]
-                eq_jacs += [drel.real, drel.imag]
-            else:
-                # |z| <= bound * omega_d, as 1 - |z| / radius >= 0: convex in z, and
-                # its linearization is the supporting half-plane at z (one row per
-                # frequency), accurate far from the bound unlike a squared form.
-                radius = c.bound * c.poles.imag
-                size = np.abs(z)
-                unit = np.where(size > 0.0, np.conj(z) / np.where(size > 0.0, size, 1.0), 0.0)
-                in_vals.append(1.0 - size / radius)
-                in_jacs.append(-(unit[:, None] * dz).real / radius[:, None])
-        if self.duration is not None:
-            eq_vals.append(np.array([float(np.sum(h)) / self.duration - 1.0]))
-            eq_jacs.append(np.full((1, n), self.scale_t / self.duration))
-        self._eq = (np.concatenate(eq_vals), np.concatenate(eq_jacs, axis=0))
-        self._ineq = (np.concatenate(in_vals), np.concatenate(in_jacs, axis=0))
-
-    def _interior(
-        self, states: FloatArray, ctrl: FloatArray, h: FloatArray
-    ) -> list[tuple[int, FloatArray]]:
-        """(derivative order, local time clipped into each segment) of interior extrema."""
-        order = self.order
-        out = []
-        if order == 3:
-            ak = states[2, :-1]
-            with np.errstate(divide="ignore", invalid="ignore"):
-                root = np.where(ctrl != 0.0, -ak / np.where(ctrl != 0.0, ctrl, 1.0), 0.0)
-            out.append((1, np.clip(root, 0.0, h)))
-            return out
-        ak, jk = states[2, :-1], states[3, :-1]
-        quad = ctrl != 0.0
-        safe = np.where(quad, ctrl, 1.0)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            out.append((2, np.clip(np.where(quad, -jk / safe, 0.0), 0.0, h)))
-            disc = jk * jk - 2.0 * ctrl * ak
-            root = np.sqrt(np.maximum(disc, 0.0))
-            linear = np.where(jk != 0.0, -ak / np.where(jk != 0.0, jk, 1.0), 0.0)
-            r1 = np.where(quad, (-jk + root) / safe, linear)
-            r2 = np.where(quad, (-jk - root) / safe, 0.0)
-        for r in (r1, r2):
-            r = np.where(np.isfinite(r) & (disc >= 0.0), r, 0.0)
-            out.append((1, np.clip(r, 0.0, h)))
-        return out
-
-    def _taylor(
-        self,
-        d: int,
-        tau: FloatArray,
-        states: FloatArray,
-        d_states: FloatArray,
-        ctrl: FloatArray,
-    ) -> tuple[FloatArray, FloatArray]:
-        """x^(d) at local time ``tau`` of each segment and its gradient (fixed ``tau``)."""
-        order = self.order
-        n = tau.size
-        val = np.zeros(n)
-        grad = np.zeros((n, n))
-        for e in range(d, order):
-            w = tau ** (e - d) / math.factorial(e - d)
-            val += states[e, :-1] * w
-            grad += d_states[e, :-1] * w[:, None]
-        val += ctrl * tau ** (order - d) / math.factorial(order - d)
-        return val, grad
-
-    def _modal(
-        self,
-        lam: ComplexArray,
-        h: FloatArray,
-        j0: FloatArray,
-        snap: FloatArray,
-        t: FloatArray,
-        states: FloatArray,
-        rates: FloatArray,
-    ) -> tuple[ComplexArray, ComplexArray]:
-        """z(T) per pole and its gradient in ``x``; shapes (m,) and (m, n)."""
-        n = h.size
-        phi1, phi2 = _phi12((lam[:, None] * h[None, :]).astype(np.complex128))
-        pieces = h * (j0 * phi1 + snap * h * phi2)
-        growth = np.exp(lam[:, None] * h[None, :])
-        rate = np.zeros((lam.size, n + 1), dtype=np.complex128)  # I_k = lambda z_k + a_k
-        for k in range(n):
-            rate[:, k + 1] = growth[:, k] * rate[:, k] + pieces[:, k]
-        z = (rate[:, -1] - states[2, -1]) / lam
-        rest = t[-1] - t[1:]
-        x = lam[:, None] * rest[None, :]
-        q1, q2 = _phi12(x.astype(np.complex128))
-        dz = np.exp(x) * rate[:, 1:] + rates[2] * rest * q1
-        if self.order == 4:
-            dz = dz + rates[3] * rest**2 * q2
-        return z, dz * self.scale_t
-
-
-def _polish(problem: _Evaluator, x: FloatArray) -> FloatArray:
-    """Least-norm Newton steps on the equalities and the active limits (step 3)."""
-    x = np.maximum(x, 0.0)
     live = x > 0.0
-    active = problem.inequalities(x) < _ACTIVE_RTOL
+    best, best_x = math.inf, x
     for _ in range(_POLISH_STEPS):
         r = np.concatenate([problem.equalities(x), problem.inequalities(x)[active] - _LIMIT_MARGIN])
-        if np.max(np.abs(r)) <= 0.25 * EQUALITY_RTOL:
+        size = float(np.max(np.abs(r)))
+        if size < best:
+            best, best_x = size, x
+        if size <= 0.25 * EQUALITY_RTOL:
             break
         jac = np.concatenate(
             [problem.equality_jacobian(x), problem.inequality_jacobian(x)[active]], axis=0
         )[:, live]
         delta, *_ = np.linalg.lstsq(jac, -r, rcond=None)
         x = x.copy()
-        x[live] = np.maximum(x[live] + delta, 0.0)
-    return x
+        x[live] += delta
+        live &= x > 0.0
+        x = np.where(live, x, 0.0)
+    return best_x
 
 
-def _violation(problem: _Evaluator, x: FloatArray) -> float:
+def _polish(problem: SwitchProgram, x: FloatArray) -> FloatArray:
+    """Newton on the equalities and the active limits, the active set grown (step 3).
+
+    Segments shorter than :data:`_DROP_LENGTH` start at length 0. The limits within
+    :data:`_ACTIVE_RTOL` of active start the active set; a limit that the polished
+    point violates joins it and the polish is repeated from ``x``.
+    """
+    x = np.where(x > _DROP_LENGTH, x, 0.0)
+    live = x > 0.0
+    g = problem.inequalities(x)
+    order = np.argsort(g)
+    candidates = order[g[order] < _ACTIVE_RTOL]
+    out = x
+    for _ in range(_ACTIVE_ROUNDS):
+        active = _independent_rows(problem, x, live, candidates)
+        out = _newton(problem, x, active)
+        g_out = problem.inequalities(out)
+        violated = np.nonzero(g_out < -_LIMIT_MARGIN)[0]
+        violated = violated[~np.isin(violated, active)]
+        if not violated.size:
+            break
+        candidates = np.concatenate([active, violated[np.argsort(g_out[violated])]])
+    return out
+
+
+def _violation(problem: SwitchProgram, x: FloatArray) -> float:
     return float(
         np.sum(np.abs(problem.equalities(x))) + np.sum(np.maximum(-problem.inequalities(x), 0.0))
     )
 
 
-def _sequential_lp(problem: _Evaluator, x0: FloatArray, *, minimize_time: bool) -> FloatArray:
+def _corrected(problem: SwitchProgram, x: FloatArray) -> FloatArray:
+    """``x`` moved by the least-norm step that zeroes the linearized equalities."""
+    live = x > 0.0
+    delta, *_ = np.linalg.lstsq(
+        problem.equality_jacobian(x)[:, live], -problem.equalities(x), rcond=None
+    )
+    out: FloatArray = x.copy()
+    out[live] = np.maximum(out[live] + delta, 0.0)
+    return out
+
+
+def _sequential_lp(problem: SwitchProgram, x0: FloatArray, *, minimize_time: bool) -> FloatArray:
     """Sequential linear programming with a trust region and an exact L1 penalty.
 
     Each step solves, with HiGHS, the linearized problem in the step ``d``:
     minimize ``sum(d) + mu (|e| + g-)`` subject to ``E + J_E d = e``,
     ``G + J_G d >= -g-``, ``|d| <= radius``, ``x + d >= 0`` (rows that cannot become
     active inside the trust region are left out). A step is accepted when the merit
-    ``sum(x) + mu * violation`` falls by at least a tenth of the predicted decrease;
-    the radius grows after a good step and shrinks after a bad one. The optimum of a
+    ``sum(x) + mu * violation`` falls by at least a tenth of the predicted decrease
+    (a rejected step is first corrected by one least-norm Newton step onto the
+    equalities, which removes most of the curvature error); the radius doubles after
+    a step that gets three quarters of the predicted decrease and shrinks after a bad
+    one. It stops when the predicted decrease is below ``1e-7`` relative (HiGHS's
+    tolerance makes smaller steps noise) or the radius below ``1e-7``. The optimum of a
     time-optimal structure is a vertex (as many active constraints as segments), where
     these steps converge fast; the Newton polish then finishes the active set.
     """
@@ -475,11 +331,10 @@ def _sequential_lp(problem: _Evaluator, x0: FloatArray, *, minimize_time: bool) 
         m_e, m_i = e.size, g.size
         # Variables: d (n), e+ (m_e), e- (m_e), g- (m_i).
         cost = np.concatenate([np.full(n, weight), np.full(2 * m_e + m_i, _SLP_PENALTY)])
-        eye_e = sp.identity(m_e, format="csr")
-        a_eq = sp.hstack([sp.csr_array(je), -eye_e, eye_e, sp.csr_array((m_e, m_i))])
-        a_ub = sp.hstack(
-            [sp.csr_array(-jg), sp.csr_array((m_i, 2 * m_e)), -sp.identity(m_i, format="csr")]
-        )
+        # Dense: the program is small, and building sparse blocks costs more than it saves.
+        eye_e = np.eye(m_e)
+        a_eq = np.hstack([je, -eye_e, eye_e, np.zeros((m_e, m_i))])
+        a_ub = np.hstack([-jg, np.zeros((m_i, 2 * m_e)), -np.eye(m_i)])
         lower = np.concatenate([np.maximum(-radius, -x), np.zeros(2 * m_e + m_i)])
         upper = np.concatenate([np.full(n, radius), np.full(2 * m_e + m_i, np.inf)])
         res = linprog(
@@ -507,9 +362,19 @@ def _sequential_lp(problem: _Evaluator, x0: FloatArray, *, minimize_time: bool) 
             break
         if _TRACE is not None:
             _TRACE.append((merit, trial_merit, predicted, radius, size, m_i))
+        if merit - trial_merit < 0.1 * predicted:
+            # Second-order correction: the linearization missed the curvature of the
+            # equalities; one least-norm Newton step back onto them, then judge again.
+            corrected = _corrected(problem, trial)
+            corrected_merit = weight * float(np.sum(corrected)) + _SLP_PENALTY * _violation(
+                problem, corrected
+            )
+            if corrected_merit < trial_merit:
+                trial, trial_merit = corrected, corrected_merit
         if merit - trial_merit >= 0.1 * predicted:
+            good = merit - trial_merit >= 0.75 * predicted
             x, merit = trial, trial_merit
-            if size >= 0.5 * radius:
+            if good and size >= 0.5 * radius:
                 radius = min(2.0 * radius, _SLP_MAX_RADIUS)
         else:
             radius = 0.25 * size
@@ -549,7 +414,7 @@ def solve_switch_times(
         Segments of positive length.
     """
     scale_t = float(np.sum(structure.h))
-    problem = _Evaluator(
+    problem = SwitchProgram(
         structure.levels,
         structure.order,
         tuple(float(x) for x in limits),
