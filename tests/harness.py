@@ -32,7 +32,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-from oracle import oracle_peaks
+from oracle import modal_residual, oracle_peaks
 
 import beztraj
 from beztraj.solvers import APSOSettings
@@ -57,7 +57,14 @@ COUNTERS = (
     "end_errors",
     "range_errors",
     "sync_errors",
+    "residual_errors",
 )
+#: Frequencies per band at which the residual oracle checks a band's bound.
+BAND_CHECKS = 129
+#: A nominal mode's residual: at most this fraction of the static deflection a_max / w^2.
+NOMINAL_RTOL = 1e-12
+#: A band's residual bound holds to this relative rounding.
+BAND_RTOL = 1e-9
 
 Problem = tuple[list[float], list[float], list[float], list[float], list[float]]
 
@@ -134,11 +141,47 @@ def _plan_optimal(problem: Problem, case: Case, rng: np.random.Generator) -> Any
     return beztraj.plan(*problem, profile="optimal", sync=case.sync)
 
 
+def _random_snap(problem: Problem, rng: np.random.Generator) -> list[float]:
+    """A snap limit per joint: ``j^2 / a`` (a jerk ramp as long as the acceleration ramp)
+    times ``10**U(-1, 1)``."""
+    a, j = np.array(problem[3]), np.array(problem[4])
+    return (j * j / a * 10.0 ** rng.uniform(-1.0, 1.0, a.size)).tolist()
+
+
+def _random_mode(problem: Problem, rng: np.random.Generator) -> beztraj.Mode:
+    """One mode for every joint: a frequency between a tenth and ten times the move's own
+    frequency scale, damping 0-0.1, nominal or a band of 2-15 %, half and half."""
+    plain = beztraj.plan(*problem, profile="optimal")
+    scale = 2.0 * math.pi / plain.duration if plain.duration > 0.0 else 1.0
+    omega = scale * 10.0 ** rng.uniform(-1.0, 1.0)
+    tolerance = 0.0 if rng.random() < 0.5 else float(rng.uniform(0.02, 0.15))
+    return beztraj.Mode(omega, float(rng.uniform(0.0, 0.1)), tolerance=tolerance)
+
+
+def _plan_optimal_snap(problem: Problem, case: Case, rng: np.random.Generator) -> Any:
+    snap = _random_snap(problem, rng)
+    return beztraj.plan(*problem, profile="optimal", sync=case.sync, max_snap=snap)
+
+
+def _plan_optimal_modes(problem: Problem, case: Case, rng: np.random.Generator) -> Any:
+    mode = _random_mode(problem, rng)
+    return beztraj.plan(*problem, profile="optimal", sync=case.sync, modes=[mode])
+
+
+def _plan_optimal_smooth(problem: Problem, case: Case, rng: np.random.Generator) -> Any:
+    mode = _random_mode(problem, rng)
+    snap = _random_snap(problem, rng)
+    return beztraj.plan(*problem, profile="optimal", sync=case.sync, max_snap=snap, modes=[mode])
+
+
 #: Profile families: how to plan one problem of a case. A new family is one more
 #: entry here and one more line in the case lists.
 FAMILIES: dict[str, Callable[[Problem, Case, np.random.Generator], Any]] = {
     "bezier": _plan_bezier,
     "optimal": _plan_optimal,
+    "optimal-snap": _plan_optimal_snap,
+    "optimal-modes": _plan_optimal_modes,
+    "optimal-smooth": _plan_optimal_smooth,
 }
 
 
@@ -242,13 +285,25 @@ def _check_motion(motion: Any, problem: Problem, case: Case, report: Report) -> 
         report.flag("end_errors", case, problem)
     lo, hi = np.minimum(start, goal), np.maximum(start, goal)
     steps = np.diff(q, axis=0) * np.sign(goal - start)
-    if np.any(q < lo) or np.any(q > hi) or np.any(steps < 0.0):
-        report.flag("range_errors", case, problem)
+    if case.family in ("bezier", "optimal"):
+        if np.any(q < lo) or np.any(q > hi) or np.any(steps < 0.0):
+            report.flag("range_errors", case, problem)
+    else:
+        # Snap-limited and vibration-constrained motions need not be monotone: the
+        # samples stay inside the certified range, which holds start and goal.
+        low, high = np.asarray(motion.position_range)
+        ulp = 4.0 * np.spacing(np.maximum(np.abs(low), np.abs(high)))
+        if np.any(q < low - ulp) or np.any(q > high + ulp) or np.any(low > lo) or np.any(high < hi):
+            report.flag("range_errors", case, problem, "outside the certified position range")
     if np.any(peaks > limits * (1.0 + LIMIT_RTOL)):
         report.flag("violations", case, problem, "reported peak above its limit")
     if case.shaper is not None or case.family != "bezier":
         # No Bezier shape to hand the oracle: dense samples check the certificate.
         _check_dense(motion, limits, peaks, case, problem, report)
+    if getattr(motion, "max_snap", None) is not None:
+        _check_snap(motion, case, problem, report)
+    if getattr(motion, "modes", ()):
+        _check_residuals(motion, problem, case, report)
     if case.shaper is not None:
         return True
     durations = np.asarray(motion.joint_durations)
@@ -258,13 +313,16 @@ def _check_motion(motion: Any, problem: Problem, case: Case, report: Report) -> 
     # Phase sync of the optimal family: one normalized path for all joints, at least
     # as long as the slowest joint's own optimum in exact arithmetic; the normalized
     # limits v/|D|, a/|D|, j/|D| are rounded, so it may fall short by a few ulp.
-    shared_path = case.family == "optimal" and case.sync == "phase"
+    shared_path = case.family.startswith("optimal") and case.sync == "phase"
     longest = durations.max(initial=0.0)
     path_rtol = 8.0 * np.finfo(float).eps
     if (T < longest * (1.0 - path_rtol) if shared_path else T != longest) or np.any(
         np.abs(factors - expected) > 1e-15
     ):
-        report.flag("sync_errors", case, problem, "T or c_k")
+        worst = float(np.max(np.abs(factors - expected), initial=0.0))
+        report.flag(
+            "sync_errors", case, problem, f"T {T!r}, max T_k {longest!r}, c_k off {worst:.3g}"
+        )
     if case.sync == "phase":
         moving = goal != start
         if moving.sum() > 1:
@@ -295,6 +353,57 @@ def _check_dense(
         report.flag("violations", case, problem, "dense sample above a limit")
     if np.any(dense > peaks * (1.0 + LIMIT_RTOL) + 1e-300):
         report.flag("mismatches", case, problem, "dense sample above the certified peak")
+
+
+def _check_snap(motion: Any, case: Case, problem: Problem, report: Report) -> None:
+    """The jerk's slopes on a dense grid stay within ``max_snap`` and the certified snap.
+
+    The jerk of a snap-limited motion is piecewise linear, so each difference quotient
+    is a convex combination of segment snaps: it never exceeds the true peak. The
+    quotient's rounding is about ``eps * J / dt``, hence the ``1e-9`` allowance.
+    """
+    limit = np.asarray(motion.max_snap, dtype=float)
+    t = np.linspace(0.0, motion.duration, 20_001)
+    jerk = motion.at_time(t)[3]
+    slopes = np.abs(np.diff(jerk, axis=0)).max(axis=0) / (t[1] - t[0])
+    peak = np.asarray(motion.peak_snap)
+    if np.any(peak > limit * (1.0 + LIMIT_RTOL)) or np.any(slopes > limit * (1.0 + 1e-9)):
+        report.flag("violations", case, problem, "snap above its limit")
+    if np.any(slopes > peak * (1.0 + 1e-9) + 1e-300):
+        report.flag("mismatches", case, problem, "jerk slope above the certified snap")
+
+
+def _check_residuals(motion: Any, problem: Problem, case: Case, report: Report) -> None:
+    """Every mode is left at rest by every joint it applies to (an independent quadrature).
+
+    Nominal mode: residual amplitude at most ``NOMINAL_RTOL`` of the static deflection
+    ``a_max / w^2``. Band: at most the mode's bound at ``BAND_CHECKS`` frequencies across
+    the band, ends included, and at the nominal frequency (the package certifies the
+    whole band; these samples are the oracle's own).
+    """
+    a_max = np.array(problem[3])
+    moving = np.array(problem[1]) != np.array(problem[0])
+    for mode in motion.modes:
+        for k in np.flatnonzero(moving):
+            if not mode.applies_to(int(k)):
+                continue
+            if mode.is_nominal:
+                freqs = np.array([mode.natural_frequency])
+                bound = NOMINAL_RTOL * a_max[k] / mode.natural_frequency**2
+            else:
+                low, high = mode.band
+                freqs = np.append(np.linspace(low, high, BAND_CHECKS), mode.natural_frequency)
+                bound = mode.residual_bound(float(a_max[k])) * (1.0 + BAND_RTOL)
+            for w in freqs:
+                amplitude, error = modal_residual(motion, int(k), float(w), mode.damping_ratio)
+                if amplitude > bound + error:
+                    report.flag(
+                        "residual_errors",
+                        case,
+                        problem,
+                        f"joint {k} at {w:.6g} rad/s: {amplitude:.3g} > {bound:.3g}",
+                    )
+                    return
 
 
 def _check_bezier_peaks(rows: list[tuple[Problem, Any]], case: Case, report: Report) -> None:

@@ -11,6 +11,7 @@ about 1e-14 relative) for the random harness and the long property run.
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
@@ -169,3 +170,44 @@ def oracle_peaks(
     refined = np.where(valid, np.maximum(fc, fd), 0.0).max(axis=2)
     out: np.ndarray = np.maximum(best, refined)
     return out
+
+
+# --- modal residual by quadrature: y'' + 2 xi w y' + w^2 y = a(t) ----------------------
+_GL_NODES, _GL_WEIGHTS = np.polynomial.legendre.leggauss(16)
+
+
+def modal_residual(motion: Any, joint: int, omega: float, damping: float) -> tuple[float, float]:
+    """Free-ringing amplitude after ``motion`` of one mode driven by a joint's acceleration.
+
+    For ``y'' + 2 xi w y' + w^2 y = a(t)`` from rest, the state after the move (the
+    joint is at rest from ``T`` on) rings freely with amplitude
+    ``sqrt(y^2 + ((y' + xi w y) / w_d)^2) = |z| / w_d``,
+    ``z = int_0^T a(tau) exp((-xi w + i w_d)(T - tau)) dtau`` (Duhamel's integral).
+    ``z`` is computed by 16-point Gauss-Legendre quadrature on panels between the
+    motion's breakpoints, each at most an eighth of the damped period, with ``a``
+    from ``motion.at_time`` (no closed form of the package is used). Returns the
+    amplitude and a bound on its rounding error (64 eps times the sum of the
+    absolute terms, over ``w_d``).
+    """
+    w_d = omega * math.sqrt(1.0 - damping**2)
+    pole = complex(-damping * omega, w_d)
+    T = float(motion.duration)
+    cuts = np.unique(np.clip(np.asarray(motion.breakpoints, dtype=float), 0.0, T))
+    cuts = np.unique(np.concatenate([[0.0, T], cuts]))
+    longest = 2.0 * math.pi / w_d / 8.0
+    pieces = [
+        np.linspace(a, b, max(1, math.ceil((b - a) / longest)) + 1)
+        for a, b in zip(cuts[:-1], cuts[1:], strict=True)
+        if b > a
+    ]
+    if not pieces:
+        return 0.0, 0.0
+    edges = np.unique(np.concatenate(pieces))
+    lo, hi = edges[:-1], edges[1:]
+    half = 0.5 * (hi - lo)
+    t = (0.5 * (lo + hi))[:, None] + half[:, None] * _GL_NODES[None, :]
+    acc = motion.at_time(t.ravel())[2][:, joint].reshape(t.shape)
+    terms = (half[:, None] * _GL_WEIGHTS[None, :]) * acc * np.exp(pole * (T - t))
+    z = complex(math.fsum(terms.real.ravel()), math.fsum(terms.imag.ravel()))
+    error = 64.0 * np.finfo(float).eps * float(np.abs(terms).sum())
+    return abs(z) / w_d, error / w_d

@@ -300,7 +300,15 @@ def _plan_solved(
     ]
     h, jerk0, snap_rows = pad_segments([(s.h, s.jerk0, s.snap) for s in profiles])
     return OptimalMotion(
-        problem, h, jerk0, snap_rows, own_durations, sync="time", max_snap=snap, modes=modes
+        problem,
+        h,
+        jerk0,
+        snap_rows,
+        own_durations,
+        sync="time",
+        max_snap=snap,
+        modes=modes,
+        duration=duration,
     )
 
 

@@ -30,6 +30,8 @@ __all__ = ["OptimalMotion", "UnboundedSnapError", "pad_segments"]
 #: is rounding of the switch times, not an impulse of snap (the solvers meet their
 #: equations to 1e-12 relative).
 _JERK_JUMP_RTOL = 1e-9
+#: A given common duration and the longest joint's segment sum agree to this many ulps.
+_SUM_ULPS = 64
 
 
 class UnboundedSnapError(ArithmeticError):
@@ -39,7 +41,7 @@ class UnboundedSnapError(ArithmeticError):
 def pad_segments(
     profiles: Sequence[tuple[ArrayLike, ArrayLike, ArrayLike]],
 ) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """Stack per-joint segments into arrays of shape (n_dof, n), padding with empty segments.
+    """Stack per-joint segments into arrays of shape (n_dof, n >= 1), padding with empty segments.
 
     Examples
     --------
@@ -48,7 +50,9 @@ def pad_segments(
     >>> h.tolist(), jerk0.tolist()
     ([[1.0, 0.0], [0.5, 0.5]], [[2.0, 0.0], [1.0, -1.0]])
     """
-    width = max((np.size(p[0]) for p in profiles), default=0)
+    # At least one (empty) segment, so that a motion whose joints all stay put has
+    # segments to evaluate.
+    width = max((np.size(p[0]) for p in profiles), default=1) or 1
     out = np.zeros((3, len(profiles), width))
     for k, profile in enumerate(profiles):
         for row, values in enumerate(profile):
@@ -98,6 +102,12 @@ class OptimalMotion(Immutable, Motion):
         Certified suprema of ``|v|, |a|, |j|, |snap|`` when the planner knows them
         in closed form (the 7-segment profile); default: from the segments
         (:func:`~beztraj.optimal.segments.certified_peaks`).
+    duration : float, optional
+        The common duration ``T``, s. Default: the longest joint's segment sum. A
+        time-synchronized plan passes its ``max_k T_k`` (each joint re-solved at it),
+        as the segment sums of a re-solved joint may differ from it in the last bits;
+        they must agree to ``_SUM_ULPS`` ulps. A joint is at its goal, at rest, from
+        ``min(its segment sum, T)`` on.
 
     Attributes
     ----------
@@ -160,6 +170,7 @@ class OptimalMotion(Immutable, Motion):
         max_snap: ArrayLike | None = None,
         modes: tuple[Mode, ...] = (),
         peaks: ArrayLike | None = None,
+        duration: float | None = None,
     ) -> None:
         set_ = object.__setattr__
         lengths = frozen_array(h)
@@ -169,8 +180,12 @@ class OptimalMotion(Immutable, Motion):
         set_(self, "snap", frozen_array(snap))
         durations = frozen_array(joint_durations)
         total = lengths.sum(axis=-1) if lengths.size else np.zeros(problem.n_dof)
-        duration = float(total.max()) if total.size else 0.0
-        set_(self, "_duration", duration)
+        longest = float(total.max()) if total.size else 0.0
+        if duration is None:
+            duration = longest
+        elif abs(longest - duration) > _SUM_ULPS * np.spacing(duration):
+            raise ValueError(f"duration {duration!r} s: the segments last {longest!r} s")
+        set_(self, "_duration", float(duration))
         set_(self, "joint_durations", durations)
         factors = durations / duration if duration > 0.0 else np.zeros_like(durations)
         set_(self, "sync_factors", frozen_array(factors))
