@@ -125,7 +125,8 @@ def _plan_bezier(problem: Problem, case: Case, rng: np.random.Generator) -> Any:
     if case.shaper is not None:
         # A mode between a tenth and ten times the move's own frequency scale.
         plain = beztraj.plan(*problem)
-        scale = 2.0 * math.pi / max(plain.duration, 1e-300)
+        # (A move that stays put has no scale of its own: any frequency will do.)
+        scale = 2.0 * math.pi / plain.duration if plain.duration > 0.0 else 1.0
         omega = scale * 10.0 ** rng.uniform(-1.0, 1.0)
         return beztraj.plan(
             *problem,
