@@ -456,4 +456,10 @@ CI_CASES = (
     Case("bezier", "exact", "time", "zvd", count=4, max_dof=2, decades=2.0),
     Case("optimal", "exact", "time", count=400),
     Case("optimal", "exact", "phase", count=200),
+    # Snap limits and vibration modes: the LP-based solver takes 0.1-5 s per plan.
+    Case("optimal-snap", "exact", "time", count=10, max_dof=2, decades=2.0),
+    Case("optimal-snap", "exact", "phase", count=4, max_dof=2, decades=2.0),
+    Case("optimal-modes", "exact", "time", count=6, max_dof=2, decades=2.0),
+    Case("optimal-modes", "exact", "phase", count=2, max_dof=2, decades=2.0),
+    Case("optimal-smooth", "exact", "time", count=2, max_dof=2, decades=2.0),
 )

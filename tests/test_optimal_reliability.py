@@ -65,3 +65,42 @@ def test_modal_residual_oracle_matches_the_closed_form() -> None:
         closed = float(residual_amplitude(seg.h, seg.jerk0, seg.snap, [w], 0.03)[0])
         assert math.isclose(amp, closed, rel_tol=1e-9), (w, amp, closed)
         assert err < 1e-9 * amp
+
+
+#: Snap-limited joints whose certified peaks were up to 2.7e-12 above a limit (the
+#: moving average's knot states, the recovery's aim at 1 - 1e-12 of a limit):
+#: (start, goal, v, a, j, snap).
+OVER_THE_LIMIT = [
+    ([30.861231670941617], [39.96097753472879], [9.809800078973703], [0.05608099255478495],
+     [19.223760386376316], [27573.3560415015]),
+    ([-0.022795002260781703, -0.019452275938050215], [4.448175830882773, -0.038575353244061375],
+     [0.5609071706503553, 0.01023071795054187], [68.498149236359, 0.02223073804987913],
+     [0.18456600489611036, 82.74963376905396], [5.8002507764363844e-05, 604643.4907847502]),
+    ([-51.6341460048077, -0.0713874631399571], [-53.10850406592693, -3.4270937281848424],
+     [0.05289986560904723, 0.08828899516829099], [0.12988242888561083, 49.046342504179904],
+     [1.3163176536034706, 2.3908558263540214], [60.49945797665368, 0.8630409249159237]),
+    ([-0.9589882271820708], [6.55839303548199], [0.14894875239732835], [0.0751821870623773],
+     [1.235531458890901], [146.2290927008487]),
+]  # fmt: skip
+
+
+@pytest.mark.parametrize("sync", ["time", "phase"])
+@pytest.mark.parametrize("case", OVER_THE_LIMIT, ids=range(len(OVER_THE_LIMIT)))
+def test_certified_peaks_never_exceed_a_limit(case: tuple[list[float], ...], sync: str) -> None:
+    """No slack at all: every certified peak <= its limit, and dense samples agree."""
+    *problem, snap = case
+    m = beztraj.plan(*problem, profile="optimal", sync=sync, max_snap=snap)
+    peaks = np.stack([m.peak_velocity, m.peak_acceleration, m.peak_jerk, m.peak_snap])
+    limits = np.array([*problem[2:], snap])
+    assert np.all(peaks <= limits), peaks / limits - 1.0
+    t = np.linspace(0.0, m.duration, 20_001)
+    dense = np.stack([np.abs(x).max(axis=0) for x in m.at_time(t)[1:]])
+    assert np.all(dense <= peaks[:3] * (1.0 + 1e-12) + 1e-300)
+
+
+def test_modes_peaks_never_exceed_a_limit() -> None:
+    """The vibration-constrained plan of Table 4's stage, nominal and band: no slack."""
+    for mode in (Mode(150.8, 0.03), Mode(150.8, 0.03, tolerance=0.1)):
+        m = beztraj.plan([0.0], [0.8], [1.24], [6.0], [80.0], profile="optimal", modes=[mode])
+        peaks = np.array([m.peak_velocity[0], m.peak_acceleration[0], m.peak_jerk[0]])
+        assert np.all(peaks <= np.array([1.24, 6.0, 80.0])), peaks

@@ -16,7 +16,7 @@ from beztraj.optimal.residual import mode_end_state, residual_amplitude
 from beztraj.optimal.segments import certified_peaks, evaluate, knot_states, knot_times
 from beztraj.optimal.seven_segment import seven_segment
 from beztraj.optimal.shaped import convolve_impulses, moving_average, zv_impulses
-from beztraj.optimal.vibration import solve_joint, solve_joint_detailed
+from beztraj.optimal.vibration import SOLVE_MARGIN, solve_joint, solve_joint_detailed
 from beztraj.vibration import free_peak_to_peak
 
 # The paper's Table 4 stage.
@@ -72,7 +72,7 @@ def check_profile(seg, distance, limits, duration=None):
     pk = certified_peaks(seg.h, seg.jerk0, seg.snap)
     peaks = [pk.velocity, pk.acceleration, pk.jerk, pk.snap]
     for peak, limit in zip(peaks, limits, strict=False):
-        assert peak <= limit * (1.0 + 1e-12)
+        assert peak <= limit  # no slack: the solver keeps SOLVE_MARGIN
     # Oracle: dense sampling (the supremum is never below a sample).
     t = np.linspace(0.0, seg.duration, 200_001)
     sampled = np.abs(evaluate(seg.h, seg.jerk0, seg.snap, t))
@@ -135,7 +135,10 @@ def test_nominal_mode_table4(nominal):
     check_profile(seg, D, (V, A, J))
     if nominal.method == "exact":
         # Recovered switch times: bang-bang jerk, every segment at -J, 0 or +J.
-        assert set(np.unique(seg.jerk0).tolist()) <= {-J, 0.0, J}
+        # (The solver's jerk limit is J times 1 - SOLVE_MARGIN, so that rounding never
+        # carries a certified peak above J.)
+        J_solver = J * (1.0 - SOLVE_MARGIN)
+        assert set(np.unique(seg.jerk0).tolist()) <= {-J_solver, 0.0, J_solver}
         assert not np.any(seg.snap)
     state, p2p = simulate(seg.h, seg.jerk0, seg.snap, WN, XI, gain=MASS_RATIO, window=1.0)
     assert p2p <= 0.003e-6  # the target, um -> m
@@ -196,10 +199,13 @@ def test_band_table4(band):
 
 def test_snap_limit_alone_is_no_slower_than_the_cascade():
     seg = solve_joint(D, V, A, J, max_snap=SNAP)
-    cascade = seven_segment(D, V, A, J)[0].sum() + J / SNAP
+    # The cascade under the limits the solver plans against (1 - SOLVE_MARGIN of the
+    # given ones; the cascade at the given limits may exceed them by rounding).
+    v, a, j, s = (x * (1.0 - SOLVE_MARGIN) for x in (V, A, J, SNAP))
+    cascade = seven_segment(D, v, a, j)[0].sum() + j / s
     assert seg.duration <= cascade * (1 + 1e-12)
     pk = check_profile(seg, D, (V, A, J, SNAP))
-    assert pk.snap <= SNAP * (1 + 1e-12)
+    assert pk.snap <= SNAP
     # Jerk continuous: each segment ends at the next one's start jerk.
     jerk_end = seg.jerk0 + seg.snap * seg.h
     assert np.max(np.abs(jerk_end[:-1] - seg.jerk0[1:])) <= 1e-12 * J

@@ -95,9 +95,16 @@ _OWN_CACHE_SIZE = 64
 #: bang-bang (the residual bound is 1e-4 of the static deflection) and the program
 #: costs seconds for about 0.03 % of duration (Table 4: 0.93961 s against 0.93993 s).
 RECOVER_SWITCH_TIMES = True
-#: Certified peaks may exceed a limit by this relative amount (rounding only: the
-#: recovery aims active limits at ``1 - 1e-12`` of the limit).
+#: Certified peaks may exceed a limit *of the solver* by this relative amount
+#: (rounding only: the recovery aims active limits at ``1 - 1e-12`` of the limit).
 PEAK_RTOL = 1e-12
+#: The solver plans against the given limits times ``1 - SOLVE_MARGIN``, so that its
+#: rounding (``PEAK_RTOL``; a moving average's knot states, a few ulps of the jerk)
+#: never carries a certified peak above a *given* limit: the result's certified peaks
+#: are checked against the given limits with no slack (:func:`solve_joint_detailed`).
+#: It lengthens a motion by about ``SOLVE_MARGIN`` relative (1e-10 of Table 4's
+#: 0.93 s is 0.1 ns).
+SOLVE_MARGIN = 1e-10
 #: A band's residual may exceed its bound by this relative amount (rounding only).
 _BAND_RTOL = 1e-9
 #: Most ZV shapers a band fallback stacks; each divides the band-edge residual by
@@ -395,12 +402,35 @@ def solve_joint_detailed(
     Parameters and returns as :func:`solve_joint`, the profile wrapped in a
     :class:`JointSolution`. A minimal-time solution under a snap limit or modes
     (``duration`` None) is cached; the closed-form 7-segment case is not.
+
+    Under a snap limit or modes the joint is solved against its limits times
+    ``1 - SOLVE_MARGIN`` and the result's certified peaks are checked against the
+    given limits with no slack.
+
+    Raises
+    ------
+    ArithmeticError
+        If a certified peak exceeds a given limit (a bug: never seen).
     """
-    if duration is None and (max_snap is not None or modes):
-        return _own_solution(
-            distance, max_velocity, max_acceleration, max_jerk, max_snap, tuple(modes)
-        )
-    return _solve(distance, max_velocity, max_acceleration, max_jerk, max_snap, modes, duration)
+    if max_snap is None and not modes:
+        return _solve(distance, max_velocity, max_acceleration, max_jerk, None, (), duration)
+    given = (max_velocity, max_acceleration, max_jerk) + (() if max_snap is None else (max_snap,))
+    v, a, j, *s = (x * (1.0 - SOLVE_MARGIN) for x in given)
+    snap = s[0] if s else None
+    if duration is None:
+        solution = _own_solution(distance, v, a, j, snap, tuple(modes))
+    else:
+        solution = _solve(distance, v, a, j, snap, modes, duration)
+    seg = solution.segments
+    pk = certified_peaks(seg.h, seg.jerk0, seg.snap)
+    peaks = (pk.velocity, pk.acceleration, pk.jerk, pk.snap)[: len(given)]
+    names = ("velocity", "acceleration", "jerk", "snap")[: len(given)]
+    for name, peak, limit in zip(names, peaks, given, strict=True):
+        if float(peak) > limit:
+            raise ArithmeticError(
+                f"solve_joint: certified peak {name} {float(peak)!r} above its limit {limit!r}"
+            )
+    return solution
 
 
 def _solve(
