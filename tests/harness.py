@@ -364,6 +364,11 @@ def _check_snap(motion: Any, case: Case, problem: Problem, report: Report) -> No
     quotient's rounding is about ``eps * J / dt``, hence the ``1e-9`` allowance.
     """
     limit = np.asarray(motion.max_snap, dtype=float)
+    if motion.duration == 0.0:
+        return
+    if not motion.jerk_is_continuous:
+        report.flag("violations", case, problem, "snap-limited motion whose jerk jumps")
+        return
     t = np.linspace(0.0, motion.duration, 20_001)
     jerk = motion.at_time(t)[3]
     slopes = np.abs(np.diff(jerk, axis=0)).max(axis=0) / (t[1] - t[0])

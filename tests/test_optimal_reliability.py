@@ -104,3 +104,37 @@ def test_modes_peaks_never_exceed_a_limit() -> None:
         m = beztraj.plan([0.0], [0.8], [1.24], [6.0], [80.0], profile="optimal", modes=[mode])
         peaks = np.array([m.peak_velocity[0], m.peak_acceleration[0], m.peak_jerk[0]])
         assert np.all(peaks <= np.array([1.24, 6.0, 80.0])), peaks
+
+
+def test_a_band_too_wide_for_the_solver_is_refused_in_one_line() -> None:
+    """A +-10 % band at 1e5 rad/s spans ~3000 oscillations: it ran out of memory."""
+    from beztraj.errors import InputError
+
+    for omega in (3e3, 1e5, 1e30):
+        with pytest.raises(InputError, match=r"^modes\[0\]\.tolerance: the band spans"):
+            beztraj.plan(
+                [0.0], [0.8], [1.24], [6.0], [80.0], profile="optimal",
+                modes=[Mode(omega, 0.0, tolerance=0.1)],
+            )  # fmt: skip
+    # A nominal mode at any frequency of the range plans (zero residual at omega).
+    m = beztraj.plan([0.0], [0.8], [1.24], [6.0], [80.0], profile="optimal", modes=[Mode(1e30)])
+    fastest = beztraj.plan([0.0], [0.8], [1.24], [6.0], [80.0], profile="optimal").duration
+    assert fastest <= m.duration <= fastest * (1.0 + 1e-6)
+
+
+def test_band_certificate_bounds_its_samples(monkeypatch: pytest.MonkeyPatch) -> None:
+    """A bound the gaps cannot meet within the sample budget: the certificate stops at
+    MAX_SAMPLES (the doubling ran out of memory) and reports the open gaps' middles."""
+    from beztraj.optimal import band
+
+    m = beztraj.plan([0.0], [0.8], [1.24], [6.0], [80.0], profile="optimal")
+    seg = m.segments(0)
+    low, high = 1e5, 1.2e5
+    loose = band.band_certificate(seg.h, seg.jerk0, seg.snap, low, high, 0.0, 1e-9, 1001)
+    monkeypatch.setattr(band, "MAX_SAMPLES", 4000)
+    tight = band.band_certificate(
+        seg.h, seg.jerk0, seg.snap, low, high, 0.0, loose.upper * 0.999, 1001
+    )
+    assert tight.samples <= 4000
+    assert not tight.certified and tight.excess.size
+    assert np.all((tight.excess > low) & (tight.excess < high))

@@ -168,3 +168,18 @@ def test_bad_arguments() -> None:
         sensitivity_curve(motion, frequencies_hz=[10.0, -1.0])
     with pytest.raises(InputError, match="^motion:"):
         residual_vibration("not a motion")  # type: ignore[arg-type]
+
+
+def test_long_windows_stay_finite():
+    """The summation restarts in blocks: a 200 s window gave NaN (exp(-xi w t) underflowed)."""
+    from beztraj.vibration import TABLE4_BASE, FlexibleBase, residual_vibration, simulate_base
+
+    move = beztraj.plan([0.0], [0.8], [1.24], [6.0], [80.0])
+    short = residual_vibration(move, TABLE4_BASE, window=1.0).peak_to_peak
+    for window in (200.0, 400.0):
+        long = residual_vibration(move, TABLE4_BASE, window=window).peak_to_peak
+        assert np.isfinite(long) and abs(long - short) <= 1e-5 * short
+    heavy = simulate_base(
+        move, FlexibleBase(natural_frequency=150.8, damping_ratio=0.99), window=10.0
+    )
+    assert np.all(np.isfinite(heavy.x))

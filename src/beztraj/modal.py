@@ -14,6 +14,10 @@ from beztraj._types import FloatArray
 
 __all__ = ["modal_response_foh"]
 
+#: Largest decay ``-log |P|`` inside one block of the summation (``exp(-500)`` is far
+#: from the underflow of ``exp(-745)``; its inverse far from overflow).
+_BLOCK_DECAY = 500.0
+
 ComplexArray = NDArray[np.complex128]
 
 #: Below this |x|, phi-functions use their Taylor series (no cancellation).
@@ -104,10 +108,16 @@ def modal_response_foh(t: FloatArray, f: FloatArray, pole: complex) -> ComplexAr
     hold_lo, hold_hi = steps * (phi1_u - phi2_u), steps * phi2_u
     step = np.exp(x)[which]
     w = hold_lo[which] * f[:-1] + hold_hi[which] * f[1:]
-    # The decay over the horizon is at most exp(-xi omega_n t_end); the quotient
-    # w / P grows as its inverse, which stays far from overflow for t_end < 1e3 / (xi wn).
-    growth = np.cumprod(step)
+    # z_{k+1} = step_k z_k + w_k, summed as z = P cumsum(w / P) with P the running
+    # product of the steps. |P| decays like exp(-xi omega_n t), so w / P would overflow
+    # past about 700 / (xi omega_n) s: the sum restarts from the last z in blocks over
+    # which |P| falls by at most exp(-_BLOCK_DECAY) (one block for most horizons).
+    decay = np.cumsum(x.real[which])  # log |P|, nonincreasing
+    block = np.floor(-decay / _BLOCK_DECAY).astype(np.int64)
+    ends = np.flatnonzero(np.diff(block)) + 1
     z = np.empty(t.size, dtype=np.complex128)
     z[0] = 0.0
-    z[1:] = growth * np.cumsum(w / growth)
+    for lo, hi in zip(np.r_[0, ends], np.r_[ends, h.size], strict=True):
+        growth = np.cumprod(step[lo:hi])
+        z[lo + 1 : hi + 1] = growth * (z[lo] + np.cumsum(w[lo:hi] / growth))
     return z

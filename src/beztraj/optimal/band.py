@@ -53,6 +53,11 @@ FloatArray = NDArray[np.float64]
 SUBDIVISIONS = 16
 #: Most halvings of a gap; each divides its interpolation term by 4.
 MAX_HALVINGS = 30
+#: Most frequencies one certificate evaluates (memory and time bound): a band that
+#: needs more (a mode whose band spans thousands of the residual's oscillations,
+#: with the residual close to its bound) is reported as not certified, and the
+#: planner treats its open gaps as excess.
+MAX_SAMPLES = 1 << 17
 #: Relative allowance for rounding in ``M_2`` and in the evaluated ``|z|``.
 _ROUNDING = 1e-9
 
@@ -211,9 +216,12 @@ def band_certificate(
         if not bad.size:
             return BandCertificate(float(np.max(upper)), np.zeros(0), samples)
         mid = 0.5 * (freqs[bad] + freqs[bad + 1])
+        if samples + mid.size > MAX_SAMPLES:
+            break
         mid_size = modulus(mid)
         samples += mid.size
         freqs = np.insert(freqs, bad + 1, mid)
         size = np.insert(size, bad + 1, mid_size)
-    # Not resolved: report the gaps still open as excess (the planner treats it so).
-    return BandCertificate(float(np.max(upper)), freqs[bad], samples)
+    # Not resolved: the middles of the gaps still open are the excess (the planner
+    # adds them to its frequencies).
+    return BandCertificate(float(np.max(upper)), mid, samples)

@@ -154,9 +154,38 @@ def plan_optimal(
     per_joint = joint_modes(problem, mode_tuple)
     if snap is None and not mode_tuple:
         return _plan_seven_segment(problem, sync)
+    _check_band_widths(problem, mode_tuple)
     if sync == "phase":
         return _plan_solved_phase(problem, snap, per_joint, mode_tuple)
     return _plan_solved(problem, snap, per_joint, mode_tuple)
+
+
+#: Most oscillations of the residual across a band, ``tau omega T / pi`` with ``T``
+#: the joint's 7-segment duration (a lower bound of its own): the band solver's
+#: certificate and its exchange need samples in proportion (Table 4's +-10 % band: 4.4;
+#: 30 take seconds; 90 took minutes and, before a cap on the samples, all memory).
+MAX_BAND_OSCILLATIONS = 40.0
+
+
+def _check_band_widths(problem: Problem, modes: tuple[Mode, ...]) -> None:
+    """Refuse a band the solver cannot certify in reasonable time (one line, the field)."""
+    bands = [(i, m) for i, m in enumerate(modes) if not m.is_nominal]
+    if not bands:
+        return
+    durations = _plan_seven_segment(problem, "time").joint_durations
+    names = problem.joint_names
+    for i, mode in bands:
+        for k in range(problem.n_dof):
+            if not mode.applies_to(k, names[k]):
+                continue
+            count = mode.tolerance * mode.natural_frequency * float(durations[k]) / math.pi
+            if count > MAX_BAND_OSCILLATIONS:
+                raise InputError(
+                    f"modes[{i}].tolerance: the band spans {count:.3g} oscillations of the "
+                    f"residual over joint {names[k]!r}'s move (at most "
+                    f"{MAX_BAND_OSCILLATIONS:g}: tau * omega * T / pi); use a narrower band "
+                    "or a nominal mode"
+                )
 
 
 def _plan_seven_segment_few(problem: Problem) -> OptimalMotion:
