@@ -105,6 +105,10 @@ PEAK_RTOL = 1e-12
 #: It lengthens a motion by about ``SOLVE_MARGIN`` relative (1e-10 of Table 4's
 #: 0.93 s is 0.1 ns).
 SOLVE_MARGIN = 1e-10
+#: The margins tried in turn: a solution whose certified peaks still exceed a given
+#: limit (the snap-limited fallback and recovery were seen 1e-9 to 1.3e-8 over on
+#: moves whose limits differ by 1e5) is solved again with a wider one.
+_MARGINS = (SOLVE_MARGIN, 1e-8, 1e-6, 1e-4)
 #: A band's residual may exceed its bound by this relative amount (rounding only).
 _BAND_RTOL = 1e-9
 #: Most ZV shapers a band fallback stacks; each divides the band-edge residual by
@@ -405,7 +409,8 @@ def solve_joint_detailed(
 
     Under a snap limit or modes the joint is solved against its limits times
     ``1 - SOLVE_MARGIN`` and the result's certified peaks are checked against the
-    given limits with no slack.
+    given limits with no slack; where they exceed one, it is solved again with the
+    next, wider margin of ``_MARGINS``.
 
     Raises
     ------
@@ -415,22 +420,27 @@ def solve_joint_detailed(
     if max_snap is None and not modes:
         return _solve(distance, max_velocity, max_acceleration, max_jerk, None, (), duration)
     given = (max_velocity, max_acceleration, max_jerk) + (() if max_snap is None else (max_snap,))
-    v, a, j, *s = (x * (1.0 - SOLVE_MARGIN) for x in given)
-    snap = s[0] if s else None
-    if duration is None:
-        solution = _own_solution(distance, v, a, j, snap, tuple(modes))
-    else:
-        solution = _solve(distance, v, a, j, snap, modes, duration)
-    seg = solution.segments
-    pk = certified_peaks(seg.h, seg.jerk0, seg.snap)
-    peaks = (pk.velocity, pk.acceleration, pk.jerk, pk.snap)[: len(given)]
     names = ("velocity", "acceleration", "jerk", "snap")[: len(given)]
-    for name, peak, limit in zip(names, peaks, given, strict=True):
-        if float(peak) > limit:
-            raise ArithmeticError(
-                f"solve_joint: certified peak {name} {float(peak)!r} above its limit {limit!r}"
-            )
-    return solution
+    excess = ""
+    for margin in _MARGINS:
+        v, a, j, *s = (x * (1.0 - margin) for x in given)
+        snap = s[0] if s else None
+        if duration is None:
+            solution = _own_solution(distance, v, a, j, snap, tuple(modes))
+        else:
+            solution = _solve(distance, v, a, j, snap, modes, duration)
+        seg = solution.segments
+        pk = certified_peaks(seg.h, seg.jerk0, seg.snap)
+        peaks = (pk.velocity, pk.acceleration, pk.jerk, pk.snap)[: len(given)]
+        over = [
+            f"{name} {float(peak)!r} above its limit {limit!r}"
+            for name, peak, limit in zip(names, peaks, given, strict=True)
+            if float(peak) > limit
+        ]
+        if not over:
+            return solution
+        excess = over[0]
+    raise ArithmeticError(f"solve_joint: certified peak {excess}")
 
 
 def _solve(
