@@ -136,3 +136,30 @@ def test_compiled_nelder_mead_is_scipys_step_for_step() -> None:
         x, value, iterations = ours.minimize(x0, 1e-7, 1e-11, 300)
         assert tuple(ref.x) == x and ref.fun == value
         assert (ref.nit, ref.nfev) == (iterations, ours.calls)
+
+
+@pytest.mark.parametrize(
+    ("amplitudes", "times"),
+    [
+        ((float("nan"), 1.0), (0.0, 0.1)),
+        ((0.5, 0.5), (0.0, float("inf"))),
+        ((0.7, 0.7), (0.0, 0.1)),
+        ((1.5, -0.5), (0.0, 0.1)),
+        ((0.5, 0.5), (0.1, 0.0)),
+        ((0.5, 0.5), (0.0, 0.0)),
+        ((1.0,), (0.0, 0.1)),
+    ],
+)
+def test_a_hand_built_shaper_is_validated(amplitudes: tuple, times: tuple) -> None:
+    """A NaN amplitude got finite 'certified' peaks from C (numpy gave NaN)."""
+    with pytest.raises(InputError, match="^shaper:"):
+        Shaper("custom", amplitudes, times, 1.0, 0.0)
+
+
+def test_unit_shaped_peaks_refuses_a_bad_duration_or_shape() -> None:
+    zv = make_shaper("zv", 150.8, 0.03)
+    for duration in (-1.0, 0.0, float("nan"), float("inf")):
+        with pytest.raises(InputError, match="^duration:"):
+            unit_shaped_peaks(0.3, 0.4, duration, zv)
+    with pytest.raises(InputError, match="^shape:"):
+        unit_shaped_peaks(float("nan"), 0.4, 1.0, zv)

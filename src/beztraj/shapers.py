@@ -85,6 +85,24 @@ class Shaper:
     natural_frequency: float
     damping_ratio: float
 
+    def __post_init__(self) -> None:
+        """Refuse impulses the certified kernels cannot take (one line naming the field).
+
+        The peaks are certified for a convex combination of shifted copies: amplitudes
+        finite and ``> 0`` summing to 1 (to 1e-12), times finite, from 0, increasing.
+        """
+        amps, times = tuple(self.amplitudes), tuple(self.times)
+        if not amps or len(amps) != len(times):
+            raise InputError("shaper: amplitudes and times must be non-empty and of one length")
+        if not all(isinstance(a, (int, float)) and math.isfinite(a) and a > 0.0 for a in amps):
+            raise InputError(f"shaper: amplitudes must be finite and > 0, got {amps!r}")
+        if abs(math.fsum(amps) - 1.0) > 1e-12:
+            raise InputError(f"shaper: amplitudes must sum to 1, got {math.fsum(amps)!r}")
+        if not all(isinstance(t, (int, float)) and math.isfinite(t) for t in times):
+            raise InputError(f"shaper: times must be finite, got {times!r}")
+        if times[0] != 0.0 or any(b <= a for a, b in zip(times[:-1], times[1:], strict=True)):
+            raise InputError(f"shaper: times must start at 0 and increase, got {times!r}")
+
     @property
     def mode(self) -> Mode:
         """The nominal mode the shaper is designed for."""
@@ -319,6 +337,12 @@ def unit_shaped_peaks(
     >>> bool(np.all(p >= shaped_peaks(0.3, 0.4, 1.0, zv)))   # never below a sample
     True
     """
+    if not (math.isfinite(duration) and duration > 0.0):
+        raise InputError(f"duration: must be a finite number > 0, got {duration!r}")
+    lo_t, hi_t = bezier_profile.M_T_BOUNDS
+    lo_p, hi_p = bezier_profile.M_P_BOUNDS
+    if not (lo_t <= m_t <= hi_t and lo_p <= m_p <= hi_p):
+        raise InputError(f"shape: (m_t, m_p) = ({m_t!r}, {m_p!r}) is outside the shape box")
     return kernel.unit_shaped_peaks(
         m_t, m_p, duration, shaper.amplitudes, shaper.times, normalized, refine
     )
