@@ -12,7 +12,7 @@ from numpy.typing import NDArray
 
 from beztraj._types import FloatArray
 
-__all__ = ["modal_response_foh"]
+__all__ = ["modal_response_foh", "phi12"]
 
 #: Largest decay ``-log |P|`` inside one block of the summation (``exp(-500)`` is far
 #: from the underflow of ``exp(-745)``; its inverse far from overflow).
@@ -26,7 +26,7 @@ _PHI_SERIES_RADIUS = 0.5
 _PHI_SERIES_TERMS = 20
 
 
-def _phi12(x: ComplexArray) -> tuple[ComplexArray, ComplexArray]:
+def phi12(x: ComplexArray) -> tuple[ComplexArray, ComplexArray]:
     r"""The phi-functions :math:`\varphi_1 = (e^x - 1)/x`, :math:`\varphi_2 = (e^x - 1 - x)/x^2`.
 
     Taylor series near 0 (no cancellation), direct formula elsewhere; shape of ``x``.
@@ -104,7 +104,7 @@ def modal_response_foh(t: FloatArray, f: FloatArray, pole: complex) -> ComplexAr
     # the per-step coefficients are computed once per distinct step, bit for bit the same.
     steps, which = np.unique(h, return_inverse=True)
     x = (pole * steps).astype(np.complex128)
-    phi1_u, phi2_u = _phi12(x)
+    phi1_u, phi2_u = phi12(x)
     hold_lo, hold_hi = steps * (phi1_u - phi2_u), steps * phi2_u
     step = np.exp(x)[which]
     w = hold_lo[which] * f[:-1] + hold_hi[which] * f[1:]

@@ -39,7 +39,6 @@ from numpy.typing import ArrayLike, NDArray
 
 from beztraj._types import FloatArray
 from beztraj.errors import InputError
-from beztraj.modal import _phi12 as _phi12  # re-exported: the optimal family imports it here
 from beztraj.modal import modal_response_foh
 from beztraj.modes import Mode
 from beztraj.motion import Motion

@@ -36,7 +36,7 @@ import scipy.sparse as sp
 from numpy.typing import NDArray
 from scipy.optimize import linprog
 
-from beztraj.vibration import _phi12
+from beztraj.modal import phi12
 
 __all__ = ["GridProfile", "ModeRows", "grid_lp", "minimal_grid_duration"]
 
@@ -218,7 +218,7 @@ def grid_lp(
     for c in constraints:
         lam = c.poles
         x = lam * dt
-        phi1, phi2 = _phi12(x.astype(np.complex128))
+        phi1, phi2 = phi12(x.astype(np.complex128))
         decay = np.exp(lam[:, None] * dt * (n - 1 - idx)[None, :])
         if order == 3:
             coef_cols = ctrl0 + idx

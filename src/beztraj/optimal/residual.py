@@ -30,8 +30,8 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from beztraj.modal import phi12
 from beztraj.optimal.segments import knot_states
-from beztraj.vibration import _phi12
 
 __all__ = ["modal_end_state", "mode_end_state", "poles", "residual_amplitude"]
 
@@ -93,7 +93,7 @@ def modal_end_state(
     lengths, where = np.unique(length, return_inverse=True)
     where = where.reshape(length.shape)
     x = lam[:, None] * lengths[None, :]
-    phi1_u, phi2_u = _phi12(x)
+    phi1_u, phi2_u = phi12(x)
     growth_u = np.exp(x)
 
     def gather(values: ComplexArray) -> ComplexArray:

@@ -16,9 +16,9 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
+from beztraj.modal import phi12
 from beztraj.optimal.lp import ModeRows
 from beztraj.optimal.segments import knot_states, knot_times
-from beztraj.vibration import _phi12
 
 __all__ = ["SwitchProgram", "profile_of"]
 
@@ -241,7 +241,7 @@ class SwitchProgram:
     ) -> tuple[ComplexArray, ComplexArray]:
         """z(T) per pole and its gradient in ``x``; shapes (m,) and (m, n)."""
         n = h.size
-        phi1, phi2 = _phi12((lam[:, None] * h[None, :]).astype(np.complex128))
+        phi1, phi2 = phi12((lam[:, None] * h[None, :]).astype(np.complex128))
         pieces = h * (j0 * phi1 + snap * h * phi2)
         growth = np.exp(lam[:, None] * h[None, :])
         rate = np.zeros((lam.size, n + 1), dtype=np.complex128)  # I_k = lambda z_k + a_k
@@ -250,7 +250,7 @@ class SwitchProgram:
         z = (rate[:, -1] - states[2, -1]) / lam
         rest = t[-1] - t[1:]
         x = lam[:, None] * rest[None, :]
-        q1, q2 = _phi12(x.astype(np.complex128))
+        q1, q2 = phi12(x.astype(np.complex128))
         dz = np.exp(x) * rate[:, 1:] + rates[2] * rest * q1
         if self.order == 4:
             dz = dz + rates[3] * rest**2 * q2
