@@ -137,6 +137,24 @@ def shape_rates(m_t: np.ndarray, m_p: np.ndarray, t_r: np.ndarray) -> np.ndarray
     return np.stack([s1 * du, s2 * du**2 + s1 * ddu, s3 * du**3 + 3.0 * s2 * du * ddu + s1 * dddu])
 
 
+def _golden_max(value: Any, a: np.ndarray, b: np.ndarray, iterations: int) -> np.ndarray:
+    """Golden-section search for the maximum of ``value`` on each bracket ``[a, b]``
+    (elementwise); returns the largest value met."""
+    c, d = b - _PHI * (b - a), a + _PHI * (b - a)
+    fc, fd = value(c), value(d)
+    top = np.maximum(fc, fd)
+    for _ in range(iterations):
+        left = fc > fd
+        a, b = np.where(left, a, c), np.where(left, d, b)
+        new = np.where(left, b - _PHI * (b - a), a + _PHI * (b - a))
+        fnew = value(new)
+        c, d = np.where(left, new, d), np.where(left, c, new)
+        fc, fd = np.where(left, fnew, fd), np.where(left, fc, fnew)
+        top = np.maximum(top, fnew)
+    out: np.ndarray = top
+    return out
+
+
 def oracle_peaks(
     m_t: np.ndarray, m_p: np.ndarray, cells: int = 512, keep: int = 6, iterations: int = 44
 ) -> np.ndarray:
@@ -157,17 +175,8 @@ def oracle_peaks(
     def value(x: np.ndarray) -> np.ndarray:
         return np.abs(np.take_along_axis(shape_rates(mt, mp, x), order[None], axis=0)[0])
 
-    a, b = grid[top - 1], grid[top + 1]
-    c, d = b - _PHI * (b - a), a + _PHI * (b - a)
-    fc, fd = value(c), value(d)
-    for _ in range(iterations):
-        left = fc > fd
-        a, b = np.where(left, a, c), np.where(left, d, b)
-        new = np.where(left, b - _PHI * (b - a), a + _PHI * (b - a))
-        fnew = value(new)
-        c, d = np.where(left, new, d), np.where(left, c, new)
-        fc, fd = np.where(left, fnew, fd), np.where(left, fc, fnew)
-    refined = np.where(valid, np.maximum(fc, fd), 0.0).max(axis=2)
+    found = _golden_max(value, grid[top - 1], grid[top + 1], iterations)
+    refined = np.where(valid, found, 0.0).max(axis=2)
     out: np.ndarray = np.maximum(best, refined)
     return out
 
@@ -225,18 +234,7 @@ def shaped_oracle_peaks(
         def value(x: np.ndarray) -> np.ndarray:
             return np.abs(rates(x)[order, cols])
 
-        c, d = b - _PHI * (b - a), a + _PHI * (b - a)
-        fc, fd = value(c), value(d)
-        top = np.maximum(fc, fd)
-        for _ in range(iterations):
-            left = fc > fd
-            a, b = np.where(left, a, c), np.where(left, d, b)
-            new = np.where(left, b - _PHI * (b - a), a + _PHI * (b - a))
-            fnew = value(new)
-            c, d = np.where(left, new, d), np.where(left, c, new)
-            fc, fd = np.where(left, fnew, fd), np.where(left, fc, fnew)
-            top = np.maximum(top, fnew)
-        np.maximum.at(best, order, top)
+        np.maximum.at(best, order, _golden_max(value, a, b, iterations))
     out: np.ndarray = best * float(duration) ** -np.arange(1.0, 4.0)
     return out
 

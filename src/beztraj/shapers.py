@@ -359,18 +359,8 @@ def reference_unit_shaped_peaks(
     r"""The numpy reference of :func:`unit_shaped_peaks` (the tests compare the two).
 
     Not a runtime path: the planner and :class:`beztraj.shaping.ShapedTrajectory` use
-    the compiled :func:`unit_shaped_peaks`. Same algorithm, in numpy:
-
-    The shaped motion :math:`\sum_i A_i\, s((t - t_i)/T)` is, between the known
-    breakpoints :math:`t_i` and :math:`t_i + T`, a sum of the shifted copies whose
-    impulses are active there: a polynomial on each piece. In normalized time
-    :math:`x = t / T` each piece gets a bracketing grid of ``_CELLS_PER_UNIT`` cells
-    per unit (the density of :func:`beztraj.bezier_profile.normalized_peaks`), every local
-    maximum of :math:`|f^{(r)}|` bracketed there is refined by the same safeguarded
-    Newton iteration (:func:`beztraj.bezier_profile.refine_maxima`), and the supremum is the
-    largest refined or grid value; piece ends are evaluated as one-sided limits.
-    When the impulses are at least ``T`` apart the copies do not overlap, and the
-    peaks are :math:`\max_i A_i\, S_r / T^r` exactly.
+    the compiled :func:`unit_shaped_peaks`. The same algorithm (described there), in
+    numpy.
 
     Parameters
     ----------
@@ -386,7 +376,7 @@ def reference_unit_shaped_peaks(
         ``True`` (default): refine every bracketed maximum to machine precision
         (certified). ``False``: one Newton step from each bracket's secant estimate
         of the maximum (a lower bound, close to the supremum: the search objective,
-        which the final correction of :func:`plan_shaped` certifies).
+        which the final correction of :func:`beztraj.shaping.plan_shaped` certifies).
 
     Returns
     -------
