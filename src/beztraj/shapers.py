@@ -362,26 +362,9 @@ def reference_unit_shaped_peaks(
     the compiled :func:`unit_shaped_peaks`. The same algorithm (described there), in
     numpy.
 
-    Parameters
-    ----------
-    m_t, m_p : float
-        Shape, inside :data:`beztraj.bezier_profile.M_T_BOUNDS`, ``M_P_BOUNDS``.
-    duration : float
-        Unshaped duration ``T``, s, ``> 0``.
-    shaper : Shaper
-        The shaper.
-    normalized : ndarray, shape (3,), optional
-        :func:`beztraj.bezier_profile.normalized_peaks` of the shape, if known.
-    refine : bool
-        ``True`` (default): refine every bracketed maximum to machine precision
-        (certified). ``False``: one Newton step from each bracket's secant estimate
-        of the maximum (a lower bound, close to the supremum: the search objective,
-        which the final correction of :func:`beztraj.shaping.plan_shaped` certifies).
-
-    Returns
-    -------
-    ndarray, shape (3,)
-        Suprema of ``|qd|, |qdd|, |qddd|`` of the shaped unit move (1/s, 1/s², 1/s³).
+    Parameters and returns as :func:`unit_shaped_peaks`: the shape ``(m_t, m_p)``,
+    the unshaped duration ``T`` (s, ``> 0``), the shaper; an array of shape (3,), the
+    suprema of ``|qd|, |qdd|, |qddd|`` of the shaped unit move (1/s, 1/s², 1/s³).
 
     Examples
     --------
