@@ -21,10 +21,12 @@ holds.
 
 from __future__ import annotations
 
+import math
+from dataclasses import dataclass
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from beztraj.optimal.segments import evaluate, knot_times
 
 __all__ = ["convolve_impulses", "moving_average", "zv_impulses"]
 
@@ -56,16 +58,80 @@ def zv_impulses(natural_frequency: float, damping_ratio: float) -> tuple[FloatAr
     return amplitudes, np.array([0.0, np.pi / wd])
 
 
-def _merged_knots(h: FloatArray, shifts: FloatArray) -> FloatArray:
-    knots = knot_times(h)
-    return np.unique((knots[None, :] + shifts[:, None]).ravel())
+def _two_sum(a: FloatArray, b: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """``a + b`` as a rounded sum and its exact rounding error (Knuth's TwoSum)."""
+    total = a + b
+    b_virtual = total - a
+    error = (a - (total - b_virtual)) + (b - b_virtual)
+    return total, error
 
 
-def _from_knots(knots: FloatArray, jerk0: FloatArray, snap: FloatArray) -> Profile:
+def _knot_times_dd(h: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Knot times ``t_k = sum(h[:k])`` in double-double (high and low parts), shape (n + 1,).
+
+    A difference of two knot times is then accurate relative to the difference
+    itself, not to the move's length: a piece of 1e-21 s at 1e5 s keeps its length.
+    """
+    hi = np.zeros(h.size + 1)
+    lo = np.zeros(h.size + 1)
+    for k, length in enumerate(h.tolist()):
+        total, error = _two_sum(hi[k : k + 1], np.array([length]))
+        hi[k + 1] = total[0]
+        lo[k + 1] = lo[k] + error[0]
+    return hi, lo
+
+
+@dataclass(frozen=True)
+class _Pieces:
+    """The pieces between the shifted knots ``t_k + shift_m`` and where each copy is.
+
+    Attributes
+    ----------
+    h : ndarray, shape (p,)
+        Piece lengths, s, from double-double differences of the shifted knots (exact
+        relative to the piece, so a short piece late in a long move keeps its length).
+    segment : ndarray of int, shape (m, p)
+        For copy ``m``, the input segment at each piece (``-1`` before the start,
+        ``n`` after the end).
+    offset : ndarray, shape (m, p)
+        Local time of each piece's start in that segment, s, clipped to ``[0, h]``.
+    """
+
+    h: FloatArray
+    segment: NDArray[np.intp]
+    offset: FloatArray
+
+
+def _pieces(h: FloatArray, shifts: FloatArray) -> _Pieces:
+    """Split the shifted copies of a profile into common pieces (see :class:`_Pieces`)."""
+    hi, lo = _knot_times_dd(h)
+    ev_hi, ev_err = _two_sum(hi[None, :], shifts[:, None])
+    ev_lo = lo[None, :] + ev_err
+    order = np.lexsort((ev_lo.ravel(), ev_hi.ravel()))
+    e_hi, e_lo = ev_hi.ravel()[order], ev_lo.ravel()[order]
+    lengths = (e_hi[1:] - e_hi[:-1]) + (e_lo[1:] - e_lo[:-1])
+    # Locate each copy's segment at the piece's middle: a start minus a shift can
+    # round to just before an original knot and pick the wrong segment.
+    middle = e_hi[:-1] + 0.5 * lengths
+    segment = np.searchsorted(hi, middle[None, :] - shifts[:, None], side="right") - 1
+    inside = np.clip(segment, 0, h.size)
+    # (start - shift) - t_i with error-free sums: exact but for the final rounding.
+    knot_diff, knot_err = _two_sum(np.broadcast_to(e_hi[:-1], inside.shape), -hi[inside])
+    offset, shift_err = _two_sum(knot_diff, -np.broadcast_to(shifts[:, None], inside.shape))
+    offset = offset + ((knot_err + shift_err) + (e_lo[None, :-1] - lo[inside]))
+    offset = np.clip(offset, 0.0, np.append(h, 0.0)[inside])
+    return _Pieces(np.maximum(lengths, 0.0), segment, offset)
+
+
+def _from_pieces(pieces: _Pieces, jerk0: FloatArray, snap: FloatArray) -> Profile:
     """Drop zero-length pieces (coincident shifted knots)."""
-    h = np.diff(knots)
-    keep = h > 0.0
-    return h[keep], jerk0[keep] + 0.0, snap[keep] + 0.0
+    keep = pieces.h > 0.0
+    return pieces.h[keep], jerk0[keep] + 0.0, snap[keep] + 0.0
+
+
+def _padded(values: FloatArray, segment: NDArray[np.intp]) -> FloatArray:
+    """``values[segment]``, 0 before the start (``-1``) and after the end (``n``)."""
+    return np.concatenate([[0.0], values, [0.0]])[segment + 1]
 
 
 def convolve_impulses(
@@ -96,15 +162,10 @@ def convolve_impulses(
     s = np.asarray(snap, dtype=np.float64)
     amp = np.asarray(amplitudes, dtype=np.float64)
     shifts = np.asarray(times, dtype=np.float64)
-    knots = _merged_knots(length, shifts)
-    starts = knots[:-1]
-    # The shifted copies' jerk and snap at each new piece's middle: a start minus a
-    # shift can round to just before an original knot and pick the wrong segment.
-    mid = 0.5 * (starts + knots[1:])
-    local = evaluate(length, j0, s, mid[None, :] - shifts[:, None])
-    snap_piece = amp @ local[4]
-    jerk_start = amp @ local[3] - snap_piece * (mid - starts)
-    return _from_knots(knots, jerk_start, snap_piece)
+    pieces = _pieces(length, shifts)
+    seg_snap = _padded(s, pieces.segment)
+    seg_jerk = _padded(j0, pieces.segment) + seg_snap * pieces.offset
+    return _from_pieces(pieces, amp @ seg_jerk, amp @ seg_snap)
 
 
 def moving_average(h: ArrayLike, jerk0: ArrayLike, length: float) -> Profile:
@@ -130,14 +191,17 @@ def moving_average(h: ArrayLike, jerk0: ArrayLike, length: float) -> Profile:
     """
     seg = np.asarray(h, dtype=np.float64)
     j0 = np.asarray(jerk0, dtype=np.float64)
-    zero = np.zeros_like(seg)
-    knots = _merged_knots(seg, np.array([0.0, length]))
-    starts = knots[:-1]
-    # The acceleration is continuous: its values at the starts give the new jerk; the
-    # jerk is sampled at the pieces' middles (a start minus ``length`` can round to
-    # just before an original knot).
-    now = evaluate(seg, j0, zero, starts)
-    before = evaluate(seg, j0, zero, starts - length)
-    mid = 0.5 * (starts + knots[1:])
-    snap = (evaluate(seg, j0, zero, mid)[3] - evaluate(seg, j0, zero, mid - length)[3]) / length
-    return _from_knots(knots, (now[2] - before[2]) / length, snap)
+    pieces = _pieces(seg, np.array([0.0, length]))
+    (seg_now, seg_before), (tau_now, tau_before) = pieces.segment, pieces.offset
+    level_now, level_before = _padded(j0, seg_now), _padded(j0, seg_before)
+    # The jerk at a piece's start is the mean of the input jerk over the window
+    # [t - L, t]: the partial segments at its ends and the whole ones between,
+    # summed from segment lengths (a difference of accelerations would lose
+    # ``eps * A / L`` to cancellation, and absolute times ``eps * T / L``).
+    rest = np.append(seg, 0.0)[np.clip(seg_before, 0, seg.size)] - tau_before
+    window = level_before * rest + level_now * tau_now
+    for k in np.flatnonzero(seg_now - seg_before > 1):
+        inner = slice(max(seg_before[k] + 1, 0), min(seg_now[k], seg.size))
+        window[k] += math.fsum((j0[inner] * seg[inner]).tolist())
+    jerk = np.where(seg_now == seg_before, level_now, window / length)
+    return _from_pieces(pieces, jerk, (level_now - level_before) / length)
