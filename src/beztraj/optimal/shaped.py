@@ -27,7 +27,6 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-
 __all__ = ["convolve_impulses", "moving_average", "zv_impulses"]
 
 FloatArray = NDArray[np.float64]
