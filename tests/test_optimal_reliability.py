@@ -138,3 +138,47 @@ def test_band_certificate_bounds_its_samples(monkeypatch: pytest.MonkeyPatch) ->
     assert tight.samples <= 4000
     assert not tight.certified and tight.excess.size
     assert np.all((tight.excess > low) & (tight.excess < high))
+
+
+#: Multi-joint problems whose nominal mode is slow for some joint's own move (found by
+#: ``--family optimal-modes --n 200 --max-dof 3 --decades 2 --seed 28``): those joints
+#: got the ZV-shaped fallback, whose shifted knots were computed in absolute time and
+#: left 2e-12 to 5e-11 of the static deflection ``a_max / w^2`` ringing (confirmed in
+#: 60-digit arithmetic on the returned segments).
+SLOW_MODE_CASES = [
+    (
+        [-0.0, 0.6727111783093614],
+        [-13.922848719397631, -31.869759428951635],
+        [16.572932754125205, 1.4060371994066099],
+        [0.02492512440666612, 0.02050392667764133],
+        [1.5620511545110565, 49.29456491380254],
+        Mode(0.41843073012889426, 0.0864728877674949),
+    ),
+    (
+        [11.112991073407162, -0.0, 0.017822502748590017],
+        [-44.145288201456296, -2.703507312131032, -13.65776816797473],
+        [0.012457072532753589, 0.14275239123579955, 90.55807969399196],
+        [6.277528768301995, 0.08631114306300733, 17.213237382665415],
+        [9.527122215398817, 69.59181707126817, 0.7052842833314025],
+        Mode(0.006170480591865473, 0.0395860234451563),
+    ),
+    (
+        [0.03951401196507681, -0.5835509259929502, -0.028070957479216226],
+        [-0.5736003561942866, -6.423055846006261, -8.710566288892737],
+        [0.4251293749815035, 68.12265796610856, 21.156356189692314],
+        [0.012377756569347349, 0.047242785120133676, 0.02887203910718366],
+        [39.625330079471645, 0.3506448409185569, 0.012105986150628757],
+        Mode(0.030307582542189865, 0.0600819826739388),
+    ),
+]
+
+
+@pytest.mark.parametrize("case", SLOW_MODE_CASES, ids=["0.42", "0.0062", "0.030"])
+def test_nominal_residual_of_a_slow_mode_is_below_1e12(case: tuple[object, ...]) -> None:
+    """Every joint leaves the nominal mode at rest to 1e-12 of its static deflection."""
+    start, goal, v, a, j, mode = case
+    m = beztraj.plan(start, goal, v, a, j, profile="optimal", modes=[mode])
+    w = mode.natural_frequency
+    for k in range(len(start)):
+        amplitude, error = modal_residual(m, k, w, mode.damping_ratio)
+        assert amplitude <= 1e-12 * a[k] / w**2 + error, k
