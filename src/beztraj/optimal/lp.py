@@ -317,18 +317,12 @@ def grid_lp(
     elif objective == "excess":
         cost[rho] = 1.0
     elif objective == "effort":
-        t_idx = n_base + n_aux + idx
-        cost[t_idx] = 1.0 / n
-        r_idx = n_ub + np.arange(2 * n)
-        ub_parts.append(
-            (
-                np.concatenate([r_idx, r_idx]).astype(np.float64),
-                np.concatenate([ctrl0 + idx, ctrl0 + idx, t_idx, t_idx]).astype(np.float64),
-                np.concatenate([np.ones(n), -np.ones(n), -np.ones(2 * n)]),
-            )
-        )
-        b_ub.append(np.zeros(2 * n))
-        n_ub += 2 * n
+        # The control split into its parts u = u+ - u-, both in [0, 1]: the control's
+        # columns hold u+, the last n columns -u- (bounds, no rows: half the solve
+        # time of |u| <= t as 2 n rows). Their sum is |u| at the optimum.
+        cost[ctrl0 + idx] = 1.0 / n
+        cost[n_base + n_aux + idx] = 1.0 / n
+        a_eq = sp.hstack([a_eq[:, : n_base + n_aux], -a_eq[:, ctrl0 : ctrl0 + n]]).tocsr()
     elif objective == "velocity":
         w = n_var - 1
         cost[w] = 1.0
@@ -366,6 +360,7 @@ def grid_lp(
         # threshold matters.
         lower[rho] = 0.5 * NOMINAL_EXCESS_TOL if relax_nominal else EXCESS_FLOOR
     if objective == "effort":
+        lower[ctrl0 : ctrl0 + n] = 0.0
         lower[n_base + n_aux :], upper[n_base + n_aux :] = 0.0, 1.0
     a_ub = None
     ub = None
@@ -386,7 +381,10 @@ def grid_lp(
     )
     if result.status != _OPTIMAL:
         return None
-    control = np.asarray(result.x[ctrl0 : ctrl0 + n], dtype=np.float64) * scale[order]
+    control = np.asarray(result.x[ctrl0 : ctrl0 + n], dtype=np.float64)
+    if objective == "effort":
+        control = control - np.asarray(result.x[n_base + n_aux :], dtype=np.float64)
+    control = control * scale[order]
     excess = float(result.x[rho]) if phase1 else 0.0
     return GridProfile(duration=float(duration), control=control, order=order, excess=excess)
 

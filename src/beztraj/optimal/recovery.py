@@ -14,7 +14,13 @@ fine grid; it is only a guess of the optimal structure. Here:
    modal end states (:mod:`beztraj.optimal.residual`; zero for a nominal mode,
    inside the bound at every frequency of the band's set), and the limits at each
    segment's ends and at the closed-form interior extremum of each derivative,
-   ``h >= 0`` (:class:`~beztraj.optimal.switch_program.SwitchProgram`).
+   ``h >= 0`` (:class:`~beztraj.optimal.switch_program.SwitchProgram`). The
+   sequential LP runs until its predicted decrease is below ``1e-3`` relative; a
+   Newton iteration on the KKT conditions of the active set (null-space SQP with the
+   reduced Hessian from differences of the exact Jacobians) then converges to the
+   local optimum, which the sequential LP only approaches slowly when it is not a
+   vertex; where that Newton iteration fails, the sequential LP resumes to its own
+   stop.
 3. **Polish.** Newton steps (least-norm, on the segments of positive length) on the
    equalities and the active limits make the end state and the nominal modes hold to
    ``1e-12`` relative; active limits are met at ``(1 - 1e-12)`` of the limit so the
@@ -79,6 +85,21 @@ _SLP_FIRST_RADIUS = 1e-3
 _SLP_MAX_RADIUS = 0.1
 _SLP_MIN_RADIUS = 1e-7
 _SLP_STOP = 1e-7
+#: The first run of the sequential LP stops earlier, at this relative predicted
+#: decrease; the KKT Newton (:func:`_kkt_point`) finishes from there, and when it does
+#: not converge the sequential LP resumes, on the same path, down to ``_SLP_STOP``.
+_SLP_EARLY_STOP = 1e-3
+#: KKT Newton: iterations; a limit within this slack (of its scaled form) starts
+#: active; the finite-difference step of the reduced Hessian (in the scaled
+#: durations); the relative size below which a negative curvature counts as zero (a
+#: flat direction: two neighbours of one level after the segment between them
+#: vanished); the largest step and constraint residual of a converged point.
+_KKT_ITERATIONS = 15
+_KKT_ACTIVE = 1e-6
+_KKT_FD_STEP = 1e-7
+_KKT_FLAT = 1e-9
+_KKT_STEP_TOL = 1e-12
+_KKT_RESIDUAL_TOL = 1e-14
 _TRACE: list[tuple[float, ...]] | None = None
 
 
@@ -302,7 +323,15 @@ def _corrected(problem: SwitchProgram, x: FloatArray) -> FloatArray:
     return out
 
 
-def _sequential_lp(problem: SwitchProgram, x0: FloatArray, *, minimize_time: bool) -> FloatArray:
+def _sequential_lp(
+    problem: SwitchProgram,
+    x0: FloatArray,
+    *,
+    minimize_time: bool,
+    radius: float = _SLP_FIRST_RADIUS,
+    iterations: int = _SLP_ITERATIONS,
+    stop: float = _SLP_STOP,
+) -> tuple[FloatArray, float, int]:
     """Sequential linear programming with a trust region and an exact L1 penalty.
 
     Each step solves, with HiGHS, the linearized problem in the step ``d``:
@@ -317,13 +346,18 @@ def _sequential_lp(problem: SwitchProgram, x0: FloatArray, *, minimize_time: boo
     tolerance makes smaller steps noise) or the radius below ``1e-7``. The optimum of a
     time-optimal structure is a vertex (as many active constraints as segments), where
     these steps converge fast; the Newton polish then finishes the active set.
+
+    ``radius``, ``iterations`` and ``stop`` (the relative predicted decrease) let a
+    run that stopped early resume on the same path: it returns the iterate, the
+    trust radius and the iterations left. A stop at ``stop`` returns the iterate
+    before the last step, so that a resumed run repeats that step.
     """
     n = x0.size
     weight = 1.0 if minimize_time else 0.0
     x = np.maximum(x0, 0.0)
-    radius = _SLP_FIRST_RADIUS
     merit = weight * float(np.sum(x)) + _SLP_PENALTY * _violation(problem, x)
-    for _ in range(_SLP_ITERATIONS):
+    while iterations > 0:
+        iterations -= 1
         e, je = problem.equalities(x), problem.equality_jacobian(x)
         g, jg = problem.inequalities(x), problem.inequality_jacobian(x)
         near = g - np.sum(np.abs(jg), axis=1) * radius <= 0.0
@@ -356,6 +390,8 @@ def _sequential_lp(problem: SwitchProgram, x0: FloatArray, *, minimize_time: boo
         trial = np.maximum(x + step, 0.0)
         trial_merit = weight * float(np.sum(trial)) + _SLP_PENALTY * _violation(problem, trial)
         size = float(np.max(np.abs(step)))
+        if predicted <= stop * max(1.0, merit) and stop > _SLP_STOP:
+            return x, radius, iterations + 1
         if predicted <= _SLP_STOP * max(1.0, merit) or size <= _SLP_MIN_RADIUS:
             if trial_merit < merit:
                 x = trial
@@ -380,7 +416,115 @@ def _sequential_lp(problem: SwitchProgram, x0: FloatArray, *, minimize_time: boo
             radius = 0.25 * size
             if radius < _SLP_MIN_RADIUS:
                 break
-    return x
+    return x, radius, 0
+
+
+def _kkt_point(problem: SwitchProgram, x: FloatArray) -> FloatArray | None:
+    r"""The local optimum near ``x``: Newton on the KKT conditions of its active set.
+
+    The limits within :data:`_KKT_ACTIVE` of active (independent ones,
+    :func:`_independent_rows`) and the equalities are the active set ``c(x) = 0``,
+    Jacobian ``J`` on the live segments; the multipliers solve ``J^T lambda = 1``
+    (the gradient of ``sum(x)``) in the least-squares sense, and a limit with a
+    negative multiplier leaves the set. With ``J^T = [Y Z] R`` (QR), a step is the
+    null-space SQP step
+
+    .. math:: d = Y p_Y + Z p_Z,\quad R^T p_Y = -c,\quad
+              (Z^T H Z)\, p_Z = -Z^T (1 - J^T\lambda + H Y p_Y),
+
+    with the reduced Hessian of the Lagrangian ``H = -sum lambda_i grad^2 c_i`` from
+    differences of its exact gradient along ``Z`` (step :data:`_KKT_FD_STEP`). A
+    segment that a step makes negative is dropped; a limit that it violates joins the
+    set. Where the optimum is not a vertex (fewer active constraints than segments)
+    this converges quadratically, where the sequential LP only creeps.
+
+    Returns
+    -------
+    ndarray or None
+        The point where the step and the residual of the active set vanish (to
+        :data:`_KKT_STEP_TOL`, :data:`_KKT_RESIDUAL_TOL`) with a positive
+        semi-definite reduced Hessian and non-negative multipliers; ``None`` when it
+        does not converge in :data:`_KKT_ITERATIONS` (the caller keeps ``x``).
+    """
+    x = np.where(x > _DROP_LENGTH, x, 0.0)
+    live = x > 0.0
+    g = problem.inequalities(x)
+    order = np.argsort(g)
+    active = _independent_rows(problem, x, live, order[g[order] < _KKT_ACTIVE])
+    m_e = problem.equalities(x).size
+    for _ in range(_KKT_ITERATIONS):
+        jac = np.concatenate(
+            [problem.equality_jacobian(x), problem.inequality_jacobian(x)[active]], axis=0
+        )[:, live]
+        c = np.concatenate([problem.equalities(x), problem.inequalities(x)[active]])
+        m, n_live = jac.shape
+        if m > n_live:
+            return None
+        gradient = np.ones(n_live)
+        lam, *_ = np.linalg.lstsq(jac.T, gradient, rcond=None)
+        if m > m_e and float(np.min(lam[m_e:])) < 0.0:
+            active = np.delete(active, int(np.argmin(lam[m_e:])))
+            continue
+        q, r = np.linalg.qr(jac.T, mode="complete")
+        y, z = q[:, :m], q[:, m:]
+        step = y @ np.linalg.solve(r[:m].T, -c)
+        flat = True
+        if z.shape[1]:
+            directions = [*z.T]
+            size = float(np.linalg.norm(step))
+            if size > 0.0:
+                directions.append(step / size)
+            base = _lagrangian_gradient(problem, x, live, active, lam)
+            cols = []
+            for v in directions:
+                moved = x.copy()
+                moved[live] += _KKT_FD_STEP * v
+                moved_gradient = _lagrangian_gradient(problem, moved, live, active, lam)
+                cols.append((moved_gradient - base) / _KKT_FD_STEP)
+            hz = np.column_stack(cols[: z.shape[1]])
+            h_step = cols[-1] * size if size > 0.0 else np.zeros(n_live)
+            reduced = 0.5 * (z.T @ hz + (z.T @ hz).T)
+            eig = np.linalg.eigvalsh(reduced)
+            scale = max(float(eig[-1]), 1.0)
+            if eig[0] < -_KKT_FLAT * scale:
+                # Negative curvature: a convexified step towards the next active set.
+                flat = False
+                reduced = reduced + (2.0 * abs(float(eig[0])) + 1e-6 * scale) * np.eye(z.shape[1])
+            rhs = -(z.T @ (gradient - jac.T @ lam) + z.T @ h_step)
+            step = step + z @ np.linalg.lstsq(reduced, rhs, rcond=1e-10)[0]
+        if (
+            flat
+            and float(np.max(np.abs(step))) < _KKT_STEP_TOL
+            and float(np.max(np.abs(c))) < _KKT_RESIDUAL_TOL
+        ):
+            return x
+        x = x.copy()
+        x[live] += step
+        if np.any(x[live] < 0.0):
+            live &= x > 0.0
+            x = np.where(live, x, 0.0)
+            active = _independent_rows(problem, x, live, active)
+        g = problem.inequalities(x)
+        violated = np.setdiff1d(np.nonzero(g < -_KKT_STEP_TOL)[0], active)
+        if violated.size:
+            worst = violated[np.argsort(g[violated])]
+            active = _independent_rows(problem, x, live, np.concatenate([active, worst]))
+    return None
+
+
+def _lagrangian_gradient(
+    problem: SwitchProgram,
+    x: FloatArray,
+    live: NDArray[np.bool_],
+    active: NDArray[np.intp],
+    lam: FloatArray,
+) -> FloatArray:
+    """``1 - J(x)^T lambda`` on the live segments (equalities, then the active limits)."""
+    jac = np.concatenate(
+        [problem.equality_jacobian(x), problem.inequality_jacobian(x)[active]], axis=0
+    )[:, live]
+    out: FloatArray = 1.0 - jac.T @ lam
+    return out
 
 
 def solve_switch_times(
@@ -425,7 +569,17 @@ def solve_switch_times(
         duration,
     )
     x0 = structure.h / scale_t
-    x = _sequential_lp(problem, x0, minimize_time=duration is None)
+    if duration is None:
+        # Minimal time: the sequential LP to near the optimum, the KKT Newton to it;
+        # where that fails, the sequential LP resumes to its own stop.
+        x, radius, left = _sequential_lp(problem, x0, minimize_time=True, stop=_SLP_EARLY_STOP)
+        exact = _kkt_point(problem, x)
+        if exact is None and left > 0:
+            x, _, _ = _sequential_lp(problem, x, minimize_time=True, radius=radius, iterations=left)
+            exact = _kkt_point(problem, x)
+        x = x if exact is None else exact
+    else:
+        x, _, _ = _sequential_lp(problem, x0, minimize_time=False)
     x = _polish(problem, x)
     h, j0, s = problem.segments(x)
     keep = h > 0.0
