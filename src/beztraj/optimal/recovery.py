@@ -94,7 +94,10 @@ _SLP_EARLY_STOP = 1e-3
 #: durations); the relative size below which a negative curvature counts as zero (a
 #: flat direction: two neighbours of one level after the segment between them
 #: vanished); the largest step and constraint residual of a converged point.
-_KKT_ITERATIONS = 15
+_KKT_ITERATIONS = 10
+#: The KKT Newton gives up when a step takes the active set's residual above this
+#: (a jump to another active set, which the sequential LP handles better).
+_KKT_JUMP = 1e-2
 _KKT_ACTIVE = 1e-6
 _KKT_FD_STEP = 1e-7
 _KKT_FLAT = 1e-9
@@ -458,7 +461,7 @@ def _kkt_point(problem: SwitchProgram, x: FloatArray) -> FloatArray | None:
         )[:, live]
         c = np.concatenate([problem.equalities(x), problem.inequalities(x)[active]])
         m, n_live = jac.shape
-        if m > n_live:
+        if m > n_live or float(np.max(np.abs(c))) > _KKT_JUMP:
             return None
         gradient = np.ones(n_live)
         lam, *_ = np.linalg.lstsq(jac.T, gradient, rcond=None)
@@ -574,10 +577,11 @@ def solve_switch_times(
         # where that fails, the sequential LP resumes to its own stop.
         x, radius, left = _sequential_lp(problem, x0, minimize_time=True, stop=_SLP_EARLY_STOP)
         exact = _kkt_point(problem, x)
-        if exact is None and left > 0:
+        if (exact is None or np.sum(exact) > np.sum(x)) and left > 0:
             x, _, _ = _sequential_lp(problem, x, minimize_time=True, radius=radius, iterations=left)
             exact = _kkt_point(problem, x)
-        x = x if exact is None else exact
+        if exact is not None and np.sum(exact) <= np.sum(x):
+            x = exact
     else:
         x, _, _ = _sequential_lp(problem, x0, minimize_time=False)
     x = _polish(problem, x)
