@@ -94,15 +94,18 @@ _SLP_EARLY_STOP = 1e-3
 #: durations); the relative size below which a negative curvature counts as zero (a
 #: flat direction: two neighbours of one level after the segment between them
 #: vanished); the largest step and constraint residual of a converged point.
-_KKT_ITERATIONS = 10
+_KKT_ITERATIONS = 20
 #: The KKT Newton gives up when a step takes the active set's residual above this
 #: (a jump to another active set, which the sequential LP handles better).
 _KKT_JUMP = 1e-2
 _KKT_ACTIVE = 1e-6
 _KKT_FD_STEP = 1e-7
 _KKT_FLAT = 1e-9
+#: The constraints' second derivatives are differenced again when the iterate has
+#: moved this far (max-norm, scaled durations) from where they were taken.
+_KKT_REFRESH = 1e-3
 _KKT_STEP_TOL = 1e-12
-_KKT_RESIDUAL_TOL = 1e-14
+_KKT_RESIDUAL_TOL = 1e-13
 _TRACE: list[tuple[float, ...]] | None = None
 
 
@@ -435,8 +438,9 @@ def _kkt_point(problem: SwitchProgram, x: FloatArray) -> FloatArray | None:
     .. math:: d = Y p_Y + Z p_Z,\quad R^T p_Y = -c,\quad
               (Z^T H Z)\, p_Z = -Z^T (1 - J^T\lambda + H Y p_Y),
 
-    with the reduced Hessian of the Lagrangian ``H = -sum lambda_i grad^2 c_i`` from
-    differences of its exact gradient along ``Z`` (step :data:`_KKT_FD_STEP`). A
+    with the Hessian of the Lagrangian ``H = -sum lambda_i grad^2 c_i``, the
+    constraints' second derivatives from differences of their exact Jacobians
+    (:func:`_curvature`, taken again after a move of :data:`_KKT_REFRESH`). A
     segment that a step makes negative is dropped; a limit that it violates joins the
     set. Where the optimum is not a vertex (fewer active constraints than segments)
     this converges quadratically, where the sequential LP only creeps.
@@ -455,6 +459,8 @@ def _kkt_point(problem: SwitchProgram, x: FloatArray) -> FloatArray | None:
     order = np.argsort(g)
     active = _independent_rows(problem, x, live, order[g[order] < _KKT_ACTIVE])
     m_e = problem.equalities(x).size
+    curvature_at: FloatArray | None = None
+    curvature = np.zeros(0)
     for _ in range(_KKT_ITERATIONS):
         jac = np.concatenate(
             [problem.equality_jacobian(x), problem.inequality_jacobian(x)[active]], axis=0
@@ -473,27 +479,19 @@ def _kkt_point(problem: SwitchProgram, x: FloatArray) -> FloatArray | None:
         step = y @ np.linalg.solve(r[:m].T, -c)
         flat = True
         if z.shape[1]:
-            directions = [*z.T]
-            size = float(np.linalg.norm(step))
-            if size > 0.0:
-                directions.append(step / size)
-            base = _lagrangian_gradient(problem, x, live, active, lam)
-            cols = []
-            for v in directions:
-                moved = x.copy()
-                moved[live] += _KKT_FD_STEP * v
-                moved_gradient = _lagrangian_gradient(problem, moved, live, active, lam)
-                cols.append((moved_gradient - base) / _KKT_FD_STEP)
-            hz = np.column_stack(cols[: z.shape[1]])
-            h_step = cols[-1] * size if size > 0.0 else np.zeros(n_live)
-            reduced = 0.5 * (z.T @ hz + (z.T @ hz).T)
+            if curvature_at is None or float(np.max(np.abs(x - curvature_at))) > _KKT_REFRESH:
+                curvature, curvature_at = _curvature(problem, x), x
+            rows = np.concatenate([np.arange(m_e), m_e + active])
+            hessian = -np.tensordot(lam, curvature[rows][:, live][:, :, live], axes=1)
+            hessian = 0.5 * (hessian + hessian.T)
+            reduced = z.T @ hessian @ z
             eig = np.linalg.eigvalsh(reduced)
             scale = max(float(eig[-1]), 1.0)
             if eig[0] < -_KKT_FLAT * scale:
                 # Negative curvature: a convexified step towards the next active set.
                 flat = False
                 reduced = reduced + (2.0 * abs(float(eig[0])) + 1e-6 * scale) * np.eye(z.shape[1])
-            rhs = -(z.T @ (gradient - jac.T @ lam) + z.T @ h_step)
+            rhs = -(z.T @ (gradient - jac.T @ lam) + z.T @ (hessian @ step))
             step = step + z @ np.linalg.lstsq(reduced, rhs, rcond=1e-10)[0]
         if (
             flat
@@ -515,18 +513,20 @@ def _kkt_point(problem: SwitchProgram, x: FloatArray) -> FloatArray | None:
     return None
 
 
-def _lagrangian_gradient(
-    problem: SwitchProgram,
-    x: FloatArray,
-    live: NDArray[np.bool_],
-    active: NDArray[np.intp],
-    lam: FloatArray,
-) -> FloatArray:
-    """``1 - J(x)^T lambda`` on the live segments (equalities, then the active limits)."""
-    jac = np.concatenate(
-        [problem.equality_jacobian(x), problem.inequality_jacobian(x)[active]], axis=0
-    )[:, live]
-    out: FloatArray = 1.0 - jac.T @ lam
+def _curvature(problem: SwitchProgram, x: FloatArray) -> FloatArray:
+    """Second derivatives of every constraint at ``x``, shape (m_e + m_i, n, n).
+
+    Differences of the exact Jacobians (equalities, then inequalities) along each
+    live coordinate, step :data:`_KKT_FD_STEP`; zero for the dead ones. Entry
+    ``[i, :, k]`` is ``d grad c_i / d x_k``.
+    """
+    base = np.concatenate([problem.equality_jacobian(x), problem.inequality_jacobian(x)])
+    out = np.zeros((base.shape[0], x.size, x.size))
+    for k in np.nonzero(x > 0.0)[0]:
+        moved = x.copy()
+        moved[k] += _KKT_FD_STEP
+        jac = np.concatenate([problem.equality_jacobian(moved), problem.inequality_jacobian(moved)])
+        out[:, :, k] = (jac - base) / _KKT_FD_STEP
     return out
 
 
