@@ -33,6 +33,7 @@ relative to the static deflection ``a_max / omega^2`` unless given).
 from __future__ import annotations
 
 import functools
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -292,12 +293,13 @@ def _grid_solution(
     lower: float,
     upper: float,
     duration: float | None,
-) -> tuple[Profile, GridProfile, list[ModeRows]] | None:
+) -> tuple[Profile | None, GridProfile, list[ModeRows]] | None:
     """Step 2: the LP (bisected unless ``duration``), its grid profile made exact.
 
     A band is certified over the whole band; when that fails, the worst frequencies
     of the dense set join the LP and the bisection resumes above the last
-    infeasible duration (the exchange).
+    infeasible duration (the exchange). Without a band the grid profile is left to
+    the caller (``None``): it is only needed when the exact switch times fail.
     """
     a_max = limits[1]
     rows = _mode_rows(modes, a_max, BAND_POINTS)
@@ -315,6 +317,8 @@ def _grid_solution(
             if found is None:
                 return None
             grid = found
+        if all(m.is_nominal for m in modes):
+            return None, grid, rows
         profile = exact_grid_profile(grid, distance, limits, rows, a_max)
         excess = _band_excess(profile, modes, a_max)
         if not any(x.size for x in excess):
@@ -507,21 +511,28 @@ def _solve(
             found = None
     if found is not None:
         grid_profile, grid, rows = found
-        if _certified(grid_profile, distance, limits, modes, duration) and (
-            duration is not None or float(np.sum(grid_profile[0])) <= best_time
-        ):
-            best, method, best_time = grid_profile, "grid", float(np.sum(grid_profile[0]))
+        exact = None
         if RECOVER_SWITCH_TIMES and not has_band:
             try:
                 exact = _switch_time_solution(distance, limits, modes, grid, rows, duration)
             except (ArithmeticError, np.linalg.LinAlgError, ValueError):
                 exact = None
-            if (
-                exact is not None
-                and _certified(exact, distance, limits, modes, duration)
-                and (duration is not None or float(np.sum(exact[0])) < best_time)
-            ):
-                best, method = exact, "exact"
+            if exact is not None and not _certified(exact, distance, limits, modes, duration):
+                exact = None
+        # The grid profile (its durations sum to grid_time) only when it may win.
+        grid_time = float(np.sum(np.full(grid.control.size, grid.duration / grid.control.size)))
+        exact_time = math.inf if exact is None else float(np.sum(exact[0]))
+        if grid_profile is None and (duration is None or exact is None):
+            if exact is None or exact_time >= min(grid_time, best_time):
+                try:
+                    grid_profile = exact_grid_profile(grid, distance, limits, rows, limits[1])
+                except (ArithmeticError, np.linalg.LinAlgError, ValueError):
+                    grid_profile = None
+        if grid_profile is not None and _certified(grid_profile, distance, limits, modes, duration):
+            if duration is not None or grid_time <= best_time:
+                best, method, best_time = grid_profile, "grid", grid_time
+        if exact is not None and (duration is not None or exact_time < best_time):
+            best, method = exact, "exact"
     if method != "shaped":
         return JointSolution(Segments.from_arrays(*best), method)
     if duration is None:
