@@ -572,9 +572,11 @@ def solve_switch_times(
         duration,
     )
     x0 = structure.h / scale_t
-    if duration is None:
-        # Minimal time: the sequential LP to near the optimum, the KKT Newton to it;
-        # where that fails, the sequential LP resumes to its own stop.
+    if duration is None and constraints:
+        # Minimal time under modes: the sequential LP to near the optimum, the KKT
+        # Newton to it; where that fails, the sequential LP resumes to its own stop.
+        # (A snap limit alone: the cascade's structure, whose optimum is a vertex
+        # that the sequential LP reaches; the KKT Newton seldom converges there.)
         x, radius, left = _sequential_lp(problem, x0, minimize_time=True, stop=_SLP_EARLY_STOP)
         exact = _kkt_point(problem, x)
         if (exact is None or np.sum(exact) > np.sum(x)) and left > 0:
@@ -583,7 +585,7 @@ def solve_switch_times(
         if exact is not None and np.sum(exact) <= np.sum(x):
             x = exact
     else:
-        x, _, _ = _sequential_lp(problem, x0, minimize_time=False)
+        x, _, _ = _sequential_lp(problem, x0, minimize_time=duration is None)
     x = _polish(problem, x)
     h, j0, s = problem.segments(x)
     keep = h > 0.0
