@@ -15,7 +15,7 @@ fine grid; it is only a guess of the optimal structure. Here:
    inside the bound at every frequency of the band's set), and the limits at each
    segment's ends and at the closed-form interior extremum of each derivative,
    ``h >= 0`` (:class:`~beztraj.optimal.switch_program.SwitchProgram`). The
-   sequential LP runs until its predicted decrease is below ``1e-3`` relative; a
+   sequential LP runs until its predicted decrease is below ``1e-2`` relative; a
    Newton iteration on the KKT conditions of the active set (null-space SQP with the
    reduced Hessian from differences of the exact Jacobians) then converges to the
    local optimum, which the sequential LP only approaches slowly when it is not a
@@ -88,7 +88,7 @@ _SLP_STOP = 1e-7
 #: The first run of the sequential LP stops earlier, at this relative predicted
 #: decrease; the KKT Newton (:func:`_kkt_point`) finishes from there, and when it does
 #: not converge the sequential LP resumes, on the same path, down to ``_SLP_STOP``.
-_SLP_EARLY_STOP = 1e-3
+_SLP_EARLY_STOP = 1e-2
 #: KKT Newton: iterations; a limit within this slack (of its scaled form) starts
 #: active; the finite-difference step of the reduced Hessian (in the scaled
 #: durations); the relative size below which a negative curvature counts as zero (a
@@ -98,7 +98,7 @@ _KKT_ITERATIONS = 20
 #: The KKT Newton gives up when a step takes the active set's residual above this
 #: (a jump to another active set, which the sequential LP handles better).
 _KKT_JUMP = 1e-2
-_KKT_ACTIVE = 1e-6
+_KKT_ACTIVE = 1e-3
 _KKT_FD_STEP = 1e-7
 _KKT_FLAT = 1e-9
 #: The constraints' second derivatives are differenced again when the iterate has
