@@ -5,23 +5,35 @@ closed-form 7-segment (an independent solution); with a nominal mode, the recove
 profile must meet the end state and the mode to 1e-12, stay within 0.5 % of the
 fine-grid LP's own optimum and never be slower than the ZV-shaped 7-segment (issue
 12's targets) on random stages; the duration search must return a feasible grid
-duration whose bracket is closed.
+duration whose bracket is closed; on Table 4 the KKT Newton's point must be feasible,
+shorter than where the sequential LP stops alone, and confirmed optimal by an
+independent solver (SLSQP).
 """
 
 import math
 
 import numpy as np
 import pytest
+from scipy.optimize import minimize
 
 from beztraj.modes import Mode
 from beztraj.optimal.lp import NOMINAL_EXCESS_TOL, grid_lp, minimal_grid_duration
-from beztraj.optimal.recovery import Structure, solve_switch_times
+from beztraj.optimal.recovery import (
+    _SLP_EARLY_STOP,
+    Structure,
+    _kkt_point,
+    _sequential_lp,
+    levels_from_grid,
+    solve_switch_times,
+)
 from beztraj.optimal.residual import residual_amplitude
 from beztraj.optimal.segments import certified_peaks, knot_states
 from beztraj.optimal.seven_segment import seven_segment
 from beztraj.optimal.shaped import convolve_impulses, zv_impulses
+from beztraj.optimal.switch_program import SwitchProgram
 from beztraj.optimal.vibration import (
     _BISECTION_RTOL,
+    _STRUCTURE_SLACK,
     LP_INTERVALS,
     _mode_rows,
     _own_solution,
@@ -93,3 +105,62 @@ def test_nominal_duration_search_closes_its_bracket():
     assert found.excess <= NOMINAL_EXCESS_TOL
     below = grid_lp(D, (V, A, J), rows, found.duration * (1 - rtol), LP_INTERVALS, "excess")
     assert below is None or below.excess > NOMINAL_EXCESS_TOL
+
+
+def _table4_program():
+    """The switch-time program of Table 4's nominal plan, as the planner poses it."""
+    mode = Mode(150.8, 0.03)
+    rows = _mode_rows([mode], A, 1)
+    seven = seven_segment(D, V, A, J)
+    zv = convolve_impulses(*seven, *zv_impulses(mode.natural_frequency, mode.damping_ratio))
+    grid = minimal_grid_duration(
+        D, (V, A, J), rows, seven[0].sum(), zv[0].sum(), LP_INTERVALS, _BISECTION_RTOL
+    )
+    near = grid_lp(
+        D, (V, A, J), rows, grid.duration * (1 + _STRUCTURE_SLACK), LP_INTERVALS, "effort"
+    )
+    structure = levels_from_grid(near, J)
+    scale = float(structure.h.sum())
+    problem = SwitchProgram(structure.levels, 3, (V, A, J), D, tuple(rows), A, scale, None)
+    return problem, structure.h / scale
+
+
+def test_kkt_newton_reaches_a_local_optimum_the_sequential_lp_only_approaches():
+    problem, x0 = _table4_program()
+    early, _, _ = _sequential_lp(problem, x0, minimize_time=True, stop=_SLP_EARLY_STOP)
+    full, _, _ = _sequential_lp(problem, x0, minimize_time=True)
+    x = _kkt_point(problem, early)
+    assert x is not None
+    # Feasible to rounding (the scaled constraints are O(1)).
+    assert np.max(np.abs(problem.equalities(x))) <= 1e-12
+    assert np.min(problem.inequalities(x)) >= -1e-12
+    # No longer than where the sequential LP stops on its own (about 2e-6 shorter).
+    assert x.sum() <= full.sum() * (1 - 1e-7)
+    # An independent solver started there finds nothing shorter nearby (SLSQP, on
+    # the same exact constraints).
+    n = x.size
+    res = minimize(
+        lambda y: float(np.sum(y)),
+        x,
+        jac=lambda y: np.ones(n),
+        method="SLSQP",
+        bounds=[(0.0, None)] * n,
+        constraints=[
+            {"type": "eq", "fun": problem.equalities, "jac": problem.equality_jacobian},
+            {"type": "ineq", "fun": problem.inequalities, "jac": problem.inequality_jacobian},
+        ],
+        options={"maxiter": 50, "ftol": 1e-14},
+    )
+    # SLSQP confirms the optimum (from the sequential LP's own stop it runs out of
+    # its 50 iterations, 2e-6 of duration still to go).
+    assert res.status == 0
+    assert res.x.sum() >= x.sum() * (1 - 1e-9)
+
+
+def test_table4_nominal_plan_is_the_kkt_optimum():
+    _own_solution.cache_clear()
+    sol = solve_joint_detailed(D, V, A, J, modes=[Mode(150.8, 0.03)])
+    assert sol.method == "exact"
+    # The sequential LP alone stopped at 0.9269054929 s; the local optimum of the same
+    # structure is 0.9269034707 s.
+    assert sol.segments.duration <= 0.92690348
