@@ -90,22 +90,22 @@ _SLP_STOP = 1e-7
 #: not converge the sequential LP resumes, on the same path, down to ``_SLP_STOP``.
 _SLP_EARLY_STOP = 1e-2
 #: KKT Newton: iterations; a limit within this slack (of its scaled form) starts
-#: active; the finite-difference step of the reduced Hessian (in the scaled
-#: durations); the relative size below which a negative curvature counts as zero (a
-#: flat direction: two neighbours of one level after the segment between them
+#: active; the finite-difference step of the constraints' second derivatives (in the
+#: scaled durations); the relative size below which a negative curvature counts as
+#: zero (a flat direction: two neighbours of one level after the segment between them
 #: vanished); the largest step and constraint residual of a converged point.
 _KKT_ITERATIONS = 20
-#: The KKT Newton gives up when a step takes the active set's residual above this
-#: (a jump to another active set, which the sequential LP handles better).
-_KKT_JUMP = 1e-2
 _KKT_ACTIVE = 1e-3
 _KKT_FD_STEP = 1e-7
 _KKT_FLAT = 1e-9
+_KKT_STEP_TOL = 1e-12
+_KKT_RESIDUAL_TOL = 1e-13
+#: The KKT Newton gives up when the active set's residual exceeds this (a jump to
+#: another active set, which the sequential LP handles better).
+_KKT_JUMP = 1e-2
 #: The constraints' second derivatives are differenced again when the iterate has
 #: moved this far (max-norm, scaled durations) from where they were taken.
 _KKT_REFRESH = 1e-3
-_KKT_STEP_TOL = 1e-12
-_KKT_RESIDUAL_TOL = 1e-13
 _TRACE: list[tuple[float, ...]] | None = None
 
 
