@@ -84,12 +84,19 @@ def test_moving_average_matches_exact_rationals(limits, ramp):
     assert _continuity(out) <= 1e-14 * J
 
 
-@pytest.mark.parametrize(("wn", "xi"), [(150.8, 0.03), (2e4, 0.0), (0.5, 0.1)])
-def test_impulse_train_on_a_smooth_profile_matches_exact_rationals(wn, xi):
+@pytest.mark.parametrize(
+    ("wn", "xi", "stack"),
+    [(150.8, 0.03, 1), (2e4, 0.0, 1), (0.5, 0.1, 1), (7.893e-4, 0.059, 2), (0.5, 0.1, 3)],
+)
+def test_impulse_train_on_a_smooth_profile_matches_exact_rationals(wn, xi, stack):
+    """Stacked shapers (a band's fallback) put copies' knots within ``eps * T`` of each
+    other: a piece of 2.4e-13 s at 9000 s into the move must find its own segments."""
     seven = seven_segment(*LONG)
     keep = seven[0] > 0.0
     smooth = moving_average(seven[0][keep], seven[1][keep], LONG_RAMP)
     amplitudes, times = zv_impulses(wn, xi)
+    for _ in range(stack - 1):
+        smooth = convolve_impulses(*smooth, amplitudes, times)
     out = convolve_impulses(*smooth, amplitudes, times)
     J = LONG[3]
     events = _exact_events(smooth[0], times)

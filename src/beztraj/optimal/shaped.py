@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TypeVar
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -31,6 +32,7 @@ __all__ = ["convolve_impulses", "moving_average", "zv_impulses"]
 
 FloatArray = NDArray[np.float64]
 Profile = tuple[FloatArray, FloatArray, FloatArray]
+_Real = TypeVar("_Real", float, FloatArray)
 
 
 def zv_impulses(natural_frequency: float, damping_ratio: float) -> tuple[FloatArray, FloatArray]:
@@ -57,7 +59,7 @@ def zv_impulses(natural_frequency: float, damping_ratio: float) -> tuple[FloatAr
     return amplitudes, np.array([0.0, np.pi / wd])
 
 
-def _two_sum(a: FloatArray, b: FloatArray) -> tuple[FloatArray, FloatArray]:
+def _two_sum(a: _Real, b: _Real) -> tuple[_Real, _Real]:
     """``a + b`` as a rounded sum and its exact rounding error (Knuth's TwoSum)."""
     total = a + b
     b_virtual = total - a
@@ -71,13 +73,12 @@ def _knot_times_dd(h: FloatArray) -> tuple[FloatArray, FloatArray]:
     A difference of two knot times is then accurate relative to the difference
     itself, not to the move's length: a piece of 1e-21 s at 1e5 s keeps its length.
     """
-    hi = np.zeros(h.size + 1)
-    lo = np.zeros(h.size + 1)
-    for k, length in enumerate(h.tolist()):
-        total, error = _two_sum(hi[k : k + 1], np.array([length]))
-        hi[k + 1] = total[0]
-        lo[k + 1] = lo[k] + error[0]
-    return hi, lo
+    hi, lo = [0.0], [0.0]
+    for length in h.tolist():
+        total, error = _two_sum(hi[-1], length)
+        hi.append(total)
+        lo.append(lo[-1] + error)
+    return _two_sum(np.array(hi), np.array(lo))
 
 
 @dataclass(frozen=True)
@@ -101,23 +102,55 @@ class _Pieces:
     offset: FloatArray
 
 
+def _local_time(
+    start_hi: FloatArray,
+    start_lo: FloatArray,
+    shifts: FloatArray,
+    hi: FloatArray,
+    lo: FloatArray,
+    segment: NDArray[np.intp],
+) -> FloatArray:
+    """``(start - shift_m) - t_segment`` per copy and piece, shape (m, p), by error-free sums.
+
+    Exact but for the final rounding: the knot difference and the shift cancel
+    without losing the move's length (``start`` and ``t`` double-double).
+    """
+    knot_diff, knot_err = _two_sum(np.broadcast_to(start_hi, segment.shape), -hi[segment])
+    offset, shift_err = _two_sum(knot_diff, -np.broadcast_to(shifts[:, None], segment.shape))
+    return offset + ((knot_err + shift_err) + (start_lo[None, :] - lo[segment]))
+
+
 def _pieces(h: FloatArray, shifts: FloatArray) -> _Pieces:
     """Split the shifted copies of a profile into common pieces (see :class:`_Pieces`)."""
     hi, lo = _knot_times_dd(h)
     ev_hi, ev_err = _two_sum(hi[None, :], shifts[:, None])
-    ev_lo = lo[None, :] + ev_err
+    # Renormalized (|low| at most half an ulp of high) so that sorting by the high
+    # parts first orders the sums themselves.
+    ev_hi, ev_lo = _two_sum(ev_hi, lo[None, :] + ev_err)
     order = np.lexsort((ev_lo.ravel(), ev_hi.ravel()))
     e_hi, e_lo = ev_hi.ravel()[order], ev_lo.ravel()[order]
     lengths = (e_hi[1:] - e_hi[:-1]) + (e_lo[1:] - e_lo[:-1])
-    # Locate each copy's segment at the piece's middle: a start minus a shift can
-    # round to just before an original knot and pick the wrong segment.
+    # Each copy's segment holds the piece's middle. A first guess from the high parts
+    # can be off by a segment shorter than ``eps * T`` (a start minus a shift rounds);
+    # the exact local time of the middle then moves it to the right one.
     middle = e_hi[:-1] + 0.5 * lengths
     segment = np.searchsorted(hi, middle[None, :] - shifts[:, None], side="right") - 1
-    inside = np.clip(segment, 0, h.size)
-    # (start - shift) - t_i with error-free sums: exact but for the final rounding.
-    knot_diff, knot_err = _two_sum(np.broadcast_to(e_hi[:-1], inside.shape), -hi[inside])
-    offset, shift_err = _two_sum(knot_diff, -np.broadcast_to(shifts[:, None], inside.shape))
-    offset = offset + ((knot_err + shift_err) + (e_lo[None, :-1] - lo[inside]))
+    # Pieces of zero length are dropped later; a piece moves one way only (a centre
+    # within rounding of a knot could otherwise flip between its two segments).
+    movable = np.broadcast_to(lengths > 0.0, segment.shape)
+    moved = np.zeros(segment.shape, dtype=np.intp)
+    for _ in range(h.size + 2):
+        inside = np.clip(segment, 0, h.size)
+        offset = _local_time(e_hi[:-1], e_lo[:-1], shifts, hi, lo, inside)
+        # Each side is judged from its own knot, where the local time is exact.
+        ahead = _local_time(e_hi[:-1], e_lo[:-1], shifts, hi, lo, np.clip(segment + 1, 0, h.size))
+        down = movable & (moved <= 0) & (segment >= 0) & (offset + 0.5 * lengths < 0.0)
+        up = movable & (moved >= 0) & (segment < h.size) & (ahead + 0.5 * lengths >= 0.0)
+        if not (down.any() or up.any()):
+            break
+        step = up.astype(np.intp) - down.astype(np.intp)
+        segment = segment + step
+        moved = moved + step
     offset = np.clip(offset, 0.0, np.append(h, 0.0)[inside])
     return _Pieces(np.maximum(lengths, 0.0), segment, offset)
 
