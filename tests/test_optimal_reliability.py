@@ -182,3 +182,38 @@ def test_nominal_residual_of_a_slow_mode_is_below_1e12(case: tuple[object, ...])
     for k in range(len(start)):
         amplitude, error = modal_residual(m, k, w, mode.damping_ratio)
         assert amplitude <= 1e-12 * a[k] / w**2 + error, k
+
+
+#: Snap-limited problems with a joint stretched far below its limits by time
+#: synchronization (found by ``--family optimal-snap --n 1000 --max-dof 3 --seed 33``,
+#: limits over 1e+-6): that joint's fixed-duration grid profile ended its jerk at rest
+#: to rounding of the jerk *limit*, 1e-7 to 5e-7 of its own peak jerk, so the motion
+#: counted as bang-bang and ``peak_snap`` raised.
+STRETCHED_SNAP_CASES = [
+    (
+        [-0.0, 2.179616759081534e-06],
+        [1185.8702913180227, -0.02602536731001404],
+        [0.042816885341254704, 1694.3657976211791],
+        [90867.23069482815, 114.89093410762884],
+        [0.6267303311679888, 0.028086061450305774],
+        [2.985570083736262e-05, 2.4600517936642513e-05],
+    ),
+    (
+        [-0.2540018081452156, 22.458629640159185],
+        [-43959.97516459443, 22.27595388380407],
+        [0.05419528167089937, 3019.9234604347407],
+        [1523.6907892683319, 15.775814392599626],
+        [47428.78924210351, 6.734529571615909e-05],
+        [566936.2812871124, 2.159397557659865e-09],
+    ),
+]
+
+
+@pytest.mark.parametrize("case", STRETCHED_SNAP_CASES, ids=["42x", "26x"])
+def test_a_stretched_snap_limited_joint_ends_its_jerk_at_rest(case: tuple[list[float], ...]) -> None:
+    start, goal, v, a, j, snap = case
+    m = beztraj.plan(start, goal, v, a, j, profile="optimal", max_snap=snap)
+    assert m.jerk_is_continuous
+    assert np.all(np.asarray(m.peak_snap) <= np.asarray(snap))
+    end_jerk = (m.jerk0 + m.snap * m.h)[:, -1]
+    assert np.all(np.abs(end_jerk) <= 1e-12 * np.asarray(m.peak_jerk))

@@ -229,6 +229,18 @@ def exact_grid_profile(
     )  # (n, k): row i is the functional of a unit control on interval i
     target = np.zeros(basis.shape[1])
     target[0] = 1.0
+    # The end velocity, acceleration (and jerk) rows are weighted by the profile's own
+    # peaks instead of the limits: a joint stretched far below its limits (time
+    # synchronization) then ends at rest to rounding of its own motion, not of its
+    # limits (its jerk missed 0 by 1e-7 of its peak with the limits' weights). The
+    # weights do not change the least-norm correction, only where its rounding goes.
+    _, *states = knot_states(*profile_of(levels, h, order, limit))
+    own = np.array([float(np.max(np.abs(x))) for x in states[: order - 1]])
+    weight = np.ones(basis.shape[1])
+    scale = np.asarray(limits[: order - 1], dtype=np.float64)
+    weight[1:order] = scale / np.clip(own, scale * np.finfo(np.float64).eps, scale)
+    basis = basis * weight
+    target = target * weight
     for _ in range(2):
         free = np.abs(levels) < 1.0 - 1e-9
         now = levels @ basis
