@@ -210,7 +210,7 @@ STRETCHED_SNAP_CASES = [
 
 
 @pytest.mark.parametrize("case", STRETCHED_SNAP_CASES, ids=["42x", "26x"])
-def test_a_stretched_snap_limited_joint_ends_its_jerk_at_rest(case: tuple[list[float], ...]) -> None:
+def test_a_stretched_snap_limited_joint_ends_at_rest(case: tuple[list[float], ...]) -> None:
     start, goal, v, a, j, snap = case
     m = beztraj.plan(start, goal, v, a, j, profile="optimal", max_snap=snap)
     assert m.jerk_is_continuous

@@ -229,18 +229,14 @@ def exact_grid_profile(
     )  # (n, k): row i is the functional of a unit control on interval i
     target = np.zeros(basis.shape[1])
     target[0] = 1.0
-    # The end velocity, acceleration (and jerk) rows are weighted by the profile's own
-    # peaks instead of the limits: a joint stretched far below its limits (time
-    # synchronization) then ends at rest to rounding of its own motion, not of its
-    # limits (its jerk missed 0 by 1e-7 of its peak with the limits' weights). The
-    # weights do not change the least-norm correction, only where its rounding goes.
-    _, *states = knot_states(*profile_of(levels, h, order, limit))
-    own = np.array([float(np.max(np.abs(x))) for x in states[: order - 1]])
-    weight = np.ones(basis.shape[1])
+    # End v, a (and j) rows weighted by the profile's own peaks, not the limits: a joint
+    # stretched far below its limits ends at rest to rounding of its own motion. The
+    # weights move only the correction's rounding, not the least-norm step itself.
+    own = np.max(np.abs(np.stack(knot_states(*profile_of(levels, h, order, limit))[1:order])), 1)
     scale = np.asarray(limits[: order - 1], dtype=np.float64)
+    weight = np.ones(basis.shape[1])
     weight[1:order] = scale / np.clip(own, scale * np.finfo(np.float64).eps, scale)
-    basis = basis * weight
-    target = target * weight
+    basis, target = basis * weight, target * weight
     for _ in range(2):
         free = np.abs(levels) < 1.0 - 1e-9
         now = levels @ basis
