@@ -31,6 +31,7 @@ from math import comb
 import numpy as np
 
 from beztraj._types import FloatArray
+from beztraj.double_double import dd_add, dd_mul, fast_two_sum, two_prod, two_sum
 
 __all__ = ["correctly_rounded_positions", "exact_position"]
 
@@ -40,7 +41,6 @@ __all__ = ["correctly_rounded_positions", "exact_position"]
 _EPS = 2.0**-102
 #: Factor on the error bound: covers the bound's own float evaluation.
 _SAFETY = 2.0
-_SPLIT = 134217729.0  # 2**27 + 1, Dekker's splitter
 
 
 def _monomial(control: list[tuple[Fraction, Fraction]]) -> list[tuple[Fraction, Fraction]]:
@@ -75,55 +75,14 @@ def _coefficients() -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
     return out[0], out[1], out[2], out[3]
 
 
-# --- double-double arithmetic (arrays of hi and lo parts) ---------------------------
-def _two_sum(a: FloatArray, b: FloatArray) -> tuple[FloatArray, FloatArray]:
-    s = a + b
-    bb = s - a
-    return s, (a - (s - bb)) + (b - bb)
-
-
-def _fast_two_sum(a: FloatArray, b: FloatArray) -> tuple[FloatArray, FloatArray]:
-    s = a + b
-    return s, b - (s - a)
-
-
-def _split(a: FloatArray) -> tuple[FloatArray, FloatArray]:
-    c = _SPLIT * a
-    hi = c - (c - a)
-    return hi, a - hi
-
-
-def _two_prod(a: FloatArray, b: FloatArray) -> tuple[FloatArray, FloatArray]:
-    p = a * b
-    ah, al = _split(a)
-    bh, bl = _split(b)
-    return p, ((ah * bh - p) + ah * bl + al * bh) + al * bl
-
-
-def _dd_add(
-    ah: FloatArray, al: FloatArray, bh: FloatArray, bl: FloatArray
-) -> tuple[FloatArray, FloatArray]:
-    s, e = _two_sum(ah, bh)
-    t, f = _two_sum(al, bl)
-    s, e = _fast_two_sum(s, e + t)
-    return _fast_two_sum(s, e + f)
-
-
-def _dd_mul(
-    ah: FloatArray, al: FloatArray, bh: FloatArray, bl: FloatArray
-) -> tuple[FloatArray, FloatArray]:
-    p, e = _two_prod(ah, bh)
-    return _fast_two_sum(p, e + (ah * bl + al * bh))
-
-
 def _dd_coefficients(
     alpha: FloatArray, beta: FloatArray, m: FloatArray
 ) -> list[tuple[FloatArray, FloatArray]]:
     """``alpha_j + beta_j m`` per joint as double-doubles (exact to a few 2**-106)."""
     out = []
     for a, b in zip(alpha, beta, strict=True):
-        p, e = _two_prod(np.full_like(m, b), m)
-        out.append(_dd_add(p, e, np.full_like(m, a), np.zeros_like(m)))
+        p, e = two_prod(np.full_like(m, b), m)
+        out.append(dd_add(p, e, np.full_like(m, a), np.zeros_like(m)))
     return out
 
 
@@ -132,8 +91,8 @@ def _horner(
 ) -> tuple[FloatArray, FloatArray]:
     rh, rl = coeffs[-1]
     for ch, cl in reversed(coeffs[:-1]):
-        rh, rl = _dd_mul(rh, rl, xh, xl)
-        rh, rl = _dd_add(rh, rl, ch, cl)
+        rh, rl = dd_mul(rh, rl, xh, xl)
+        rh, rl = dd_add(rh, rl, ch, cl)
     return rh, rl
 
 
@@ -186,11 +145,11 @@ def correctly_rounded_positions(
     # y = t / T on the first half, (T - t) / T on the second (the symmetric end),
     # as a double-double: T - t is exact by two_sum, the quotient's residual by two_prod.
     late = tt > 0.5 * duration
-    nh, nl = _two_sum(np.where(late, duration, tt), np.where(late, -tt, 0.0))
+    nh, nl = two_sum(np.where(late, duration, tt), np.where(late, -tt, 0.0))
     yh = nh / duration
-    ph, pl = _two_prod(yh, np.full_like(yh, duration))
+    ph, pl = two_prod(yh, np.full_like(yh, duration))
     yl = (((nh - ph) - pl) + nl) / duration
-    yh, yl = _fast_two_sum(yh, yl)
+    yh, yl = fast_two_sum(yh, yl)
     inside = (tt > 0.0) & (tt < duration)
     yh = np.where(inside, np.clip(yh, 0.0, 0.5), 0.0)
     yl = np.where(inside, yl, 0.0)
@@ -207,11 +166,11 @@ def correctly_rounded_positions(
         path_c, u_up, 1
     ) / np.maximum(u_up, np.finfo(float).tiny) * err_u
     # q = start + D s early, goal - D s late, with D = goal - start exact.
-    dh, dl = _two_sum(q1, -q0)
+    dh, dl = two_sum(q1, -q0)
     sign = np.where(late, -1.0, 1.0)
-    mh, ml = _dd_mul(dh, dl, sign * sh, sign * sl)
+    mh, ml = dd_mul(dh, dl, sign * sh, sign * sl)
     base = np.where(late, q1, q0)
-    qh, ql = _dd_add(mh, ml, base, np.zeros_like(base))
+    qh, ql = dd_add(mh, ml, base, np.zeros_like(base))
     err = _SAFETY * (np.abs(dh) * err_s + 4.0 * _EPS * (np.abs(mh) + np.abs(qh)))
     up = np.nextafter(qh, np.inf) - qh
     down = qh - np.nextafter(qh, -np.inf)

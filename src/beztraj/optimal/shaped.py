@@ -23,16 +23,16 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import TypeVar
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+
+from beztraj.double_double import two_sum
 
 __all__ = ["convolve_impulses", "moving_average", "zv_impulses"]
 
 FloatArray = NDArray[np.float64]
 Profile = tuple[FloatArray, FloatArray, FloatArray]
-_Real = TypeVar("_Real", float, FloatArray)
 
 
 def zv_impulses(natural_frequency: float, damping_ratio: float) -> tuple[FloatArray, FloatArray]:
@@ -59,14 +59,6 @@ def zv_impulses(natural_frequency: float, damping_ratio: float) -> tuple[FloatAr
     return amplitudes, np.array([0.0, np.pi / wd])
 
 
-def _two_sum(a: _Real, b: _Real) -> tuple[_Real, _Real]:
-    """``a + b`` as a rounded sum and its exact rounding error (Knuth's TwoSum)."""
-    total = a + b
-    b_virtual = total - a
-    error = (a - (total - b_virtual)) + (b - b_virtual)
-    return total, error
-
-
 def _knot_times_dd(h: FloatArray) -> tuple[FloatArray, FloatArray]:
     """Knot times ``t_k = sum(h[:k])`` in double-double (high and low parts), shape (n + 1,).
 
@@ -75,10 +67,10 @@ def _knot_times_dd(h: FloatArray) -> tuple[FloatArray, FloatArray]:
     """
     hi, lo = [0.0], [0.0]
     for length in h.tolist():
-        total, error = _two_sum(hi[-1], length)
+        total, error = two_sum(hi[-1], length)
         hi.append(total)
         lo.append(lo[-1] + error)
-    return _two_sum(np.array(hi), np.array(lo))
+    return two_sum(np.array(hi), np.array(lo))
 
 
 @dataclass(frozen=True)
@@ -115,18 +107,18 @@ def _local_time(
     Exact but for the final rounding: the knot difference and the shift cancel
     without losing the move's length (``start`` and ``t`` double-double).
     """
-    knot_diff, knot_err = _two_sum(np.broadcast_to(start_hi, segment.shape), -hi[segment])
-    offset, shift_err = _two_sum(knot_diff, -np.broadcast_to(shifts[:, None], segment.shape))
+    knot_diff, knot_err = two_sum(np.broadcast_to(start_hi, segment.shape), -hi[segment])
+    offset, shift_err = two_sum(knot_diff, -np.broadcast_to(shifts[:, None], segment.shape))
     return offset + ((knot_err + shift_err) + (start_lo[None, :] - lo[segment]))
 
 
 def _pieces(h: FloatArray, shifts: FloatArray) -> _Pieces:
     """Split the shifted copies of a profile into common pieces (see :class:`_Pieces`)."""
     hi, lo = _knot_times_dd(h)
-    ev_hi, ev_err = _two_sum(hi[None, :], shifts[:, None])
+    ev_hi, ev_err = two_sum(hi[None, :], shifts[:, None])
     # Renormalized (|low| at most half an ulp of high) so that sorting by the high
     # parts first orders the sums themselves.
-    ev_hi, ev_lo = _two_sum(ev_hi, lo[None, :] + ev_err)
+    ev_hi, ev_lo = two_sum(ev_hi, lo[None, :] + ev_err)
     order = np.lexsort((ev_lo.ravel(), ev_hi.ravel()))
     e_hi, e_lo = ev_hi.ravel()[order], ev_lo.ravel()[order]
     lengths = (e_hi[1:] - e_hi[:-1]) + (e_lo[1:] - e_lo[:-1])
