@@ -153,7 +153,7 @@ def _from_pieces(pieces: _Pieces, jerk0: FloatArray, snap: FloatArray) -> Profil
     return pieces.h[keep], jerk0[keep] + 0.0, snap[keep] + 0.0
 
 
-def _padded(values: FloatArray, segment: NDArray[np.intp]) -> FloatArray:
+def _at_segment(values: FloatArray, segment: NDArray[np.intp]) -> FloatArray:
     """``values[segment]``, 0 before the start (``-1``) and after the end (``n``)."""
     return np.concatenate([[0.0], values, [0.0]])[segment + 1]
 
@@ -187,8 +187,8 @@ def convolve_impulses(
     amp = np.asarray(amplitudes, dtype=np.float64)
     shifts = np.asarray(times, dtype=np.float64)
     pieces = _pieces(length, shifts)
-    seg_snap = _padded(s, pieces.segment)
-    seg_jerk = _padded(j0, pieces.segment) + seg_snap * pieces.offset
+    seg_snap = _at_segment(s, pieces.segment)
+    seg_jerk = _at_segment(j0, pieces.segment) + seg_snap * pieces.offset
     return _from_pieces(pieces, amp @ seg_jerk, amp @ seg_snap)
 
 
@@ -217,7 +217,7 @@ def moving_average(h: ArrayLike, jerk0: ArrayLike, length: float) -> Profile:
     j0 = np.asarray(jerk0, dtype=np.float64)
     pieces = _pieces(seg, np.array([0.0, length]))
     (seg_now, seg_before), (tau_now, tau_before) = pieces.segment, pieces.offset
-    level_now, level_before = _padded(j0, seg_now), _padded(j0, seg_before)
+    level_now, level_before = _at_segment(j0, seg_now), _at_segment(j0, seg_before)
     # The jerk at a piece's start is the mean of the input jerk over the window
     # [t - L, t]: the partial segments at its ends and the whole ones between,
     # summed from segment lengths (a difference of accelerations would lose
