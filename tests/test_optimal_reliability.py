@@ -217,3 +217,70 @@ def test_a_stretched_snap_limited_joint_ends_at_rest(case: tuple[list[float], ..
     assert np.all(np.asarray(m.peak_snap) <= np.asarray(snap))
     end_jerk = (m.jerk0 + m.snap * m.h)[:, -1]
     assert np.all(np.abs(end_jerk) <= 1e-12 * np.asarray(m.peak_jerk))
+
+
+#: A snap limit whose ``J / S`` (100 s) dwarfs the 7-segment (0.74 s), with a band
+#: (``--family optimal-smooth --n 100 --max-dof 3 --seed 34``, limits over 1e+-6):
+#: one of the band LPs of the duration search at 4.6 s made HiGHS's dual simplex
+#: cycle for over a million iterations, its memory growing until the worker was
+#: killed at 24 GB.
+CYCLING_BAND_CASE = (
+    [0.0],
+    [2.9854403270498144e-05],
+    [215388.9178892969],
+    [0.526775016137809],
+    [0.002359800843899196],
+    [2.3587333166013264e-05],
+    Mode(9.275917976827479, 0.012169096072636177, tolerance=0.13620188010499476),
+)
+
+
+def test_a_band_lp_that_makes_the_simplex_cycle_is_capped() -> None:
+    from beztraj.optimal.vibration import solve_joint_detailed
+
+    start, goal, v, a, j, snap, mode = CYCLING_BAND_CASE
+    m = beztraj.plan(start, goal, v, a, j, profile="optimal", max_snap=snap, modes=[mode])
+    shaped = solve_joint_detailed(goal[0], v[0], a[0], j[0], snap[0], [mode], None)
+    # Planned by the LP (well below the 101 s snap cascade) within every limit.
+    assert m.duration < 5.0
+    limits = [v, a, j, snap]
+    peaks = [m.peak_velocity, m.peak_acceleration, m.peak_jerk, m.peak_snap]
+    assert all(float(p[0]) <= lim[0] for p, lim in zip(peaks, limits, strict=True))
+    assert shaped.segments.duration == m.duration
+    # The band holds at its edges and centre (independent quadrature).
+    bound = mode.residual_bound(a[0])
+    low, high = mode.band
+    for w in (low, mode.natural_frequency, high):
+        amplitude, error = modal_residual(m, 0, w, mode.damping_ratio)
+        assert amplitude <= bound * (1.0 + 1e-9) + error, w
+
+
+def test_a_grid_lp_without_an_answer_leaves_the_shaped_profile(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """Both HiGHS methods at their iteration cap: the planner's shaped profile, certified."""
+    import beztraj.optimal.lp as lp
+    from beztraj.optimal.vibration import _own_solution, solve_joint_detailed
+
+    methods: list[str] = []
+    real = lp.linprog
+
+    def capped(*args: object, **kwargs: object) -> object:
+        methods.append(str(kwargs["method"]))
+        kwargs["options"] = {"maxiter": 0}
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(lp, "linprog", capped)
+    _own_solution.cache_clear()
+    with pytest.raises(lp.GridLPStalled, match=r"^grid LP at T = .* no answer in"):
+        lp.grid_lp(0.8, (1.24, 6.0, 80.0), [], 1.0, 50, "none")
+    assert methods == ["highs", "highs-ipm"]
+    mode = Mode(150.8, 0.03)
+    solution = solve_joint_detailed(0.8, 1.24, 6.0, 80.0, None, [mode], None)
+    _own_solution.cache_clear()
+    assert solution.method == "shaped"
+    m = beztraj.plan([0.0], [0.8], [1.24], [6.0], [80.0], profile="optimal", modes=[mode])
+    _own_solution.cache_clear()
+    assert m.duration == solution.segments.duration
+    amplitude, error = modal_residual(m, 0, 150.8, 0.03)
+    assert amplitude <= 1e-12 * 6.0 / 150.8**2 + error

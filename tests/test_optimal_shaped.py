@@ -20,6 +20,12 @@ from beztraj.optimal.shaped import convolve_impulses, moving_average, zv_impulse
 # snap-limited long run: D / V = 1e5 s, A / J = 2.5e-4 s, J / S = 1.6e-4 s).
 LONG = (103950.76, 1.0, 0.76512, 3108.7)
 LONG_RAMP = 1.5987e-4
+# A window far shorter than its segments (a 7-segment at a jerk of 1.2e-4, ramps of
+# 2.07 s, moving-averaged over 1.8e-9 s): the part of a window left in a segment,
+# taken as the segment's length minus the window's start in it, lost ``eps * h / L``
+# (1.2e-7) of the window's mean.
+SHORT_WINDOW = (0.00214046002395863, 10.085183860919916, 2253.0078152914994, 1.2046825809009983e-4)
+SHORT_WINDOW_RAMP = 1.8267563107755847e-09
 
 
 def _exact_jerk(h, jerk0, snap, t):
@@ -64,7 +70,12 @@ def _continuity(profile):
 
 @pytest.mark.parametrize(
     ("limits", "ramp"),
-    [(LONG, LONG_RAMP), ((0.8, 1.24, 6.0, 80.0), 80.0 / 5287.0), ((2.0, 1.0, 1.0, 1.0), 3.0)],
+    [
+        (LONG, LONG_RAMP),
+        (SHORT_WINDOW, SHORT_WINDOW_RAMP),
+        ((0.8, 1.24, 6.0, 80.0), 80.0 / 5287.0),
+        ((2.0, 1.0, 1.0, 1.0), 3.0),
+    ],
 )
 def test_moving_average_matches_exact_rationals(limits, ramp):
     seven = seven_segment(*limits)

@@ -72,6 +72,20 @@ _SEARCH_SOLVES = 60
 _TRACE: list[tuple[float, float, float, float]] | None = None
 #: HiGHS status codes (scipy.optimize.linprog).
 _OPTIMAL = 0
+_ITERATION_LIMIT = 1
+#: Most simplex iterations of one grid LP per row and column. Solves of the planner
+#: take at most 1.7 per row and column (median 0.6; 704 LPs of Table 4 and 25 random
+#: stages); on a badly scaled one (a move of 3e-5 at a snap of 2.4e-5, a band over
+#: 4.6 s) the dual simplex was seen cycling for over a million iterations (80 s,
+#: memory growing), where HiGHS's interior point answered in 64 iterations. A solve
+#: that reaches the cap is repeated by the interior point method with the same cap;
+#: if that fails too, :class:`GridLPStalled` is raised (the planner then keeps its
+#: shaped profile). An iteration cap is deterministic, unlike a time limit.
+_ITERATIONS_PER_SIZE = 10
+
+
+class GridLPStalled(ArithmeticError):
+    """A grid LP reached its iteration cap with both HiGHS methods (no answer)."""
 
 
 @dataclass(frozen=True)
@@ -370,15 +384,24 @@ def grid_lp(
         v_all = np.concatenate([p[2] for p in ub_parts])
         a_ub = sp.csr_array((v_all, (r_all, c_all)), shape=(n_ub, n_var))
         ub = np.concatenate(b_ub)
-    result = linprog(
-        cost,
-        A_ub=a_ub,
-        b_ub=ub,
-        A_eq=a_eq,
-        b_eq=np.concatenate(b_eq),
-        bounds=np.stack([lower, upper], axis=1),
-        method="highs",
-    )
+    b_eq_all = np.concatenate(b_eq)
+    bounds = np.stack([lower, upper], axis=1)
+    cap = _ITERATIONS_PER_SIZE * (n_var + n_ub + b_eq_all.size)
+    for method in ("highs", "highs-ipm"):
+        result = linprog(
+            cost,
+            A_ub=a_ub,
+            b_ub=ub,
+            A_eq=a_eq,
+            b_eq=b_eq_all,
+            bounds=bounds,
+            method=method,
+            options={"maxiter": cap},
+        )
+        if result.status != _ITERATION_LIMIT:
+            break
+    else:
+        raise GridLPStalled(f"grid LP at T = {duration!r} s: no answer in {cap} iterations")
     if result.status != _OPTIMAL:
         return None
     control = np.asarray(result.x[ctrl0 : ctrl0 + n], dtype=np.float64)

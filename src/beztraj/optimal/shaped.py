@@ -87,11 +87,17 @@ class _Pieces:
         ``n`` after the end).
     offset : ndarray, shape (m, p)
         Local time of each piece's start in that segment, s, clipped to ``[0, h]``.
+    remaining : ndarray, shape (m, p)
+        Time from each piece's start to the end of that segment, s, clipped to
+        ``[0, h]``: from the segment's end knot, exact relative to itself (not
+        ``h - offset``, which loses ``eps * h``: a window of 1.8e-9 s at the end of a
+        2 s segment lost 1e-7 of itself).
     """
 
     h: FloatArray
     segment: NDArray[np.intp]
     offset: FloatArray
+    remaining: FloatArray
 
 
 def _local_time(
@@ -143,8 +149,10 @@ def _pieces(h: FloatArray, shifts: FloatArray) -> _Pieces:
         step = up.astype(np.intp) - down.astype(np.intp)
         segment = segment + step
         moved = moved + step
-    offset = np.clip(offset, 0.0, np.append(h, 0.0)[inside])
-    return _Pieces(np.maximum(lengths, 0.0), segment, offset)
+    seg_length = np.append(h, 0.0)[inside]
+    offset = np.clip(offset, 0.0, seg_length)
+    remaining = np.clip(-ahead, 0.0, seg_length)
+    return _Pieces(np.maximum(lengths, 0.0), segment, offset, remaining)
 
 
 def _from_pieces(pieces: _Pieces, jerk0: FloatArray, snap: FloatArray) -> Profile:
@@ -216,14 +224,13 @@ def moving_average(h: ArrayLike, jerk0: ArrayLike, length: float) -> Profile:
     seg = np.asarray(h, dtype=np.float64)
     j0 = np.asarray(jerk0, dtype=np.float64)
     pieces = _pieces(seg, np.array([0.0, length]))
-    (seg_now, seg_before), (tau_now, tau_before) = pieces.segment, pieces.offset
+    (seg_now, seg_before), tau_now = pieces.segment, pieces.offset[0]
     level_now, level_before = _at_segment(j0, seg_now), _at_segment(j0, seg_before)
     # The jerk at a piece's start is the mean of the input jerk over the window
     # [t - L, t]: the partial segments at its ends and the whole ones between,
     # summed from segment lengths (a difference of accelerations would lose
     # ``eps * A / L`` to cancellation, and absolute times ``eps * T / L``).
-    rest = np.append(seg, 0.0)[np.clip(seg_before, 0, seg.size)] - tau_before
-    window = level_before * rest + level_now * tau_now
+    window = level_before * pieces.remaining[1] + level_now * tau_now
     for k in np.flatnonzero(seg_now - seg_before > 1):
         inner = slice(max(seg_before[k] + 1, 0), min(seg_now[k], seg.size))
         window[k] += math.fsum((j0[inner] * seg[inner]).tolist())
