@@ -13,7 +13,10 @@ checks every result independently of the package's own peak kernels:
 * **mismatches**: a reported peak differing from the oracle's by more than
   ``MATCH_RTOL`` (an under- or over-estimated certificate);
 * **end errors**: ``q(0) != start`` or ``q(T) != goal`` beyond ``END_RTOL``, or a
-  derivative at either end beyond ``END_RTOL`` of its limit;
+  derivative at either end beyond ``END_RTOL`` of its limit; for a segment profile
+  (the ``optimal`` families) also its own end state, integrated exactly
+  (:func:`oracle.exact_end_state`): the motion snaps to the goal at ``T``, so a
+  profile that does not close would jump there;
 * **range errors**: a sampled position outside ``[min(start, goal), max(start, goal)]``
   or a step backwards (to the bit);
 * **sync errors**: ``T != max T_k``, ``c_k != T_k / T``, or (phase) joints whose
@@ -32,7 +35,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-from oracle import modal_residual, oracle_peaks
+from oracle import exact_end_state, modal_residual, oracle_peaks
 
 import beztraj
 from beztraj.solvers import APSOSettings
@@ -258,6 +261,30 @@ def run_case(case: Case, seed: int, index: int = 0, count: int | None = None) ->
     return report
 
 
+def _profiles_close(motion: Any, problem: Problem) -> bool:
+    """Each joint's segments end at ``|D|`` at rest, exactly integrated (to ``END_RTOL``).
+
+    The position to ``END_RTOL`` of the largest position the joint reaches (its
+    certified range, which holds start and goal): a joint stretched by
+    synchronization may swing far beyond its distance (0.057 units/s over a move of
+    9.5e-6), and any float data of such a profile end ``eps`` times its swing off.
+    The derivatives to ``END_RTOL`` of their limits.
+    """
+    start, goal = np.array(problem[0]), np.array(problem[1])
+    distance = np.abs(goal - start)
+    scale = np.max(np.abs(np.asarray(motion.position_range)), axis=0)
+    limits = np.array(problem[2:])
+    continuous = getattr(motion, "jerk_is_continuous", False)
+    for k in np.flatnonzero(distance > 0.0):
+        p, v, a, j = exact_end_state(motion.h[k], motion.jerk0[k], motion.snap[k])
+        ends = [abs(v) / limits[0, k], abs(a) / limits[1, k]]
+        if continuous:
+            ends.append(abs(j) / limits[2, k])
+        if abs(p - distance[k]) > END_RTOL * scale[k] or max(ends) > END_RTOL:
+            return False
+    return True
+
+
 def _check_motion(motion: Any, problem: Problem, case: Case, report: Report) -> bool:
     """Finite values, end states, positions in range and monotone, synchronization."""
     start, goal = np.array(problem[0]), np.array(problem[1])
@@ -284,6 +311,8 @@ def _check_motion(motion: Any, problem: Problem, case: Case, report: Report) -> 
         )
     ):
         report.flag("end_errors", case, problem)
+    elif hasattr(motion, "jerk0") and not _profiles_close(motion, problem):
+        report.flag("end_errors", case, problem, "the profile's own end state")
     lo, hi = np.minimum(start, goal), np.maximum(start, goal)
     steps = np.diff(q, axis=0) * np.sign(goal - start)
     if case.family in ("bezier", "optimal"):

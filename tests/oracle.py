@@ -278,3 +278,31 @@ def modal_residual(motion: Any, joint: int, omega: float, damping: float) -> tup
     z = complex(math.fsum(terms.real.ravel()), math.fsum(terms.imag.ravel()))
     error = 64.0 * np.finfo(float).eps * float(np.abs(terms).sum())
     return abs(z) / w_d, error / w_d
+
+
+def exact_end_state(h: Any, jerk0: Any, snap: Any) -> tuple[float, float, float, float]:
+    """Position, velocity, acceleration and jerk at the end of ONE segment profile, exactly.
+
+    The profile's floats are taken as exact rationals and the Taylor steps of each
+    segment (constant snap) summed in :class:`fractions.Fraction`: no rounding but
+    the final conversion. A profile whose float data do not close (a rest-to-rest
+    motion whose acceleration is ``1e-21`` off zero through a cruise of ``6e8`` s
+    drifts by ``1e-4`` in position) shows it here, whatever the package's own
+    integration says.
+    """
+    pos = vel = acc = Fraction(0)
+    jerk = Fraction(0)
+    for length, j0, s in zip(
+        np.asarray(h, dtype=float).tolist(),
+        np.asarray(jerk0, dtype=float).tolist(),
+        np.asarray(snap, dtype=float).tolist(),
+        strict=True,
+    ):
+        if length == 0.0:
+            continue
+        t, j, sn = Fraction(length), Fraction(j0), Fraction(s)
+        pos += t * (vel + t * (acc / 2 + t * (j / 6 + t * sn / 24)))
+        vel += t * (acc + t * (j / 2 + t * sn / 6))
+        acc += t * (j + t * sn / 2)
+        jerk = j + sn * t
+    return float(pos), float(vel), float(acc), float(jerk)

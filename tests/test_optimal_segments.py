@@ -241,3 +241,75 @@ def test_profile_of_a_long_duration_over_wide_ranges() -> None:
         one = joint_timing_of_duration(*(float(x[i]) for x in limits), float(target[i]))
         arrays = [float(x[i]) for x in timing_of_duration(*limits, target)]
         np.testing.assert_allclose(one, arrays, rtol=1e-13, atol=1e-15 * float(target[i]))
+
+
+def _exact_knot_states(h, jerk0, snap):
+    """Knot p, v, a of one profile in exact rational arithmetic (the float data as given)."""
+    from fractions import Fraction
+
+    pos = vel = acc = Fraction(0)
+    out = [(pos, vel, acc)]
+    for length, j, s in zip(h, jerk0, snap, strict=True):
+        t, jj, ss = Fraction(length), Fraction(j), Fraction(s)
+        pos += t * (vel + t * (acc / 2 + t * (jj / 6 + t * ss / 24)))
+        vel += t * (acc + t * (jj / 2 + t * ss / 6))
+        acc += t * (jj + t * ss / 2)
+        out.append((pos, vel, acc))
+    return [np.array([float(row[d]) for row in out]) for d in range(3)]
+
+
+#: Profiles whose states are sums that cancel: a ramp whose acceleration ends 1e-21
+#: off zero before a cruise of 6e8 s (a moving average's float data), and a joint
+#: swinging 3000 times its distance (a synchronized joint far below its limits).
+CANCELLING = [
+    (
+        [2.2907711427248114, 7.6655536419467651e-04, 2.2900045873606167, 7.6655536419467651e-04,
+         2.2907711427248114, 6.0626676138224971e08, 2.2907711427248114, 7.6655536419467651e-04,
+         2.2900045873606167, 7.6655536419467651e-04, 2.2907711427248114],
+        [0.0, 1.0898098017730149e-05, 1.0894451212800926e-05, -1.0894451212800926e-05,
+         -1.0898098017730149e-05, 0.0, 0.0, -1.0898098017730149e-05, -1.0894451212800926e-05,
+         1.0894451212800926e-05, 1.0898098017730149e-05],
+        [4.757392746255373e-06, -4.757392746255373e-06, -9.514785492510746e-06,
+         -4.757392746255373e-06, 4.757392746255373e-06, 0.0, -4.757392746255373e-06,
+         4.757392746255373e-06, 9.514785492510746e-06, 4.757392746255373e-06,
+         -4.757392746255373e-06],
+    ),
+    (
+        [0.032052302516169175, 5.290320769843747e-05, 0.07481868911989535, 0.009686750134005391,
+         0.08739659473082048, 0.0842747235756925, 0.007357154304071943, 0.009612037137749989,
+         0.019700242141393143, 0.012832701704257052, 0.12807482780027346, 0.005734206625878188,
+         0.00844938937698869, 0.17131505588459464, 0.006119622008769648, 0.15494008051152372,
+         0.04324676037143265, 6.745802143363346e-05, 0.01893896857675904, 0.10793966546057068,
+         0.0006343978768634567, 0.14596913061068972, 0.09307851196822493, 0.0006619908196964886,
+         0.0020269554515377456, 0.007439851932394519, 0.0006734464890009959,
+         0.0006917733558897523, 0.04128541614028572, 7.22360699778881e-05, 0.06504184995869754,
+         0.0001697308802758989, 0.014069443025186602],
+        [0.0, 4.39685551463552, 4.39685551463552, -5.8665870473664175, -5.8665870473664175,
+         6.12226147010667, -5.4383364904062255, -5.4383364904062255, -6.756891950647421,
+         -4.054461501061359, -5.814819753875544, 11.754168078295049, 10.967563808217,
+         10.967563808217, -12.533011472647376, -12.533011472647376, 8.721285222309254,
+         2.7888016906400024, 2.7888016906400024, 5.386802517139886, -9.420093589272692,
+         -9.420093589272692, 10.603590405610273, -2.1646894530708796, -2.0738791911637273,
+         -2.351931922337046, -1.3313514513858986, -1.4237331736500705, -1.3288374171537192,
+         -6.992268602444216, -6.992268602444216, 1.9300113657025175, 1.9300113657025175],
+        [137.1775245293992 * x for x in
+         [1, 0, -1, 0, 1, -1, 0, -1, 1, -1, 1, -1, 0, -1, 0, 1, -1, 0, 1, -1, 0, 1, -1, 1, -1,
+          1, -1, 1, -1, 0, 1, 0, -1]],
+    ),
+]  # fmt: skip
+
+
+@pytest.mark.parametrize("case", CANCELLING, ids=["long-cruise", "swing"])
+def test_knot_states_are_the_exact_states_of_the_float_data(case) -> None:
+    """To an ulp of each state (plain float sums miss by eps of the largest partial sum)."""
+    h, j0, s = (np.array(x) for x in case)
+    exact = _exact_knot_states(h, j0, s)
+    got = sg.knot_states(h, j0, s)[:3]
+    plain = sg.float_knot_states(h, j0, s)[:3]
+    plain_error = 0.0
+    for e, g, f in zip(exact, got, plain, strict=True):
+        tol = 2.0 * np.spacing(np.abs(e)) + 1e-300
+        assert np.all(np.abs(g - e) <= tol), np.max(np.abs(g - e) / tol)
+        plain_error = max(plain_error, float(np.max(np.abs(f - e) / tol)))
+    # The plain sums are what the check above must tell apart.
+    assert plain_error > 4.0

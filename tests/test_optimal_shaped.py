@@ -14,7 +14,13 @@ import numpy as np
 import pytest
 
 from beztraj.optimal.seven_segment import seven_segment
-from beztraj.optimal.shaped import convolve_impulses, moving_average, zv_impulses
+from beztraj.optimal.shaped import (
+    cascade_jerk,
+    convolve_impulses,
+    moving_average,
+    snap_cascade,
+    zv_impulses,
+)
 
 # A long, velocity-limited move with short jerk and snap ramps (seen in the
 # snap-limited long run: D / V = 1e5 s, A / J = 2.5e-4 s, J / S = 1.6e-4 s).
@@ -122,3 +128,76 @@ def test_impulse_train_on_a_smooth_profile_matches_exact_rationals(wn, xi, stack
         )
         assert abs(Fraction(out[1][k]) - exact) <= Fraction(1e-13) * J
     assert _continuity(out) <= 1e-13 * J
+
+
+def _four_stage_cascade_time(d, v, a, j, s):
+    """The 7-segment at the jerk limit moving-averaged over J/S (2J/S if its snap is over S)."""
+    h, j0, _ = seven_segment(d, v, a, j)
+    keep = h > 0.0
+    for length in (j / s, 2.0 * j / s):
+        out = moving_average(h[keep], j0[keep], length)
+        if float(np.max(np.abs(out[2]))) <= s * (1.0 + 1e-12):
+            return float(np.sum(out[0]))
+    raise AssertionError("2 J / S exceeds the snap limit")
+
+
+def _cascade_cases(count, seed):
+    rng = np.random.default_rng(seed)
+    return [tuple(10.0 ** rng.uniform(-6.0, 6.0, 5)) for _ in range(count)]
+
+
+@pytest.mark.parametrize("case", _cascade_cases(150, 41))
+def test_snap_cascade_is_within_its_limits_and_never_slower_than_the_four_stage_one(case):
+    """The cascade at its best jerk: limits, rest to rest, no slower than at ``g = J``.
+
+    The peaks are read off the segments (jerk piecewise linear: its extremes at the
+    knots; snap constant per segment) and, for velocity and acceleration, integrated
+    exactly in rationals at the knots and between them (acceleration piecewise
+    quadratic: its extreme inside a segment where the jerk crosses zero).
+    """
+    d, v, a, j, s = case
+    h, j0, sn = snap_cascade(d, v, a, j, s)
+    assert np.all(h > 0.0)
+    assert float(np.sum(h)) <= _four_stage_cascade_time(d, v, a, j, s) * (1.0 + 1e-15)
+    assert float(np.max(np.abs(sn))) <= s * (1.0 + 1e-12)
+    assert float(np.max(np.abs(np.r_[j0, j0 + sn * h]))) <= j * (1.0 + 1e-12)
+    pos, vel, acc = Fraction(0), Fraction(0), Fraction(0)
+    peak_v = peak_a = Fraction(0)
+    for length, jerk, snap in zip(h.tolist(), j0.tolist(), sn.tolist(), strict=True):
+        t, j_, s_ = Fraction(length), Fraction(jerk), Fraction(snap)
+        if snap != 0.0 and 0.0 < -jerk / snap < length:
+            peak_a = max(peak_a, abs(acc + j_ * (-j_ / s_) + s_ * (-j_ / s_) ** 2 / 2))
+        pos += vel * t + acc * t**2 / 2 + j_ * t**3 / 6 + s_ * t**4 / 24
+        vel += acc * t + j_ * t**2 / 2 + s_ * t**3 / 6
+        acc += j_ * t + s_ * t**2 / 2
+        peak_v, peak_a = max(peak_v, abs(vel)), max(peak_a, abs(acc))
+    # Velocity never falls inside a move: its peak is at a knot where the
+    # acceleration changes sign, or the cruise.
+    assert float(peak_v) <= v * (1.0 + 1e-12)
+    assert float(peak_a) <= a * (1.0 + 1e-12)
+    assert abs(float(pos) - d) <= 1e-12 * d
+    assert abs(float(vel)) <= 1e-12 * v and abs(float(acc)) <= 1e-12 * a
+
+
+def test_snap_cascade_jerk_below_the_limit_when_j_over_s_is_long():
+    """3e-5 at ``J / S = 100`` s: the cascade at ``g = J`` lasts 101 s, the best 5.26 s."""
+    case = (2.9854403270498144e-05, 215388.9178892969, 0.526775016137809, 0.002359800843899196)
+    snap = 2.3587333166013264e-05
+    assert _four_stage_cascade_time(*case, snap) > 100.0
+    g = cascade_jerk(*case, snap)
+    assert g < case[3] / 10.0
+    assert float(np.sum(snap_cascade(*case, snap)[0])) < 5.3
+    # Where J / S is short the cascade keeps the jerk limit (Table 4's stage).
+    assert cascade_jerk(0.8, 1.24, 6.0, 80.0, 5287.0) == 80.0
+
+
+@pytest.mark.parametrize("stretch", [1.0, 1.5, 40.0])
+def test_snap_cascade_of_a_duration_lasts_it_within_the_limits(stretch):
+    d, v, a, j, s = 0.8, 1.24, 6.0, 80.0, 5287.0
+    own = float(np.sum(snap_cascade(d, v, a, j, s)[0]))
+    h, j0, sn = snap_cascade(d, v, a, j, s, own * stretch)
+    assert abs(float(np.sum(h)) - own * stretch) <= 1e-15 * own * stretch * h.size
+    assert float(np.max(np.abs(sn))) <= s * (1.0 + 1e-12)
+    assert float(np.max(np.abs(np.r_[j0, j0 + sn * h]))) <= j * (1.0 + 1e-12)
+    with pytest.raises(ValueError, match="below the cascade"):
+        snap_cascade(d, v, a, j, s, own * (1.0 - 1e-9))

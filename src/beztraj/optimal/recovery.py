@@ -45,15 +45,10 @@ from scipy.optimize import linprog
 
 from beztraj.optimal.lp import GridProfile, ModeRows
 from beztraj.optimal.residual import modal_end_state
-from beztraj.optimal.segments import knot_states
+from beztraj.optimal.segments import float_knot_states
 from beztraj.optimal.switch_program import SwitchProgram, profile_of
 
-__all__ = [
-    "Structure",
-    "exact_grid_profile",
-    "levels_from_grid",
-    "solve_switch_times",
-]
+__all__ = ["Structure", "exact_grid_profile", "levels_from_grid", "solve_switch_times"]
 
 FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]
@@ -184,7 +179,7 @@ def _end_functional(
     order: int,
 ) -> FloatArray:
     """Scaled end state and nominal modal end states, shape (..., k); linear in the control."""
-    p, v, a, j = knot_states(h, jerk0, snap)
+    p, v, a, j = float_knot_states(h, jerk0, snap)
     parts = [p[..., -1:] / distance, v[..., -1:] / limits[0], a[..., -1:] / limits[1]]
     if order == 4:
         parts.append(j[..., -1:] / limits[2])
@@ -230,9 +225,10 @@ def exact_grid_profile(
     target = np.zeros(basis.shape[1])
     target[0] = 1.0
     # End v, a (and j) rows weighted by the profile's own peaks, not the limits: a joint
-    # stretched far below its limits ends at rest to rounding of its own motion. The
-    # weights move only the correction's rounding, not the least-norm step itself.
-    own = np.max(np.abs(np.stack(knot_states(*profile_of(levels, h, order, limit))[1:order])), 1)
+    # stretched far below its limits ends at rest to rounding of its own motion (the
+    # weights move only the correction's rounding, not the least-norm step itself).
+    states = float_knot_states(*profile_of(levels, h, order, limit))
+    own = np.max(np.abs(np.stack(states[1:order])), 1)
     scale = np.asarray(limits[: order - 1], dtype=np.float64)
     weight = np.ones(basis.shape[1])
     weight[1:order] = scale / np.clip(own, scale * np.finfo(np.float64).eps, scale)

@@ -30,17 +30,24 @@ extrema where the acceleration does, position extrema where the velocity does).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from fractions import Fraction
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from beztraj._types import FloatArray
+from beztraj.double_double import dd_add, dd_mul, two_prod, two_sum
+
+#: 1/6 and 1/24 as double-doubles (the Taylor coefficients of the knot states).
+_SIXTH = (1.0 / 6.0, float(Fraction(1, 6) - Fraction(1.0 / 6.0)))
+_TWENTY_FOURTH = (1.0 / 24.0, float(Fraction(1, 24) - Fraction(1.0 / 24.0)))
 
 __all__ = [
     "ProfilePeaks",
     "Segments",
     "certified_peaks",
     "evaluate",
+    "float_knot_states",
     "knot_states",
     "knot_times",
     "position_extremes",
@@ -63,6 +70,94 @@ def knot_times(h: ArrayLike) -> FloatArray:
     lengths = np.asarray(h, dtype=np.float64)
     zero = np.zeros(lengths.shape[:-1] + (1,))
     return np.concatenate([zero, np.cumsum(lengths, axis=-1)], axis=-1)
+
+
+def _dd_cumsum(high: FloatArray, low: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Running sums of double-doubles along the last axis, each to about 2**-100.
+
+    numpy's ``cumsum`` of the high parts, and each step's exact rounding error by
+    TwoSum (with the difference to ``cumsum``'s own partial sum, which is exact by
+    Sterbenz's lemma: the result does not rely on ``cumsum`` being sequential),
+    summed with the low parts in a second, plain ``cumsum``.
+    """
+    total = np.cumsum(high, axis=-1)
+    before = np.concatenate([np.zeros(total.shape[:-1] + (1,)), total[..., :-1]], axis=-1)
+    summed, error = two_sum(before, high)
+    return two_sum(total, np.cumsum(error + low + (summed - total), axis=-1))
+
+
+def _dd_times_h(h: FloatArray, high: FloatArray, low: FloatArray) -> tuple[FloatArray, FloatArray]:
+    return dd_mul(h, np.zeros_like(h), high, low)
+
+
+def _dd_states(
+    length: FloatArray, j0: FloatArray, s: FloatArray
+) -> tuple[tuple[FloatArray, FloatArray], ...]:
+    r"""Knot position, velocity and acceleration in double-double, shape (..., n + 1) each.
+
+    The Taylor steps :math:`a_{k+1} = a_k + h (j + h s / 2)`,
+    :math:`v_{k+1} = v_k + h (a_k + h (j / 2 + h s / 6))`,
+    :math:`p_{k+1} = p_k + h (v_k + h (a_k / 2 + h (j / 6 + h s / 24)))` in
+    double-double, summed by :func:`_dd_cumsum`: the states are the exact ones of the
+    float data to about ``2**-100`` of the largest term. Plain float sums are off by
+    ``eps`` times the largest partial sum, which matters twice: a cruise far longer
+    than the ramps turns the acceleration's rounding (1e-21 through 6e8 s) into a
+    position that never closes (1e-4), and a joint stretched by synchronization that
+    swings far (velocity 0.057 over a move of 9.5e-6) loses 2e-12 of its distance.
+    """
+    zero_h = np.zeros_like(length)
+    sixth = (np.full_like(length, _SIXTH[0]), np.full_like(length, _SIXTH[1]))
+    twenty_fourth = (
+        np.full_like(length, _TWENTY_FOURTH[0]),
+        np.full_like(length, _TWENTY_FOURTH[1]),
+    )
+    snap_h = two_prod(s, length)
+    # a-step: h (j + (s h) / 2)
+    inner = dd_add(j0, zero_h, snap_h[0] / 2.0, snap_h[1] / 2.0)
+    a_hi, a_lo = _dd_cumsum(*_dd_times_h(length, *inner))
+    pad = np.zeros(length.shape[:-1] + (1,))
+    a_hi, a_lo = np.concatenate([pad, a_hi], axis=-1), np.concatenate([pad, a_lo], axis=-1)
+    a_k = (a_hi[..., :-1], a_lo[..., :-1])
+    # v-step: h (a_k + h (j / 2 + (s h) / 6))
+    w = dd_add(j0 / 2.0, zero_h, *dd_mul(*snap_h, *sixth))
+    w = dd_add(*a_k, *_dd_times_h(length, *w))
+    v_hi, v_lo = _dd_cumsum(*_dd_times_h(length, *w))
+    v_hi, v_lo = np.concatenate([pad, v_hi], axis=-1), np.concatenate([pad, v_lo], axis=-1)
+    v_k = (v_hi[..., :-1], v_lo[..., :-1])
+    # p-step: h (v_k + h (a_k / 2 + h (j / 6 + (s h) / 24)))
+    u = dd_add(*dd_mul(j0, zero_h, *sixth), *dd_mul(*snap_h, *twenty_fourth))
+    u = dd_add(a_k[0] / 2.0, a_k[1] / 2.0, *_dd_times_h(length, *u))
+    u = dd_add(*v_k, *_dd_times_h(length, *u))
+    p_hi, p_lo = _dd_cumsum(*_dd_times_h(length, *u))
+    p_hi, p_lo = np.concatenate([pad, p_hi], axis=-1), np.concatenate([pad, p_lo], axis=-1)
+    return (p_hi, p_lo), (v_hi, v_lo), (a_hi, a_lo)
+
+
+def float_knot_states(
+    h: ArrayLike, jerk0: ArrayLike, snap: ArrayLike
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    """:func:`knot_states` summed in plain float arithmetic, about ten times faster.
+
+    Off by ``eps`` times the largest partial sum (see :func:`_dd_states`): for the
+    solvers' inner iterations (the switch-time program, the grid profile's linear
+    maps), whose results are certified and closed with :func:`knot_states`.
+    Shapes as :func:`knot_states`.
+    """
+    length = np.asarray(h, dtype=np.float64)
+    j0 = np.asarray(jerk0, dtype=np.float64)
+    s = np.asarray(snap, dtype=np.float64)
+    h2 = length * length
+    h3 = h2 * length
+    zero = np.zeros(length.shape[:-1] + (1,))
+    a = np.concatenate([zero, np.cumsum(j0 * length + s * h2 / 2.0, axis=-1)], axis=-1)
+    a_k = a[..., :-1]
+    dv = a_k * length + j0 * h2 / 2.0 + s * h3 / 6.0
+    v = np.concatenate([zero, np.cumsum(dv, axis=-1)], axis=-1)
+    v_k = v[..., :-1]
+    dp = v_k * length + a_k * h2 / 2.0 + j0 * h3 / 6.0 + s * h2 * h2 / 24.0
+    p = np.concatenate([zero, np.cumsum(dp, axis=-1)], axis=-1)
+    j = np.concatenate([j0, (j0 + s * length)[..., -1:]], axis=-1)
+    return p, v, a, j
 
 
 def knot_states(
@@ -95,16 +190,8 @@ def knot_states(
     length = np.asarray(h, dtype=np.float64)
     j0 = np.asarray(jerk0, dtype=np.float64)
     s = np.asarray(snap, dtype=np.float64)
-    h2 = length * length
-    h3 = h2 * length
-    zero = np.zeros(length.shape[:-1] + (1,))
-    a = np.concatenate([zero, np.cumsum(j0 * length + s * h2 / 2.0, axis=-1)], axis=-1)
-    a_k = a[..., :-1]
-    dv = a_k * length + j0 * h2 / 2.0 + s * h3 / 6.0
-    v = np.concatenate([zero, np.cumsum(dv, axis=-1)], axis=-1)
-    v_k = v[..., :-1]
-    dp = v_k * length + a_k * h2 / 2.0 + j0 * h3 / 6.0 + s * h2 * h2 / 24.0
-    p = np.concatenate([zero, np.cumsum(dp, axis=-1)], axis=-1)
+    (p_hi, p_lo), (v_hi, v_lo), (a_hi, a_lo) = _dd_states(length, j0, s)
+    p, v, a = p_hi + p_lo, v_hi + v_lo, a_hi + a_lo
     j = np.concatenate([j0, (j0 + s * length)[..., -1:]], axis=-1)
     return p, v, a, j
 

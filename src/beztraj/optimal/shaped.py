@@ -14,9 +14,14 @@ lengthen it by the kernel's length. They are exact on the segments of
   makes the jerk continuous.
 
 They build the vibration-constrained planner's always-feasible upper bound: the
-7-segment profile (with a moving average for a snap limit) convolved with a ZV
-shaper per nominal mode, and with ZV shapers repeated until a band's residual bound
-holds.
+7-segment profile (for a snap limit the cascade :func:`snap_cascade`: a 7-segment at
+its best jerk, moving-averaged) convolved with a ZV shaper per nominal mode, and with
+ZV shapers repeated until a band's residual bound holds.
+
+Their float data leave the acceleration ``eps`` times its peak off zero where it
+should be zero; through a cruise far longer than the ramps that never closes the
+motion (1e-21 through 6e8 s: 1e-4 of position). :func:`close_cruises` cancels it,
+and :func:`close_profile` scales a profile to its exact end position.
 """
 
 from __future__ import annotations
@@ -28,8 +33,18 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from beztraj.double_double import two_sum
+from beztraj.optimal.segments import knot_states
+from beztraj.optimal.seven_segment import joint_timing, seven_segment
 
-__all__ = ["convolve_impulses", "moving_average", "zv_impulses"]
+__all__ = [
+    "cascade_jerk",
+    "close_cruises",
+    "close_profile",
+    "convolve_impulses",
+    "moving_average",
+    "snap_cascade",
+    "zv_impulses",
+]
 
 FloatArray = NDArray[np.float64]
 Profile = tuple[FloatArray, FloatArray, FloatArray]
@@ -236,3 +251,259 @@ def moving_average(h: ArrayLike, jerk0: ArrayLike, length: float) -> Profile:
         window[k] += math.fsum((j0[inner] * seg[inner]).tolist())
     jerk = np.where(seg_now == seg_before, level_now, window / length)
     return _from_pieces(pieces, jerk, (level_now - level_before) / length)
+
+
+#: Jerks per decade of the grid :func:`cascade_jerk` starts from, and the decades it
+#: spans below the smallest stationary point of the cascade's duration.
+_CASCADE_GRID_PER_DECADE = 8
+_CASCADE_GRID_MARGIN_DECADES = 1.0
+#: Golden-section steps that refine the best grid point (the bracket shrinks by
+#: 0.618 per step: 60 steps reach the float resolution of ``log g``).
+_CASCADE_GOLDEN_STEPS = 60
+#: The moving average's snap ``g / (g / S)`` may round a few ulps above ``S``; the
+#: solver plans against limits ``1 - 1e-10`` below the given ones.
+_SNAP_RTOL = 1e-12
+
+
+def _cascade_timing(
+    distance: float, max_velocity: float, max_acceleration: float, jerk: float, max_snap: float
+) -> tuple[float, float]:
+    """Duration and moving-average length of the cascade at 7-segment jerk ``jerk``.
+
+    The moving average of length ``L`` of the 7-segment's jerk has the snap
+    ``(j(t) - j(t - L)) / L``: at most ``g / L`` when every window of length ``L``
+    meets jerks of one sign only, that is when the acceleration plateau ``t_a`` is at
+    least ``L`` (``L = g / S``), else up to ``2 g / L`` (``L = 2 g / S``).
+    """
+    t_j, t_a, t_c, _, _ = joint_timing(distance, max_velocity, max_acceleration, jerk)
+    length = jerk / max_snap if t_a >= jerk / max_snap else 2.0 * jerk / max_snap
+    return 4.0 * t_j + 2.0 * t_a + t_c + length, length
+
+
+def cascade_jerk(
+    distance: float, max_velocity: float, max_acceleration: float, max_jerk: float, max_snap: float
+) -> float:
+    r"""The 7-segment jerk ``g <= J`` whose snap cascade is shortest.
+
+    The cascade (:func:`snap_cascade`) lasts :math:`T_7(g) + L(g)` with ``L`` the
+    moving average's length (``g / S`` or ``2 g / S``, see :func:`_cascade_timing`).
+    At ``g = J`` it is the four-stage moving-average cascade; where ``J / S`` is long
+    against the 7-segment (the jerk limit does not bind under a snap limit), a
+    smaller ``g`` is far shorter (a move of 3e-5 m at ``J / S = 100`` s: 5.3 s instead
+    of 101 s). The minimum over ``g`` is found on a logarithmic grid from below the
+    duration's stationary points (``sqrt(A S)`` with an acceleration plateau,
+    ``(S sqrt(V) / 2)^(2/3)`` with a cruise, ``(4 S^3 D / 27)^(1/4)`` with neither)
+    up to ``J``, then refined by golden sections; ``J`` itself is always a candidate.
+
+    Returns
+    -------
+    float
+        ``0 < g <= J``, units/s³.
+
+    Examples
+    --------
+    >>> cascade_jerk(0.8, 1.24, 6.0, 80.0, 5287.0)  # J / S = 15 ms is short
+    80.0
+    >>> bool(cascade_jerk(3e-5, 2e5, 0.53, 2.4e-3, 2.4e-5) < 2.4e-4)
+    True
+    """
+    d, v, a, j, s = distance, max_velocity, max_acceleration, max_jerk, max_snap
+
+    def duration(log_g: float) -> float:
+        return _cascade_timing(d, v, a, math.exp(log_g), s)[0]
+
+    stationary = (
+        math.sqrt(a * s),
+        (s * math.sqrt(v) / 2.0) ** (2.0 / 3.0),
+        (4.0 * s**3 * d / 27.0) ** 0.25,
+    )
+    low = math.log(min(j, *stationary)) - _CASCADE_GRID_MARGIN_DECADES * math.log(10.0)
+    high = math.log(j)
+    count = max(2, math.ceil((high - low) / math.log(10.0) * _CASCADE_GRID_PER_DECADE) + 1)
+    grid = [low + (high - low) * k / (count - 1) for k in range(count)]
+    grid[-1] = high
+    times = [duration(x) for x in grid]
+    best = min(range(count), key=times.__getitem__)
+    best_log, best_time = grid[best], times[best]
+    left, right = grid[max(best - 1, 0)], grid[min(best + 1, count - 1)]
+    ratio = (math.sqrt(5.0) - 1.0) / 2.0
+    x1, x2 = right - ratio * (right - left), left + ratio * (right - left)
+    f1, f2 = duration(x1), duration(x2)
+    for _ in range(_CASCADE_GOLDEN_STEPS):
+        for x, f in ((x1, f1), (x2, f2)):
+            if f < best_time:
+                best_log, best_time = x, f
+        if f1 <= f2:
+            right, x2, f2 = x2, x1, f1
+            x1 = right - ratio * (right - left)
+            f1 = duration(x1)
+        else:
+            left, x1, f1 = x1, x2, f2
+            x2 = left + ratio * (right - left)
+            f2 = duration(x2)
+    return j if best_log >= high else min(math.exp(best_log), j)
+
+
+def snap_cascade(
+    distance: float,
+    max_velocity: float,
+    max_acceleration: float,
+    max_jerk: float,
+    max_snap: float,
+    duration: float | None = None,
+) -> Profile:
+    r"""A snap-limited rest-to-rest profile: the 7-segment at jerk ``g``, moving-averaged.
+
+    ``g`` is :func:`cascade_jerk`; the moving average's length is ``g / S`` when that
+    keeps the snap within ``S`` (an acceleration plateau of at least that length),
+    else ``2 g / S``. Every peak is within its limit: the moving average never raises
+    ``|v|``, ``|a|``, ``|j|``; its cruise is closed (:func:`close_cruises`). With
+    ``duration`` (at least the cascade's own), the profile is time-scaled to it:
+    :math:`t \to \lambda t` divides the jerk by :math:`\lambda^3` and the snap by
+    :math:`\lambda^4`, and keeps the distance.
+
+    Parameters
+    ----------
+    distance : float
+        ``D > 0``, position units.
+    max_velocity, max_acceleration, max_jerk, max_snap : float
+        Limits ``> 0``, units/s ... units/s⁴.
+    duration : float, optional
+        s; ``None`` for the cascade's own duration.
+
+    Returns
+    -------
+    h, jerk0, snap : ndarray, shape (n,)
+        Continuous, piecewise-linear jerk.
+
+    Raises
+    ------
+    ValueError
+        If ``duration`` is below the cascade's own duration.
+
+    Examples
+    --------
+    >>> h, j0, s = snap_cascade(0.8, 1.24, 6.0, 80.0, 5287.0)
+    >>> round(float(h.sum()), 9), round(float(abs(s).max()), 6)
+    (0.941959412, 5287.0)
+    """
+    d, v, a, s = distance, max_velocity, max_acceleration, max_snap
+    g = cascade_jerk(d, v, a, max_jerk, s)
+    h, j0, _ = seven_segment(d, v, a, g)
+    keep = h > 0.0
+    profile = moving_average(h[keep], j0[keep], g / s)
+    if float(np.max(np.abs(profile[2]))) > s * (1.0 + _SNAP_RTOL):
+        profile = moving_average(h[keep], j0[keep], 2.0 * g / s)
+    if duration is not None:
+        own = float(np.sum(profile[0]))
+        if duration < own:
+            raise ValueError(f"duration {duration!r} s is below the cascade's {own!r} s")
+        scale = duration / own
+        profile = profile[0] * scale, profile[1] / scale**3, profile[2] / scale**4
+    return close_cruises(*profile)
+
+
+#: A segment of zero jerk and snap whose acceleration is at most this fraction of the
+#: profile's largest is a cruise meant at zero acceleration (a convolution's rounding
+#: leaves ``eps`` times the peak there).
+_CRUISE_RTOL = 1e-12
+
+
+def close_cruises(h: ArrayLike, jerk0: ArrayLike, snap: ArrayLike) -> Profile:
+    r"""Cancel the rounding acceleration of each cruise: the profile then closes.
+
+    A moving average or an impulse train leaves ``eps`` times the peak acceleration
+    at the start of a cruise (the float data do not sum to zero exactly), and a
+    cruise far longer than the ramps turns it into a velocity and a position that do
+    not close (a residual of 1e-21 through 6e8 s: 1e-4 of position, 1e-8 of
+    velocity at the end). Each such segment (zero jerk and snap, acceleration ``a``
+    at its start within ``_CRUISE_RTOL`` of the peak) starts with a snap pulse
+    :math:`\sigma, -\sigma` of two pieces of length ``q``, :math:`\sigma = -a /
+    q^2`, which removes ``a`` to ``eps |a|``; ``q = min(h / 4, V / (2 A))`` with
+    ``V``, ``A`` the peak velocity and acceleration before it (the jerk stays
+    continuous and of order ``|a| / q``).
+
+    Parameters
+    ----------
+    h, jerk0, snap : array_like, shape (n,)
+        One profile's segments.
+
+    Returns
+    -------
+    h, jerk0, snap : ndarray, shape (n + 2 m,)
+        ``m`` the cruises corrected.
+
+    Examples
+    --------
+    A jerk pulse whose acceleration ends 5e-18 off zero, then a cruise of 1e6 s:
+
+    >>> h, j, s = close_cruises([1.0, 1.0, 1e6], [1.0, -1.0, 0.0], [0.0, -1e-17, 0.0])
+    >>> h.tolist(), float(knot_states(h, j, s)[2][-1])
+    ([1.0, 1.0, 0.5, 0.5, 999999.0], 0.0)
+    """
+    seg = np.asarray(h, dtype=np.float64)
+    j0 = np.asarray(jerk0, dtype=np.float64)
+    s = np.asarray(snap, dtype=np.float64)
+    k = 0
+    while k < seg.size:
+        acc = knot_states(seg, j0, s)[2]
+        peak = float(np.max(np.abs(acc)))
+        cruise = (seg > 0.0) & (j0 == 0.0) & (s == 0.0) & (acc[:-1] != 0.0)
+        cruise &= np.abs(acc[:-1]) <= _CRUISE_RTOL * peak
+        cruise[:k] = False
+        found = np.flatnonzero(cruise)
+        if not found.size:
+            break
+        k = int(found[0])
+        # Short against the cruise (the residual acts through the pulse) and no
+        # shorter than the ramps' time scale ``V / A`` (the pulse's jerk is ``|a| /
+        # quarter``): the velocity changes by ``|a| V / A``, ``eps`` of its peak.
+        speed = float(np.max(np.abs(knot_states(seg[:k], j0[:k], s[:k])[1])))
+        quarter = min(seg[k] / 4.0, 0.5 * speed / peak)
+        sigma = -float(acc[k]) / quarter**2
+        seg = np.concatenate([seg[:k], [quarter, quarter, seg[k] - 2.0 * quarter], seg[k + 1 :]])
+        j0 = np.concatenate([j0[:k], [0.0, sigma * quarter, 0.0], j0[k + 1 :]])
+        s = np.concatenate([s[:k], [sigma, -sigma, 0.0], s[k + 1 :]])
+        k += 3
+    return seg, j0, s
+
+
+def close_profile(
+    h: ArrayLike, jerk0: ArrayLike, snap: ArrayLike, distance: float, rtol: float
+) -> Profile | None:
+    r"""A rest-to-rest profile scaled to end at ``distance``, its cruises closed.
+
+    The switch-time recovery and the grid profile meet the end position to
+    ``1e-12`` (seen up to 3.2e-12 of ``D`` on joints that time synchronization
+    stretches far below their limits). Scaling jerk and snap by
+    :math:`c = D / p(T)` (``p(T)`` from :func:`~beztraj.optimal.segments.knot_states`)
+    scales every state, peak and modal residual by ``c`` (``|c - 1|`` a few
+    ``1e-12``, inside the planner's margin of 1e-10 below the limits) and moves the
+    end position to ``D``; :func:`close_cruises` then removes the rounding
+    acceleration the scaling leaves on a cruise.
+
+    Returns
+    -------
+    h, jerk0, snap : ndarray or None
+        ``None`` when the profile already ends within ``rtol * D``, does not move
+        forward, or the scaled one would not end nearer.
+
+    Examples
+    --------
+    >>> h, j, s = close_profile([1.0, 1.0], [1.0, -1.0], [0.0, 0.0], 1.0 + 1e-12, 1e-14)
+    >>> float(knot_states(h, j, s)[0][-1]) == 1.0 + 1e-12
+    True
+    """
+    seg = np.asarray(h, dtype=np.float64)
+    j0 = np.asarray(jerk0, dtype=np.float64)
+    s = np.asarray(snap, dtype=np.float64)
+    end = float(knot_states(seg, j0, s)[0][-1])
+    if abs(end - distance) <= rtol * distance or not end > 0.0:
+        return None
+    scale = distance / end
+    closed = close_cruises(seg, j0 * scale, s * scale)
+    # A joint that swings far beyond its distance has an end position that the
+    # rounding of any scaled data moves by ``eps`` times the swing: keep the closer.
+    if abs(float(knot_states(*closed)[0][-1]) - distance) >= abs(end - distance):
+        return None
+    return closed

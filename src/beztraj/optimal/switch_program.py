@@ -18,7 +18,7 @@ from numpy.typing import NDArray
 
 from beztraj.modal import phi12
 from beztraj.optimal.lp import ModeRows
-from beztraj.optimal.segments import knot_states, knot_times
+from beztraj.optimal.segments import float_knot_states, knot_times
 
 __all__ = ["SwitchProgram", "profile_of"]
 
@@ -46,7 +46,7 @@ def profile_of(
 class SwitchProgram:
     """Constraint values and exact Jacobians of a level sequence, as functions of ``h``.
 
-    The unknowns are ``x = h / scale_t``. Knot states follow :func:`knot_states`; a
+    The unknowns are ``x = h / scale_t``. Knot states follow :func:`float_knot_states`; a
     longer segment ``i`` shifts its end state by the next derivative (``v, a, j`` or
     the control) and the later segments carry the shift by their Taylor steps, so
     ``d x^(e)_m / d h_i = sum_{f >= e} D_f(i) tau^(f-e) / (f-e)!``, ``tau = t_m -
@@ -118,7 +118,7 @@ class SwitchProgram:
         order = self.order
         h, j0, snap = self.segments(np.asarray(x, dtype=np.float64))
         n = h.size
-        p, v, a, j = knot_states(h, j0, snap)
+        p, v, a, j = float_knot_states(h, j0, snap)
         t = knot_times(h)
         ctrl = self.levels * self.control_limit
         states = np.stack([p, v, a, j][:order])  # (order, n + 1)

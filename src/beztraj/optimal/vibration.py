@@ -5,9 +5,10 @@ modes are given (the plain 7-segment case is closed form,
 :mod:`beztraj.optimal.seven_segment`). The method (issue 12, GUIDE section 6):
 
 1. **Bounds.** The 7-segment duration is a lower bound. A shaped profile is a
-   feasible upper bound, always: the 7-segment profile (for a snap limit, followed by
-   a moving average of length ``J/S``, the fourth stage of the moving-average
-   cascade) convolved with a ZV shaper per nominal mode (exact zero residual, damped
+   feasible upper bound, always: the 7-segment profile (for a snap limit, the snap
+   cascade :func:`~beztraj.optimal.shaped.snap_cascade`: a 7-segment at the jerk
+   that makes it shortest, followed by a moving average of length ``g/S`` or
+   ``2g/S``) convolved with a ZV shaper per nominal mode (exact zero residual, damped
    or not) and with ZV shapers repeated until each band's residual bound holds
    (:mod:`beztraj.optimal.shaped`). Convolutions never raise a peak.
 2. **Structure.** The fine-grid LP (:mod:`beztraj.optimal.lp`) bisected on the
@@ -53,7 +54,13 @@ from beztraj.optimal.recovery import (
 from beztraj.optimal.residual import poles, residual_amplitude
 from beztraj.optimal.segments import Segments, certified_peaks, knot_states
 from beztraj.optimal.seven_segment import seven_segment
-from beztraj.optimal.shaped import convolve_impulses, moving_average, zv_impulses
+from beztraj.optimal.shaped import (
+    close_cruises,
+    close_profile,
+    convolve_impulses,
+    snap_cascade,
+    zv_impulses,
+)
 
 __all__ = ["DurationTooShortError", "JointSolution", "solve_joint", "solve_joint_detailed"]
 
@@ -91,10 +98,9 @@ _MAX_STRUCTURE_SEGMENTS = 80
 #: Own minimal-time solutions kept for the re-solve at a common duration.
 _OWN_CACHE_SIZE = 64
 #: Whether step 3 (exact switch times from the LP's structure) runs after the grid
-#: profile; its result replaces the grid profile when it is certified and faster.
-#: Not for bands: there the LP's structure is far from feasible once made
-#: bang-bang (the residual bound is 1e-4 of the static deflection) and the program
-#: costs seconds for about 0.03 % of duration (Table 4: 0.93961 s against 0.93993 s).
+#: profile; its result replaces the grid profile when it is certified and faster. Not
+#: for bands: there the LP's structure is far from feasible once made bang-bang (the
+#: bound is 1e-4 of the static deflection) and the program costs seconds for 0.03 %.
 RECOVER_SWITCH_TIMES = True
 #: Certified peaks may exceed a limit *of the solver* by this relative amount
 #: (rounding only: the recovery aims active limits at ``1 - 1e-12`` of the limit).
@@ -103,13 +109,14 @@ PEAK_RTOL = 1e-12
 #: rounding (``PEAK_RTOL``; a moving average's knot states, a few ulps of the jerk)
 #: never carries a certified peak above a *given* limit: the result's certified peaks
 #: are checked against the given limits with no slack (:func:`solve_joint_detailed`).
-#: It lengthens a motion by about ``SOLVE_MARGIN`` relative (1e-10 of Table 4's
-#: 0.93 s is 0.1 ns).
+#: It lengthens a motion by about ``SOLVE_MARGIN`` relative (0.1 ns of Table 4).
 SOLVE_MARGIN = 1e-10
 #: The margins tried in turn: a solution whose certified peaks still exceed a given
 #: limit (the snap-limited fallback and recovery were seen 1e-9 to 1.3e-8 over on
 #: moves whose limits differ by 1e5) is solved again with a wider one.
 _MARGINS = (SOLVE_MARGIN, 1e-8, 1e-6, 1e-4)
+#: A solution whose end position is off by more than this (relative) is scaled to it.
+_CLOSE_RTOL = 1e-14
 #: A band's residual may exceed its bound by this relative amount (rounding only).
 _BAND_RTOL = 1e-9
 #: Most ZV shapers a band fallback stacks; each divides the band-edge residual by
@@ -208,20 +215,12 @@ def _certified(
 
 
 def _base_profile(distance: float, limits: Sequence[float], duration: float | None) -> Profile:
-    """The 7-segment profile, with the moving average of a snap limit (no modes)."""
+    """The 7-segment profile, or for a snap limit the moving-average cascade (no modes)."""
     v_max, a_max, j_max = limits[:3]
-    if len(limits) == 3:
-        h, j0, s = seven_segment(distance, v_max, a_max, j_max, duration)
-        return h[h > 0.0], j0[h > 0.0], s[h > 0.0]
-    snap = limits[3]
-    for length in (j_max / snap, 2.0 * j_max / snap):
-        inner = None if duration is None else duration - length
-        h, j0, _ = seven_segment(distance, v_max, a_max, j_max, inner)
-        keep = h > 0.0
-        out = moving_average(h[keep], j0[keep], length)
-        if float(np.max(np.abs(out[2]))) <= snap * (1.0 + PEAK_RTOL):
-            return out
-    raise ArithmeticError("moving average of 2 J / S exceeds the snap limit")  # pragma: no cover
+    if len(limits) == 4:
+        return snap_cascade(distance, v_max, a_max, j_max, limits[3], duration)
+    h, j0, s = seven_segment(distance, v_max, a_max, j_max, duration)
+    return h[h > 0.0], j0[h > 0.0], s[h > 0.0]
 
 
 def _shaped_fallback(
@@ -304,7 +303,7 @@ def _grid_solution(
     a_max = limits[1]
     rows = _mode_rows(modes, a_max, BAND_POINTS)
     # With a snap limit the search starts at the cascade's time (the 7-segment and a
-    # moving average of J / S): the 7-segment's own time is far below what a snap
+    # moving average): the 7-segment's own time is far below what a snap
     # limit allows, where the grid LP is infeasible and tells the search nothing.
     start = float(np.sum(_base_profile(distance, limits, None)[0])) if len(limits) == 4 else None
     for _ in range(_EXCHANGE_ROUNDS + 1):
@@ -433,6 +432,7 @@ def solve_joint_detailed(
             solution = _own_solution(distance, v, a, j, snap, tuple(modes))
         else:
             solution = _solve(distance, v, a, j, snap, modes, duration)
+        solution = _closed(solution, distance)
         seg = solution.segments
         pk = certified_peaks(seg.h, seg.jerk0, seg.snap)
         peaks = (pk.velocity, pk.acceleration, pk.jerk, pk.snap)[: len(given)]
@@ -445,6 +445,15 @@ def solve_joint_detailed(
             return solution
         excess = over[0]
     raise ArithmeticError(f"solve_joint: certified peak {excess}")
+
+
+def _closed(solution: JointSolution, distance: float) -> JointSolution:
+    """The solution ending at ``distance`` to rounding (:func:`close_profile`)."""
+    seg = solution.segments
+    profile = close_profile(seg.h, seg.jerk0, seg.snap, distance, _CLOSE_RTOL)
+    if profile is None:
+        return solution
+    return JointSolution(Segments.from_arrays(*profile), solution.method)
 
 
 def _solve(
@@ -485,16 +494,18 @@ def _solve(
     method = "shaped"
     best_time = fallback_time
     has_band = any(not m.is_nominal for m in modes)
-    # A band at a given duration skips the LP: the shaped profile of that duration
-    # when it is long enough, else the own optimum followed by rest (both exact and
-    # certified); the LP at a fixed duration with the band's exchange costs tens of
-    # seconds and gains no time.
+    # A band at a given duration skips the LP: the shaped profile of that duration when
+    # it is long enough, else the own optimum followed by rest (exact and certified);
+    # the LP at a fixed duration with the band's exchange costs seconds, gains no time.
     run_lp = not (has_band and duration is not None)
     if not modes and duration is None:
         # Snap limit only: the cascade is bang-bang in the snap; its switch times are
         # the start of the exact program (a local optimum no slower than the cascade).
         h, j0, s = fallback
-        structure = Structure(np.round(s / limits[3]), h, 4)
+        levels = np.round(s / limits[3])
+        # A run of one level (a closed cruise's pulse) is one segment of the program.
+        first = np.flatnonzero(np.r_[True, levels[1:] != levels[:-1]])
+        structure = Structure(levels[first], np.add.reduceat(h, first), 4)
         try:
             exact = solve_switch_times(structure, distance, limits, [], limits[1], None)
         except (ArithmeticError, np.linalg.LinAlgError, ValueError):
@@ -502,7 +513,7 @@ def _solve(
         if exact is not None and _certified(exact, distance, limits, modes, None):
             if float(np.sum(exact[0])) < fallback_time:
                 return JointSolution(Segments.from_arrays(*exact), "exact")
-        return JointSolution(Segments.from_arrays(*fallback), "shaped")
+        return JointSolution(Segments.from_arrays(*close_cruises(*fallback)), "shaped")
     found = None
     if run_lp:
         try:
@@ -536,9 +547,9 @@ def _solve(
     if method != "shaped":
         return JointSolution(Segments.from_arrays(*best), method)
     if duration is None:
-        return JointSolution(Segments.from_arrays(*fallback), "shaped")
+        return JointSolution(Segments.from_arrays(*close_cruises(*fallback)), "shaped")
     if duration >= fallback_time:
-        shaped = _shaped_fallback(distance, limits, modes, duration)
+        shaped = close_cruises(*_shaped_fallback(distance, limits, modes, duration))
         if _certified(shaped, distance, limits, modes, duration):
             return JointSolution(Segments.from_arrays(*shaped), "shaped")
     padded = _padded((own.segments.h, own.segments.jerk0, own.segments.snap), duration)
