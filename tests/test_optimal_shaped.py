@@ -32,6 +32,11 @@ LONG_RAMP = 1.5987e-4
 # (1.2e-7) of the window's mean.
 SHORT_WINDOW = (0.00214046002395863, 10.085183860919916, 2253.0078152914994, 1.2046825809009983e-4)
 SHORT_WINDOW_RAMP = 1.8267563107755847e-09
+# A window of 1.1e-10 s after a cruise of 1.5e11 s (ratio 1.4e21): double-double
+# knot times (106 bits) lost 7e-12 of the last piece, and its jerk ended 7e-12 of
+# the peak off zero.
+FAR_WINDOW = (623380.740664182, 4.047531002453489e-06, 5.904264248536708e-05, 2.381048099679102e-05)
+FAR_WINDOW_RAMP = 1.1083771349786795e-10
 
 
 def _exact_jerk(h, jerk0, snap, t):
@@ -79,6 +84,7 @@ def _continuity(profile):
     [
         (LONG, LONG_RAMP),
         (SHORT_WINDOW, SHORT_WINDOW_RAMP),
+        (FAR_WINDOW, FAR_WINDOW_RAMP),
         ((0.8, 1.24, 6.0, 80.0), 80.0 / 5287.0),
         ((2.0, 1.0, 1.0, 1.0), 3.0),
     ],

@@ -165,6 +165,11 @@ def knot_states(
 ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
     r"""Exact position, velocity, acceleration and jerk at every knot, from rest at 0.
 
+    The exact states of the float data, each rounded once: the Taylor steps are
+    summed in double-double (:func:`_dd_states`), so a long cruise or a joint that
+    swings far beyond its distance keeps its end state (plain sums:
+    :func:`float_knot_states`).
+
     Parameters
     ----------
     h, jerk0, snap : array_like, shape (..., n)

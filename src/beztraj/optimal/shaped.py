@@ -26,13 +26,14 @@ and :func:`close_profile` scales a profile to its exact end position.
 
 from __future__ import annotations
 
+import bisect
+import itertools
 import math
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from beztraj.double_double import two_sum
 from beztraj.optimal.segments import knot_states
 from beztraj.optimal.seven_segment import joint_timing, seven_segment
 
@@ -74,18 +75,16 @@ def zv_impulses(natural_frequency: float, damping_ratio: float) -> tuple[FloatAr
     return amplitudes, np.array([0.0, np.pi / wd])
 
 
-def _knot_times_dd(h: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """Knot times ``t_k = sum(h[:k])`` in double-double (high and low parts), shape (n + 1,).
+def _as_integers(values: list[float]) -> tuple[list[int], int]:
+    """Integers ``n_i`` and one exponent ``E`` with ``values[i] == n_i / 2**E`` exactly.
 
-    A difference of two knot times is then accurate relative to the difference
-    itself, not to the move's length: a piece of 1e-21 s at 1e5 s keeps its length.
+    Every finite float is an integer over a power of two, so sums and differences of
+    the integers are exact; a quotient by ``2**E`` rounds correctly (Python's
+    integer true division).
     """
-    hi, lo = [0.0], [0.0]
-    for length in h.tolist():
-        total, error = two_sum(hi[-1], length)
-        hi.append(total)
-        lo.append(lo[-1] + error)
-    return two_sum(np.array(hi), np.array(lo))
+    ratios = [x.as_integer_ratio() for x in values]
+    exponent = max(d.bit_length() - 1 for _, d in ratios)
+    return [n << (exponent - (d.bit_length() - 1)) for n, d in ratios], exponent
 
 
 @dataclass(frozen=True)
@@ -95,18 +94,19 @@ class _Pieces:
     Attributes
     ----------
     h : ndarray, shape (p,)
-        Piece lengths, s, from double-double differences of the shifted knots (exact
-        relative to the piece, so a short piece late in a long move keeps its length).
+        Piece lengths, s, each the correctly rounded exact difference of two
+        shifted knots (a piece of 1e-10 s at 1.5e11 s keeps its length; double-double
+        absolute times lost 7e-12 of it).
     segment : ndarray of int, shape (m, p)
         For copy ``m``, the input segment at each piece (``-1`` before the start,
         ``n`` after the end).
     offset : ndarray, shape (m, p)
-        Local time of each piece's start in that segment, s, clipped to ``[0, h]``.
+        Local time of each piece's start in that segment, s, correctly rounded (0
+        outside the profile).
     remaining : ndarray, shape (m, p)
-        Time from each piece's start to the end of that segment, s, clipped to
-        ``[0, h]``: from the segment's end knot, exact relative to itself (not
-        ``h - offset``, which loses ``eps * h``: a window of 1.8e-9 s at the end of a
-        2 s segment lost 1e-7 of itself).
+        Time from each piece's start to the end of that segment, s, correctly
+        rounded (not ``h - offset``, which loses ``eps * h``: a window of 1.8e-9 s
+        at the end of a 2 s segment lost 1e-7 of itself).
     """
 
     h: FloatArray
@@ -115,59 +115,33 @@ class _Pieces:
     remaining: FloatArray
 
 
-def _local_time(
-    start_hi: FloatArray,
-    start_lo: FloatArray,
-    shifts: FloatArray,
-    hi: FloatArray,
-    lo: FloatArray,
-    segment: NDArray[np.intp],
-) -> FloatArray:
-    """``(start - shift_m) - t_segment`` per copy and piece, shape (m, p), by error-free sums.
-
-    Exact but for the final rounding: the knot difference and the shift cancel
-    without losing the move's length (``start`` and ``t`` double-double).
-    """
-    knot_diff, knot_err = two_sum(np.broadcast_to(start_hi, segment.shape), -hi[segment])
-    offset, shift_err = two_sum(knot_diff, -np.broadcast_to(shifts[:, None], segment.shape))
-    return offset + ((knot_err + shift_err) + (start_lo[None, :] - lo[segment]))
-
-
 def _pieces(h: FloatArray, shifts: FloatArray) -> _Pieces:
-    """Split the shifted copies of a profile into common pieces (see :class:`_Pieces`)."""
-    hi, lo = _knot_times_dd(h)
-    ev_hi, ev_err = two_sum(hi[None, :], shifts[:, None])
-    # Renormalized (|low| at most half an ulp of high) so that sorting by the high
-    # parts first orders the sums themselves.
-    ev_hi, ev_lo = two_sum(ev_hi, lo[None, :] + ev_err)
-    order = np.lexsort((ev_lo.ravel(), ev_hi.ravel()))
-    e_hi, e_lo = ev_hi.ravel()[order], ev_lo.ravel()[order]
-    lengths = (e_hi[1:] - e_hi[:-1]) + (e_lo[1:] - e_lo[:-1])
-    # Each copy's segment holds the piece's middle. A first guess from the high parts
-    # can be off by a segment shorter than ``eps * T`` (a start minus a shift rounds);
-    # the exact local time of the middle then moves it to the right one.
-    middle = e_hi[:-1] + 0.5 * lengths
-    segment = np.searchsorted(hi, middle[None, :] - shifts[:, None], side="right") - 1
-    # Pieces of zero length are dropped later; a piece moves one way only (a centre
-    # within rounding of a knot could otherwise flip between its two segments).
-    movable = np.broadcast_to(lengths > 0.0, segment.shape)
-    moved = np.zeros(segment.shape, dtype=np.intp)
-    for _ in range(h.size + 2):
-        inside = np.clip(segment, 0, h.size)
-        offset = _local_time(e_hi[:-1], e_lo[:-1], shifts, hi, lo, inside)
-        # Each side is judged from its own knot, where the local time is exact.
-        ahead = _local_time(e_hi[:-1], e_lo[:-1], shifts, hi, lo, np.clip(segment + 1, 0, h.size))
-        down = movable & (moved <= 0) & (segment >= 0) & (offset + 0.5 * lengths < 0.0)
-        up = movable & (moved >= 0) & (segment < h.size) & (ahead + 0.5 * lengths >= 0.0)
-        if not (down.any() or up.any()):
-            break
-        step = up.astype(np.intp) - down.astype(np.intp)
-        segment = segment + step
-        moved = moved + step
-    seg_length = np.append(h, 0.0)[inside]
-    offset = np.clip(offset, 0.0, seg_length)
-    remaining = np.clip(-ahead, 0.0, seg_length)
-    return _Pieces(np.maximum(lengths, 0.0), segment, offset, remaining)
+    """Split the shifted copies of a profile into common pieces (see :class:`_Pieces`).
+
+    The knot times and their shifts are exact integers (:func:`_as_integers`), so
+    the events sort exactly and every length and local time is rounded once.
+    """
+    ints, exponent = _as_integers(h.tolist() + shifts.tolist())
+    unit = 1 << exponent
+    knots = list(itertools.accumulate(ints[: h.size], initial=0))
+    shift_ints = ints[h.size :]
+    events = sorted(k + m for m in shift_ints for k in knots)
+    lengths = np.array([(b - a) / unit for a, b in itertools.pairwise(events)])
+    n_pieces = len(events) - 1
+    segment = np.empty((len(shift_ints), n_pieces), dtype=np.intp)
+    offset = np.zeros((len(shift_ints), n_pieces))
+    remaining = np.zeros((len(shift_ints), n_pieces))
+    for m, shift in enumerate(shift_ints):
+        for p in range(n_pieces):
+            local = events[p] - shift
+            k = bisect.bisect_right(knots, local) - 1
+            # A piece lies in one segment (every shifted knot is an event); a piece
+            # starting at the end knot is after the end.
+            segment[m, p] = min(k, h.size)
+            if 0 <= k < h.size:
+                offset[m, p] = (local - knots[k]) / unit
+                remaining[m, p] = (knots[k + 1] - local) / unit
+    return _Pieces(lengths, segment, offset, remaining)
 
 
 def _from_pieces(pieces: _Pieces, jerk0: FloatArray, snap: FloatArray) -> Profile:
