@@ -217,7 +217,13 @@ def _local_state(
     return pos, vel, acc, jerk
 
 
-def evaluate(h: ArrayLike, jerk0: ArrayLike, snap: ArrayLike, t: ArrayLike) -> FloatArray:
+def evaluate(
+    h: ArrayLike,
+    jerk0: ArrayLike,
+    snap: ArrayLike,
+    t: ArrayLike,
+    states: tuple[FloatArray, FloatArray, FloatArray] | None = None,
+) -> FloatArray:
     """Position, velocity, acceleration, jerk and snap of ONE profile at times ``t``.
 
     Parameters
@@ -227,6 +233,9 @@ def evaluate(h: ArrayLike, jerk0: ArrayLike, snap: ArrayLike, t: ArrayLike) -> F
     t : array_like, any shape
         Times, s. Before 0 the motion rests at 0; from the end time on it rests at
         its final position (all derivatives 0).
+    states : tuple of ndarray, shape (n + 1,) each, optional
+        The knot position, velocity and acceleration (:func:`knot_states`), when the
+        caller keeps them; computed otherwise.
 
     Returns
     -------
@@ -245,7 +254,7 @@ def evaluate(h: ArrayLike, jerk0: ArrayLike, snap: ArrayLike, t: ArrayLike) -> F
     s = np.asarray(snap, dtype=np.float64)
     times = np.asarray(t, dtype=np.float64)
     knots = knot_times(length)
-    p, v, a, _ = knot_states(length, j0, s)
+    p, v, a = knot_states(length, j0, s)[:3] if states is None else states
     end = knots[-1]
     flat = times.ravel()
     out = np.zeros((5, flat.size))

@@ -129,6 +129,7 @@ class OptimalMotion(Immutable, Motion):
 
     __slots__ = (
         "_duration",
+        "_knots",
         "_peaks",
         "_range",
         "h",
@@ -154,6 +155,7 @@ class OptimalMotion(Immutable, Motion):
     _duration: float
     _peaks: FloatArray
     _range: list[FloatArray]
+    _knots: list[tuple[FloatArray, FloatArray, FloatArray]]
 
     #: Profile family name, as ``plan(..., profile=...)`` and the JSON output spell it.
     name = "optimal"
@@ -197,6 +199,7 @@ class OptimalMotion(Immutable, Motion):
             peaks = [pk.velocity, pk.acceleration, pk.jerk, pk.snap]
         set_(self, "_peaks", frozen_array(peaks))
         set_(self, "_range", [])
+        set_(self, "_knots", [])
 
     @classmethod
     def from_trusted(
@@ -233,6 +236,7 @@ class OptimalMotion(Immutable, Motion):
         set_(self, "_duration", duration)
         set_(self, "_peaks", peaks)
         set_(self, "_range", [])
+        set_(self, "_knots", [])
         return self
 
     def __repr__(self) -> str:
@@ -344,7 +348,11 @@ class OptimalMotion(Immutable, Motion):
                 out[0, :, k] = start[k]
                 continue
             sign = 1.0 if dist[k] > 0.0 else -1.0
-            state = sg.evaluate(self.h[k], self.jerk0[k], self.snap[k], flat)
+            if not self._knots:
+                # Each joint's knot states once (double-double sums), for every call.
+                self._knots.append(sg.knot_states(self.h, self.jerk0, self.snap)[:3])
+            p, v, a = self._knots[0]
+            state = sg.evaluate(self.h[k], self.jerk0[k], self.snap[k], flat, (p[k], v[k], a[k]))
             ended = flat >= min(float(np.sum(self.h[k])), self.duration)
             # After the joint's own end: the goal itself.
             out[0, :, k] = np.where(ended, goal[k], _position(state[0], start[k], goal[k]))
