@@ -30,15 +30,16 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import scipy.sparse as sp
 from numpy.typing import NDArray
-from scipy.optimize import linprog
 
 from beztraj.modal import phi12
+from beztraj.optimal.highs import WarmStart, solve_lp
 
-__all__ = ["GridProfile", "ModeRows", "grid_lp", "minimal_grid_duration"]
+__all__ = ["GridProfile", "ModeRows", "grid_feasible", "grid_lp", "minimal_grid_duration"]
 
 FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]
@@ -70,8 +71,6 @@ _AIM = 0.4
 _SEARCH_SOLVES = 60
 #: Debugging aid: a list to collect ``(trial, rho, lo, hi)`` of each search step.
 _TRACE: list[tuple[float, float, float, float]] | None = None
-#: HiGHS status codes (scipy.optimize.linprog).
-_OPTIMAL = 0
 
 
 @dataclass(frozen=True)
@@ -128,6 +127,7 @@ def grid_lp(
     duration: float,
     intervals: int,
     objective: str = "time",
+    warm: WarmStart | None = None,
 ) -> GridProfile | None:
     """Solve the grid LP at one duration; ``None`` when it is infeasible.
 
@@ -152,6 +152,10 @@ def grid_lp(
         :attr:`GridProfile.excess`; the band polygons scaled by ``rho``, or without a
         band ``|row| <= rho`` for each nominal mode row), feasible whenever the limits
         and the end state are; "none": feasibility only.
+    warm : WarmStart, optional
+        The basis of an earlier solve of the same layout (same ``intervals``,
+        ``objective``, limits' count and constraint sizes) to start from, updated
+        with this solve's (:mod:`beztraj.optimal.highs`).
 
     Returns
     -------
@@ -370,16 +374,13 @@ def grid_lp(
         v_all = np.concatenate([p[2] for p in ub_parts])
         a_ub = sp.csr_array((v_all, (r_all, c_all)), shape=(n_ub, n_var))
         ub = np.concatenate(b_ub)
-    result = linprog(
-        cost,
-        A_ub=a_ub,
-        b_ub=ub,
-        A_eq=a_eq,
-        b_eq=np.concatenate(b_eq),
-        bounds=np.stack([lower, upper], axis=1),
-        method="highs",
-    )
-    if result.status != _OPTIMAL:
+    # The model's layout: which variables and rows mean what (the warm start's key).
+    sizes = tuple((c.bound is not None, c.poles.size) for c in constraints)
+    layout = (objective, order, n, relax_nominal, sizes)
+    if warm is not None:
+        _extend_warm(warm, layout, row, (n_var, n_ub + n_eq))
+    result = solve_lp(cost, a_ub, ub, a_eq, np.concatenate(b_eq), lower, upper, warm, layout)
+    if result is None:
         return None
     control = np.asarray(result.x[ctrl0 : ctrl0 + n], dtype=np.float64)
     if objective == "effort":
@@ -387,6 +388,60 @@ def grid_lp(
     control = control * scale[order]
     excess = float(result.x[rho]) if phase1 else 0.0
     return GridProfile(duration=float(duration), control=control, order=order, excess=excess)
+
+
+def _blocks(layout: tuple[Any, ...], rows0: int) -> list[tuple[int, int, int]]:
+    """Variables, inequality rows and equality rows of each block of a grid LP's layout.
+
+    The blocks, in the order :func:`grid_lp` places them: the states and the control
+    (``rows0`` dynamics and position rows), one per constraint, the objective's.
+    """
+    objective, order, n, relax_nominal, sizes = layout
+    out = [((order - 1) * (n + 1) + n, 0, rows0)]
+    for is_band, p in sizes:
+        if is_band:
+            out.append((2 * p, POLYGON_SIDES * p, 2 * p))
+        else:
+            out.append((2 * p, 4 * p, 2 * p) if relax_nominal else (0, 0, 2 * p))
+    n_obj = {"velocity": 1, "effort": n, "excess": 1}.get(objective, 0)
+    out.append((n_obj, 2 * (n + 1) if objective == "velocity" else 0, 0))
+    return out
+
+
+def _extend_warm(
+    warm: WarmStart, layout: tuple[Any, ...], rows0: int, shape: tuple[int, int]
+) -> None:
+    """Carry ``warm``'s basis to ``layout`` when that only appends constraints to its own.
+
+    The exchange appends band frequencies: their variables and polygon rows enter
+    basic, their equality rows at their bound (as many basic entries as rows).
+    """
+    old: tuple[Any, ...] | None = None if warm.key is None else warm.key[:-2]
+    if old is None or old == layout or old[:4] != layout[:4]:
+        return
+    if len(old) != len(layout) or layout[4][: len(old[4])] != old[4]:
+        return
+    new_blocks, old_blocks = _blocks(layout, rows0), _blocks(old, rows0)
+    # Pad the old layout with empty constraint blocks before its objective block.
+    missing = len(new_blocks) - len(old_blocks)
+    old_blocks = old_blocks[:-1] + [(0, 0, 0)] * missing + old_blocks[-1:]
+    columns: list[NDArray[np.intp]] = []
+    ub_rows: list[NDArray[np.intp]] = []
+    eq_rows: list[NDArray[np.intp]] = []
+    n_ub = sum(b[1] for b in new_blocks)
+    at = [0, 0, n_ub]  # next new variable, inequality row, equality row
+    for (c_new, u_new, e_new), (c_old, u_old, e_old) in zip(new_blocks, old_blocks, strict=True):
+        if (c_old, u_old, e_old) != (0, 0, 0) and (c_old, u_old, e_old) != (c_new, u_new, e_new):
+            return
+        if c_old or u_old or e_old:
+            columns.append(at[0] + np.arange(c_old))
+            ub_rows.append(at[1] + np.arange(u_old))
+            eq_rows.append(at[2] + np.arange(e_old))
+        at = [at[0] + c_new, at[1] + u_new, at[2] + e_new]
+    basic = np.zeros(shape[1], dtype=bool)
+    basic[:n_ub] = True
+    old_rows = np.concatenate(ub_rows + eq_rows)
+    warm.extend((*layout, *shape), np.concatenate(columns), old_rows, shape, basic)
 
 
 def _secant_root(points: list[tuple[float, float]], nominal_only: bool) -> float | None:
@@ -407,6 +462,46 @@ def _secant_root(points: list[tuple[float, float]], nominal_only: bool) -> float
     return t1 - g1 * (t1 - t0) / (g1 - g0)
 
 
+def _phase1(
+    distance: float,
+    limits: Sequence[float],
+    constraints: Sequence[ModeRows],
+    duration: float,
+    intervals: int,
+    warm: WarmStart | None,
+) -> tuple[GridProfile | None, bool]:
+    """The phase-1 LP at ``duration`` and whether its value was measured.
+
+    Where phase 1 fails (infeasible limits or a solver error), the plain feasibility
+    LP decides: its solution with ``excess`` 0, or ``None`` (not measured either way).
+    """
+    found = grid_lp(distance, limits, constraints, duration, intervals, "excess", warm)
+    if found is not None:
+        return found, True
+    found = grid_lp(distance, limits, constraints, duration, intervals, "none")
+    if found is None:
+        return None, False
+    return GridProfile(found.duration, found.control, found.order, 0.0), False
+
+
+def grid_feasible(
+    distance: float,
+    limits: Sequence[float],
+    constraints: Sequence[ModeRows],
+    duration: float,
+    intervals: int,
+    warm: WarmStart | None = None,
+) -> bool:
+    """Whether the grid LP is feasible at ``duration`` (its phase-1 value at threshold).
+
+    Parameters as :func:`grid_lp`; the decision of :func:`minimal_grid_duration`'s
+    steps, so that a check and the search share one basis (``warm``).
+    """
+    found, _ = _phase1(distance, limits, constraints, duration, intervals, warm)
+    threshold = NOMINAL_EXCESS_TOL if all(c.bound is None for c in constraints) else 1.0
+    return found is not None and found.excess <= threshold
+
+
 def minimal_grid_duration(
     distance: float,
     limits: Sequence[float],
@@ -416,6 +511,7 @@ def minimal_grid_duration(
     intervals: int,
     rtol: float,
     start: float | None = None,
+    warm: WarmStart | None = None,
 ) -> GridProfile:
     """The smallest feasible grid duration between an infeasible ``lower`` and ``upper``.
 
@@ -428,7 +524,8 @@ def minimal_grid_duration(
     feasible in continuous time (as the shaped profile that gives it is) and is
     stretched a little if the grid misses it. The first two trials are
     :data:`PROBE_FACTORS` above ``start`` (default ``lower``): a duration near which
-    the answer is expected, which need not be a bound.
+    the answer is expected, which need not be a bound. Each solve starts from the
+    basis of the previous one (``warm``, default a new :class:`WarmStart`).
     """
     nominal_only = all(c.bound is None for c in constraints)
     threshold = NOMINAL_EXCESS_TOL if nominal_only else 1.0
@@ -439,6 +536,7 @@ def minimal_grid_duration(
     probes = [base * (1.0 + f) for f in PROBE_FACTORS]
     widths = [math.inf, math.inf]  # the bracket's width before the last two steps
     last_feasible = False
+    warm = WarmStart() if warm is None else warm
     for _ in range(_SEARCH_SOLVES):
         if best is not None and hi - lo <= rtol * hi:
             return best
@@ -470,16 +568,14 @@ def minimal_grid_duration(
             widths = [widths[-1], hi - lo]
         if not lo < trial <= hi:
             trial = 0.5 * (lo + hi)
-        found = grid_lp(distance, limits, constraints, trial, intervals, "excess")
+        found, measured = _phase1(distance, limits, constraints, trial, intervals, warm)
         if _TRACE is not None:
-            _TRACE.append((trial, math.nan if found is None else found.excess, lo, hi))
-        if found is None:
-            # Phase 1 failed (infeasible limits or a solver error): decide by the
-            # plain feasibility LP.
-            found = grid_lp(distance, limits, constraints, trial, intervals, "none")
-            if found is not None:
-                found = GridProfile(found.duration, found.control, found.order, 0.0)
-        elif nominal_only or found.excess > EXCESS_FLOOR * (1.0 + 1e-9):
+            _TRACE.append((trial, found.excess if measured and found else math.nan, lo, hi))
+        if (
+            found is not None
+            and measured
+            and (nominal_only or found.excess > EXCESS_FLOOR * (1.0 + 1e-9))
+        ):
             g = found.excess - threshold if nominal_only else math.log(found.excess)
             points.append((trial, g))
         if found is not None and found.excess <= threshold:

@@ -41,8 +41,8 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.optimize import linprog
 
+from beztraj.optimal.highs import solve_lp
 from beztraj.optimal.lp import GridProfile, ModeRows
 from beztraj.optimal.residual import modal_end_state
 from beztraj.optimal.segments import knot_states
@@ -93,13 +93,15 @@ _SLP_EARLY_STOP = 1e-2
 #: active; the finite-difference step of the constraints' second derivatives (in the
 #: scaled durations); the relative size below which a negative curvature counts as
 #: zero (a flat direction: two neighbours of one level after the segment between them
-#: vanished); the largest step and constraint residual of a converged point.
+#: vanished); the largest step and constraint residual of a converged point; the
+#: largest convexified step of a point kept as stationary along a flat direction.
 _KKT_ITERATIONS = 20
 _KKT_ACTIVE = 1e-3
 _KKT_FD_STEP = 1e-7
 _KKT_FLAT = 1e-9
 _KKT_STEP_TOL = 1e-12
 _KKT_RESIDUAL_TOL = 1e-13
+_KKT_SADDLE_STEP = 1e-8
 #: The KKT Newton gives up when the active set's residual exceeds this (a jump to
 #: another active set, which the sequential LP handles better).
 _KKT_JUMP = 1e-2
@@ -385,16 +387,8 @@ def _sequential_lp(
         a_ub = np.hstack([-jg, np.zeros((m_i, 2 * m_e)), -np.eye(m_i)])
         lower = np.concatenate([np.maximum(-radius, -x), np.zeros(2 * m_e + m_i)])
         upper = np.concatenate([np.full(n, radius), np.full(2 * m_e + m_i, np.inf)])
-        res = linprog(
-            cost,
-            A_ub=a_ub if m_i else None,
-            b_ub=g if m_i else None,
-            A_eq=a_eq,
-            b_eq=-e,
-            bounds=np.stack([lower, upper], axis=1),
-            method="highs",
-        )
-        if res.status != 0:
+        res = solve_lp(cost, a_ub if m_i else None, g if m_i else None, a_eq, -e, lower, upper)
+        if res is None:
             radius *= 0.25
             if radius < _SLP_MIN_RADIUS:
                 break
@@ -458,9 +452,13 @@ def _kkt_point(problem: SwitchProgram, x: FloatArray) -> FloatArray | None:
     ndarray or None
         The point where the step and the residual of the active set vanish (to
         :data:`_KKT_STEP_TOL`, :data:`_KKT_RESIDUAL_TOL`) with a positive
-        semi-definite reduced Hessian and non-negative multipliers; ``None`` when it
-        does not converge in :data:`_KKT_ITERATIONS` (the caller keeps ``x``).
+        semi-definite reduced Hessian and non-negative multipliers; else, after
+        :data:`_KKT_ITERATIONS`, the last point where only a convexified step along a
+        negative curvature below :data:`_KKT_SADDLE_STEP` remained (a flat direction
+        whose differenced curvature came out negative: the steps cycle along it at
+        no change of the duration); ``None`` when neither (the caller keeps ``x``).
     """
+    stationary = None
     x = np.where(x > _DROP_LENGTH, x, 0.0)
     live = x > 0.0
     g = problem.inequalities(x)
@@ -501,12 +499,13 @@ def _kkt_point(problem: SwitchProgram, x: FloatArray) -> FloatArray | None:
                 reduced = reduced + (2.0 * abs(float(eig[0])) + 1e-6 * scale) * np.eye(z.shape[1])
             rhs = -(z.T @ (gradient - jac.T @ lam) + z.T @ (hessian @ step))
             step = step + z @ np.linalg.lstsq(reduced, rhs, rcond=1e-10)[0]
-        if (
-            flat
-            and float(np.max(np.abs(step))) < _KKT_STEP_TOL
-            and float(np.max(np.abs(c))) < _KKT_RESIDUAL_TOL
-        ):
-            return x
+        if float(np.max(np.abs(c))) < _KKT_RESIDUAL_TOL:
+            size = float(np.max(np.abs(step)))
+            if flat and size < _KKT_STEP_TOL:
+                return x
+            if not flat and size < _KKT_SADDLE_STEP:
+                feasible = float(np.min(problem.inequalities(x))) >= -_KKT_STEP_TOL
+                stationary = x if feasible else stationary
         x = x.copy()
         x[live] += step
         if np.any(x[live] < 0.0):
@@ -518,7 +517,7 @@ def _kkt_point(problem: SwitchProgram, x: FloatArray) -> FloatArray | None:
         if violated.size:
             worst = violated[np.argsort(g[violated])]
             active = _independent_rows(problem, x, live, np.concatenate([active, worst]))
-    return None
+    return stationary
 
 
 def _curvature(problem: SwitchProgram, x: FloatArray) -> FloatArray:

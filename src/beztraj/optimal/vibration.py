@@ -42,7 +42,14 @@ from numpy.typing import NDArray
 
 from beztraj.modes import Mode
 from beztraj.optimal.band import band_certificate
-from beztraj.optimal.lp import GridProfile, ModeRows, grid_lp, minimal_grid_duration
+from beztraj.optimal.highs import WarmStart
+from beztraj.optimal.lp import (
+    GridProfile,
+    ModeRows,
+    grid_feasible,
+    grid_lp,
+    minimal_grid_duration,
+)
 from beztraj.optimal.recovery import (
     EQUALITY_RTOL,
     Structure,
@@ -307,10 +314,11 @@ def _grid_solution(
     # moving average of J / S): the 7-segment's own time is far below what a snap
     # limit allows, where the grid LP is infeasible and tells the search nothing.
     start = float(np.sum(_base_profile(distance, limits, None)[0])) if len(limits) == 4 else None
+    warm = WarmStart()  # every LP of the search and the exchange starts from the last
     for _ in range(_EXCHANGE_ROUNDS + 1):
         if duration is None:
             grid = minimal_grid_duration(
-                distance, limits, rows, lower, upper, LP_INTERVALS, _BISECTION_RTOL, start
+                distance, limits, rows, lower, upper, LP_INTERVALS, _BISECTION_RTOL, start, warm
             )
         else:
             found = grid_lp(distance, limits, rows, duration, LP_INTERVALS, "velocity")
@@ -327,7 +335,9 @@ def _grid_solution(
         lower = max(lower, grid.duration * (1.0 - 2.0 * _BISECTION_RTOL))
         for step in _EXCHANGE_STEPS:
             step_up = grid.duration * (1.0 + step)
-            if step_up < upper and grid_lp(distance, limits, rows, step_up, LP_INTERVALS, "none"):
+            if step_up < upper and grid_feasible(
+                distance, limits, rows, step_up, LP_INTERVALS, warm
+            ):
                 upper = step_up
                 break
     return None

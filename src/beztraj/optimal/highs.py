@@ -1,0 +1,200 @@
+r"""One linear program solved by HiGHS, optionally warm-started from an earlier basis.
+
+The optimal family's LPs (:mod:`beztraj.optimal.lp`'s grid LP, the switch-time
+recovery's sequential LP) come in sequences of one layout whose data change a little
+from one solve to the next (the duration search: the same grid at a nearby duration).
+HiGHS's dual simplex restarted from the previous optimal basis then needs tens of
+iterations instead of hundreds (Table 4, nominal mode: 17-112 instead of 436-544 per
+200-interval LP). :func:`scipy.optimize.linprog` cannot pass a basis, so this module
+drives the HiGHS copy bundled with scipy (``scipy.optimize._highspy``) directly, with
+the options :func:`~scipy.optimize.linprog` uses for ``method="highs"``; where that
+private module is missing (another scipy), it falls back to
+:func:`~scipy.optimize.linprog` without warm starts (same optimum, slower).
+
+The problem is
+
+.. math:: \min c^T x \quad\text{s.t.}\quad A_{ub} x \le b_{ub},\; A_{eq} x = b_{eq},\;
+          l \le x \le u.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import scipy.sparse as sp
+from numpy.typing import NDArray
+from scipy.optimize import linprog
+
+try:  # scipy's own HiGHS binding (private, present in scipy >= 1.15)
+    from scipy.optimize._highspy import _core as _highs
+except ImportError:  # pragma: no cover - depends on the scipy build
+    _highs = None
+
+__all__ = ["LPSolution", "WarmStart", "solve_lp"]
+
+FloatArray = NDArray[np.float64]
+
+#: Whether the direct HiGHS binding is available (else :func:`scipy.optimize.linprog`).
+DIRECT = _highs is not None
+
+
+class WarmStart:
+    """The last optimal basis of a sequence of LPs, to start the next solve from.
+
+    A basis applies only to a model of the same layout (the same variables and rows
+    in the same order, data possibly changed): :func:`solve_lp` uses it only when the
+    caller's ``layout`` key and the model's shape match those it was saved with.
+    Mutable by design: one object follows one sequence of solves (one duration
+    search), never shared between unrelated problems.
+    """
+
+    __slots__ = ("basis", "key")
+
+    def __init__(self) -> None:
+        self.basis: Any = None
+        self.key: tuple[object, ...] | None = None
+
+    def extend(
+        self,
+        key: tuple[object, ...],
+        columns: NDArray[np.intp],
+        rows: NDArray[np.intp],
+        shape: tuple[int, int],
+        basic_rows: NDArray[np.bool_],
+    ) -> None:
+        """Carry the saved basis over to a larger model (rows and variables added).
+
+        Parameters
+        ----------
+        key : tuple
+            The new model's key (``(*layout, n_col, n_row)`` as :func:`solve_lp` forms it).
+        columns, rows : ndarray of int, shapes (n_col_old,), (n_row_old,)
+            The new indices of the old variables and rows (rows in HiGHS's order: the
+            inequalities, then the equalities).
+        shape : (int, int)
+            The new model's numbers of variables and rows.
+        basic_rows : ndarray of bool, shape (n_row,)
+            Which new rows are basic (their slack in the basis); a new variable is
+            basic, a new row not so marked is at its bound. The caller keeps the
+            count of basic entries equal to the number of rows.
+        """
+        if self.basis is None or _highs is None:
+            return
+        status = _highs.HighsBasisStatus
+        col = np.full(shape[0], int(status.kBasic))
+        row = np.where(basic_rows, int(status.kBasic), int(status.kLower))
+        col[columns] = [int(x) for x in self.basis.col_status]
+        row[rows] = [int(x) for x in self.basis.row_status]
+        basis = _highs.HighsBasis()
+        basis.col_status = [status(int(x)) for x in col]
+        basis.row_status = [status(int(x)) for x in row]
+        basis.valid = True
+        self.basis, self.key = basis, key
+
+
+@dataclass(frozen=True)
+class LPSolution:
+    """An optimal solution.
+
+    Attributes
+    ----------
+    x : ndarray, shape (n,)
+        The variables.
+    fun : float
+        The objective ``c^T x``.
+    """
+
+    x: FloatArray
+    fun: float
+
+
+def _as_csc(a: Any, n: int) -> sp.csc_array:
+    if a is None:
+        return sp.csc_array((0, n))
+    return sp.csc_array(a)
+
+
+def solve_lp(
+    cost: FloatArray,
+    a_ub: Any,
+    b_ub: FloatArray | None,
+    a_eq: Any,
+    b_eq: FloatArray | None,
+    lower: FloatArray,
+    upper: FloatArray,
+    warm: WarmStart | None = None,
+    layout: tuple[object, ...] = (),
+) -> LPSolution | None:
+    """Solve the LP of the module docstring; ``None`` unless HiGHS reports it optimal.
+
+    Parameters
+    ----------
+    cost : ndarray, shape (n,)
+        ``c``.
+    a_ub, a_eq : array_like or sparse array, shape (m_ub, n), (m_eq, n), or None
+        Constraint matrices (dense or scipy.sparse).
+    b_ub, b_eq : ndarray, shape (m_ub,), (m_eq,), or None
+        Right-hand sides (``None`` with a ``None`` matrix).
+    lower, upper : ndarray, shape (n,)
+        Bounds (``-inf`` / ``inf`` for none).
+    warm : WarmStart, optional
+        Start from its basis when it was saved for the same ``layout`` and shape;
+        the optimal basis of this solve is saved in it.
+    layout : tuple
+        The caller's key of the model's layout (which variables and rows mean what).
+
+    Returns
+    -------
+    LPSolution or None
+    """
+    n = cost.size
+    aub, aeq = _as_csc(a_ub, n), _as_csc(a_eq, n)
+    bub = np.zeros(0) if b_ub is None else np.asarray(b_ub, dtype=np.float64)
+    beq = np.zeros(0) if b_eq is None else np.asarray(b_eq, dtype=np.float64)
+    if _highs is None:  # pragma: no cover - depends on the scipy build
+        res = linprog(
+            cost,
+            A_ub=aub if bub.size else None,
+            b_ub=bub if bub.size else None,
+            A_eq=aeq if beq.size else None,
+            b_eq=beq if beq.size else None,
+            bounds=np.stack([lower, upper], axis=1),
+            method="highs",
+        )
+        if res.status != 0:
+            return None
+        return LPSolution(np.asarray(res.x, dtype=np.float64), float(res.fun))
+    a = sp.vstack([aub, aeq], format="csc")
+    inf = _highs.kHighsInf
+    lp = _highs.HighsLp()
+    lp.num_col_ = n
+    lp.num_row_ = a.shape[0]
+    lp.col_cost_ = np.asarray(cost, dtype=np.float64)
+    lp.col_lower_ = np.clip(lower, -inf, inf)
+    lp.col_upper_ = np.clip(upper, -inf, inf)
+    lp.row_lower_ = np.concatenate([np.full(bub.size, -inf), beq])
+    lp.row_upper_ = np.concatenate([bub, beq])
+    matrix = lp.a_matrix_
+    matrix.format_ = _highs.MatrixFormat.kColwise
+    matrix.num_col_ = n
+    matrix.num_row_ = a.shape[0]
+    matrix.start_ = a.indptr
+    matrix.index_ = a.indices
+    matrix.value_ = a.data
+    solver = _highs._Highs()
+    solver.setOptionValue("output_flag", False)
+    # As scipy.optimize.linprog(method="highs") sets them.
+    solver.setOptionValue("simplex_strategy", 1)  # dual simplex
+    solver.passModel(lp)
+    key = (*layout, n, a.shape[0])
+    if warm is not None and warm.basis is not None and warm.key == key:
+        solver.setBasis(warm.basis)  # an invalid basis is refused: a cold start
+    solver.run()
+    if solver.getModelStatus() != _highs.HighsModelStatus.kOptimal:
+        return None
+    if warm is not None:
+        warm.basis, warm.key = solver.getBasis(), key
+    x = np.array(solver.getSolution().col_value, dtype=np.float64)
+    return LPSolution(x, float(solver.getInfo().objective_function_value))
