@@ -110,12 +110,6 @@ class LPSolution:
     fun: float
 
 
-def _as_csc(a: Any, n: int) -> sp.csc_array:
-    if a is None:
-        return sp.csc_array((0, n))
-    return sp.csc_array(a)
-
-
 def solve_lp(
     cost: FloatArray,
     a_ub: Any,
@@ -150,15 +144,21 @@ def solve_lp(
     LPSolution or None
     """
     n = cost.size
-    aub, aeq = _as_csc(a_ub, n), _as_csc(a_eq, n)
     bub = np.zeros(0) if b_ub is None else np.asarray(b_ub, dtype=np.float64)
     beq = np.zeros(0) if b_eq is None else np.asarray(b_eq, dtype=np.float64)
+    blocks = [m for m, b in ((a_ub, bub), (a_eq, beq)) if b.size]
+    if not blocks:
+        a = sp.csc_array((0, n))
+    elif any(sp.issparse(m) for m in blocks):
+        a = sp.vstack(blocks, format="csc")
+    else:
+        a = sp.csc_array(np.vstack(blocks))
     if _highs is None:  # pragma: no cover - depends on the scipy build
         res = linprog(
             cost,
-            A_ub=aub if bub.size else None,
+            A_ub=a[: bub.size] if bub.size else None,
             b_ub=bub if bub.size else None,
-            A_eq=aeq if beq.size else None,
+            A_eq=a[bub.size :] if beq.size else None,
             b_eq=beq if beq.size else None,
             bounds=np.stack([lower, upper], axis=1),
             method="highs",
@@ -166,29 +166,34 @@ def solve_lp(
         if res.status != 0:
             return None
         return LPSolution(np.asarray(res.x, dtype=np.float64), float(res.fun))
-    a = sp.vstack([aub, aeq], format="csc")
     inf = _highs.kHighsInf
-    lp = _highs.HighsLp()
-    lp.num_col_ = n
-    lp.num_row_ = a.shape[0]
-    lp.col_cost_ = np.asarray(cost, dtype=np.float64)
-    lp.col_lower_ = np.clip(lower, -inf, inf)
-    lp.col_upper_ = np.clip(upper, -inf, inf)
-    lp.row_lower_ = np.concatenate([np.full(bub.size, -inf), beq])
-    lp.row_upper_ = np.concatenate([bub, beq])
-    matrix = lp.a_matrix_
-    matrix.format_ = _highs.MatrixFormat.kColwise
-    matrix.num_col_ = n
-    matrix.num_row_ = a.shape[0]
-    matrix.start_ = a.indptr
-    matrix.index_ = a.indices
-    matrix.value_ = a.data
+    m = a.shape[0]
     solver = _highs._Highs()
     solver.setOptionValue("output_flag", False)
     # As scipy.optimize.linprog(method="highs") sets them.
     solver.setOptionValue("simplex_strategy", 1)  # dual simplex
-    solver.passModel(lp)
-    key = (*layout, n, a.shape[0])
+    # The arrays' overload (the HighsLp fields copy element by element: 0.7 ms for a
+    # 200-interval grid LP, five times the transfer here).
+    status = solver.passModel(
+        n,
+        m,
+        a.nnz,
+        int(_highs.MatrixFormat.kColwise),
+        int(_highs.ObjSense.kMinimize),
+        0.0,
+        np.asarray(cost, dtype=np.float64),
+        np.clip(lower, -inf, inf),
+        np.clip(upper, -inf, inf),
+        np.concatenate([np.full(bub.size, -inf), beq]),
+        np.concatenate([bub, beq]),
+        a.indptr[:-1].astype(np.int32),
+        a.indices.astype(np.int32),
+        np.asarray(a.data, dtype=np.float64),
+        np.zeros(n, dtype=np.int32),  # every variable continuous
+    )
+    if status == _highs.HighsStatus.kError:
+        return None
+    key = (*layout, n, m)
     if warm is not None and warm.basis is not None and warm.key == key:
         solver.setBasis(warm.basis)  # an invalid basis is refused: a cold start
     solver.run()
