@@ -38,6 +38,8 @@ FloatArray = NDArray[np.float64]
 
 #: Whether the direct HiGHS binding is available (else :func:`scipy.optimize.linprog`).
 DIRECT = _highs is not None
+#: HiGHS's ``simplex_dual_edge_weight_strategy`` for devex pricing.
+_DEVEX = 1
 
 
 class WarmStart:
@@ -170,8 +172,11 @@ def solve_lp(
     m = a.shape[0]
     solver = _highs._Highs()
     solver.setOptionValue("output_flag", False)
-    # As scipy.optimize.linprog(method="highs") sets them.
-    solver.setOptionValue("simplex_strategy", 1)  # dual simplex
+    solver.setOptionValue("simplex_strategy", 1)  # dual simplex, as linprog's "highs"
+    # Devex pricing, not dual steepest edge: DSE's weights are computed afresh for a
+    # given basis (about 7 ms of a 9 ms warm solve of the band's grid LP that needs 5
+    # iterations); devex needs none, and cold solves take no more iterations' time.
+    solver.setOptionValue("simplex_dual_edge_weight_strategy", _DEVEX)
     # The arrays' overload (the HighsLp fields copy element by element: 0.7 ms for a
     # 200-interval grid LP, five times the transfer here).
     status = solver.passModel(
