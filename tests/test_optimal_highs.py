@@ -15,6 +15,11 @@ from beztraj.optimal.vibration import BAND_POINTS, LP_INTERVALS, _mode_rows
 #: HiGHS's own optimality tolerance is about 1e-7 relative on these problems; two
 #: exact solvers of the same LP agree far closer on the objective (measured 1e-15).
 _OBJ_RTOL = 1e-9
+#: Two solves of one grid LP from different bases end at vertices that meet the rows
+#: to HiGHS's primal feasibility tolerance (1e-7 absolute; rows and variables are
+#: normalized to 1), so their objectives (``rho`` near 1, an effort near 1) agree to
+#: that, not to rounding (measured: 1.2e-9 after the exchange, 1e-10 elsewhere).
+_GRID_ATOL = 1e-7
 
 
 def _random_lp(rng: np.random.Generator, n: int = 12, m_ub: int = 8, m_eq: int = 3):  # type: ignore[no-untyped-def]
@@ -69,11 +74,38 @@ def test_warm_start_same_optimum_and_layout_key() -> None:
         cold = grid_lp(distance, limits, rows, duration, LP_INTERVALS, "excess")
         hot = grid_lp(distance, limits, rows, duration, LP_INTERVALS, "excess", warm)
         assert cold is not None and hot is not None
-        assert hot.excess == pytest.approx(cold.excess, rel=_OBJ_RTOL)
+        assert hot.excess == pytest.approx(cold.excess, rel=0.0, abs=_GRID_ATOL)
         assert warm.basis is not None or not DIRECT
     # A basis saved for another layout is not used (a nominal mode: other rows).
     nominal = _mode_rows([Mode(150.8, 0.03)], limits[1], BAND_POINTS)
     cold = grid_lp(distance, limits, nominal, 0.9270, LP_INTERVALS, "excess")
     hot = grid_lp(distance, limits, nominal, 0.9270, LP_INTERVALS, "excess", warm)
     assert cold is not None and hot is not None
-    assert hot.excess == pytest.approx(cold.excess, rel=_OBJ_RTOL, abs=1e-15)
+    assert hot.excess == pytest.approx(cold.excess, rel=0.0, abs=_GRID_ATOL)
+
+
+def test_warm_start_across_layouts() -> None:
+    """The exchange's appended frequencies and the structure LP start from a basis of
+    another layout (carried over by the grid LP) and end at the cold optimum."""
+    distance, limits = 0.8, (1.24, 6.0, 80.0)
+    band = Mode(150.8, 0.03, 0.1)
+    rows = _mode_rows([band], limits[1], BAND_POINTS)
+    more = [*rows, _mode_rows([Mode(150.8 * 1.0995, 0.03, 0.0)], limits[1], 1)[0]]
+    more[-1] = type(more[-1])(more[-1].poles, rows[0].bound)  # a band frequency added
+    warm = WarmStart()
+    assert grid_lp(distance, limits, rows, 0.9400, LP_INTERVALS, "excess", warm) is not None
+    cold = grid_lp(distance, limits, more, 0.9401, LP_INTERVALS, "excess")
+    hot = grid_lp(distance, limits, more, 0.9401, LP_INTERVALS, "excess", warm)
+    assert cold is not None and hot is not None
+    assert hot.excess == pytest.approx(cold.excess, rel=0.0, abs=_GRID_ATOL)
+    assert warm.key is not None and warm.key[4] == ((True, BAND_POINTS), (True, 1))
+    # The least-effort structure LP from the nominal phase-1 basis.
+    nominal = _mode_rows([Mode(150.8, 0.03)], limits[1], BAND_POINTS)
+    warm = WarmStart()
+    assert grid_lp(distance, limits, nominal, 0.9275, LP_INTERVALS, "excess", warm) is not None
+    cold = grid_lp(distance, limits, nominal, 0.9276, LP_INTERVALS, "effort")
+    hot = grid_lp(distance, limits, nominal, 0.9276, LP_INTERVALS, "effort", warm)
+    assert cold is not None and hot is not None
+    effort = [float(np.sum(np.abs(g.control))) for g in (cold, hot)]
+    assert effort[1] == pytest.approx(effort[0], rel=0.0, abs=_GRID_ATOL * LP_INTERVALS)
+    assert warm.key is not None and warm.key[0] == "effort"

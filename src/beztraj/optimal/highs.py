@@ -95,6 +95,41 @@ class WarmStart:
         basis.valid = True
         self.basis, self.key = basis, key
 
+    def derive(
+        self,
+        key: tuple[object, ...],
+        columns: NDArray[np.intp],
+        rows: NDArray[np.intp],
+        negative: NDArray[np.bool_],
+    ) -> None:
+        """Start a model of another layout from the saved basis (HiGHS repairs it).
+
+        Parameters
+        ----------
+        key : tuple
+            The new model's key (as :func:`solve_lp` forms it).
+        columns, rows : ndarray of int, shapes (n_col,), (n_row,)
+            For each new variable and row, the old one whose status it takes.
+        negative : ndarray of bool, shape (n_col,)
+            New variables that are the negative part ``x-`` of their old variable
+            ``x = x+ - x-`` (``x`` in ``[-1, 1]``, ``x+`` taking ``x``'s status): at their
+            upper bound where ``x`` is at its lower one, else at their lower bound.
+        """
+        if self.basis is None or _highs is None:
+            return
+        status = _highs.HighsBasisStatus
+        old_col = np.array([int(x) for x in self.basis.col_status])
+        old_row = np.array([int(x) for x in self.basis.row_status])
+        col = old_col[columns]
+        lower = col == int(status.kLower)
+        col[negative] = np.where(lower[negative], int(status.kUpper), int(status.kLower))
+        basis = _highs.HighsBasis()
+        basis.col_status = [status(int(x)) for x in col]
+        basis.row_status = [status(int(x)) for x in old_row[rows]]
+        basis.valid = True
+        basis.alien = True  # the count of basic entries need not match
+        self.basis, self.key = basis, key
+
 
 @dataclass(frozen=True)
 class LPSolution:

@@ -379,6 +379,8 @@ def grid_lp(
     layout = (objective, order, n, relax_nominal, sizes)
     if warm is not None:
         _extend_warm(warm, layout, row, (n_var, n_ub + n_eq))
+        if objective == "effort" and not band:
+            _effort_warm(warm, layout, n_state, (n_var, n_ub + n_eq))
     result = solve_lp(cost, a_ub, ub, a_eq, np.concatenate(b_eq), lower, upper, warm, layout)
     if result is None:
         return None
@@ -442,6 +444,31 @@ def _extend_warm(
     basic[:n_ub] = True
     old_rows = np.concatenate(ub_rows + eq_rows)
     warm.extend((*layout, *shape), np.concatenate(columns), old_rows, shape, basic)
+
+
+def _effort_warm(
+    warm: WarmStart, layout: tuple[Any, ...], n_state: int, shape: tuple[int, int]
+) -> None:
+    """Start the least-effort LP (nominal modes only) from the phase-1 LP's basis.
+
+    The phase-1 LP at a duration near: the states and the control ``u`` keep their
+    status (``u`` as its positive part ``u+``), its negative part ``u-`` enters at a
+    bound, the relaxation's variables and rows are left out (the equality rows are
+    the same, in the same order).
+    """
+    phase1 = ("excess", *layout[1:3], True, layout[4])
+    if warm.key is None or warm.key[:-2] != phase1:
+        return
+    n, old_rows = layout[2], warm.key[-1]
+    if not isinstance(old_rows, int) or old_rows < shape[1]:
+        return
+    n_ub_old = old_rows - shape[1]  # the relaxation's rows, before the equalities
+    ctrl = n_state + np.arange(n)
+    columns = np.concatenate([np.arange(n_state + n), ctrl])
+    negative = np.zeros(shape[0], dtype=bool)
+    negative[n_state + n :] = True
+    rows = n_ub_old + np.arange(shape[1])
+    warm.derive((*layout, *shape), columns, rows, negative)
 
 
 def _secant_root(points: list[tuple[float, float]], nominal_only: bool) -> float | None:

@@ -300,8 +300,10 @@ def _grid_solution(
     lower: float,
     upper: float,
     duration: float | None,
-) -> tuple[Profile | None, GridProfile, list[ModeRows]] | None:
+) -> tuple[Profile | None, GridProfile, list[ModeRows], WarmStart] | None:
     """Step 2: the LP (bisected unless ``duration``), its grid profile made exact.
+
+    Also returns the last LP's basis, where the structure LP starts.
 
     A band is certified over the whole band; when that fails, the worst frequencies
     of the dense set join the LP and the bisection resumes above the last
@@ -326,11 +328,11 @@ def _grid_solution(
                 return None
             grid = found
         if all(m.is_nominal for m in modes):
-            return None, grid, rows
+            return None, grid, rows, warm
         profile = exact_grid_profile(grid, distance, limits, rows, a_max)
         excess = _band_excess(profile, modes, a_max)
         if not any(x.size for x in excess):
-            return profile, grid, rows
+            return profile, grid, rows, warm
         rows = _add_worst(rows, profile, modes, excess, a_max)
         lower = max(lower, grid.duration * (1.0 - 2.0 * _BISECTION_RTOL))
         for step in _EXCHANGE_STEPS:
@@ -350,8 +352,12 @@ def _switch_time_solution(
     grid: GridProfile,
     rows: list[ModeRows],
     duration: float | None,
+    warm: WarmStart | None = None,
 ) -> Profile | None:
-    """Step 3: the structure of the LP near its optimum, exact switch times (with exchange)."""
+    """Step 3: the structure of the LP near its optimum, exact switch times (with exchange).
+
+    The structure LP starts from ``warm`` (the duration search's last basis).
+    """
     a_max = limits[1]
     control_limit = limits[-1]
     if duration is None:
@@ -362,6 +368,7 @@ def _switch_time_solution(
             grid.duration * (1.0 + _STRUCTURE_SLACK),
             LP_INTERVALS,
             "effort",
+            warm,
         )
         grid = near if near is not None else grid
     structure = levels_from_grid(grid, control_limit)
@@ -520,11 +527,11 @@ def _solve(
         except (ArithmeticError, np.linalg.LinAlgError, ValueError):
             found = None
     if found is not None:
-        grid_profile, grid, rows = found
+        grid_profile, grid, rows, warm = found
         exact = None
         if RECOVER_SWITCH_TIMES and not has_band:
             try:
-                exact = _switch_time_solution(distance, limits, modes, grid, rows, duration)
+                exact = _switch_time_solution(distance, limits, modes, grid, rows, duration, warm)
             except (ArithmeticError, np.linalg.LinAlgError, ValueError):
                 exact = None
             if exact is not None and not _certified(exact, distance, limits, modes, duration):
