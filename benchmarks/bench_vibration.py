@@ -33,7 +33,7 @@ import ruckig
 from _common import machine, median_time
 
 from beztraj.modes import Mode
-from beztraj.optimal.lp import minimal_grid_duration
+from beztraj.optimal.grid_search import minimal_grid_duration
 from beztraj.optimal.residual import residual_amplitude
 from beztraj.optimal.seven_segment import seven_segment
 from beztraj.optimal.shaped import convolve_impulses, zv_impulses

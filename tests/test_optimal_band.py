@@ -93,3 +93,19 @@ def test_table4_band_solution_is_certified_over_the_whole_band():
     assert cert.certified and cert.upper <= bound
     dense = _dense_residual((seg.h, seg.jerk0, seg.snap), low, high, 400001, XI)
     assert dense.max() <= cert.upper
+
+
+def test_certificate_remembers_only_the_same_question():
+    """The last certificate is reused only for the same profile and band arguments."""
+    profile = seven_segment(D, V, A, J)
+    args = (0.9 * WN, 1.1 * WN, XI)
+    bound = 2e-6  # the 7-segment leaves 15 um at 0.9 wn: not certified
+    first = band_certificate(*profile, *args, bound, 1001, 1e-9)
+    assert not first.certified
+    assert band_certificate(*profile, *args, bound, 1001, 1e-9) is first
+    loose = band_certificate(*profile, *args, 1.0, 1001, 1e-9)  # another bound
+    assert loose.certified and loose is not first
+    moved = (profile[0] * (1.0 + 1e-15), *profile[1:])  # another profile
+    assert band_certificate(*moved, *args, 1.0, 1001, 1e-9) is not loose
+    with pytest.raises(ValueError):
+        first.excess[0] = 0.0  # frozen: a caller cannot change the kept answer

@@ -17,7 +17,8 @@ import pytest
 from scipy.optimize import minimize
 
 from beztraj.modes import Mode
-from beztraj.optimal.lp import NOMINAL_EXCESS_TOL, grid_lp, minimal_grid_duration
+from beztraj.optimal.grid_search import minimal_grid_duration
+from beztraj.optimal.lp import NOMINAL_EXCESS_TOL, grid_lp
 from beztraj.optimal.recovery import (
     _SLP_EARLY_STOP,
     Structure,

@@ -88,6 +88,10 @@ class BandCertificate:
         return self.excess.size == 0
 
 
+#: The last ``(arguments, certificate)`` of :func:`band_certificate`.
+_LAST: list[tuple[tuple[object, ...], BandCertificate]] = []
+
+
 def _weight_max(s0: FloatArray, s1: FloatArray, c: float) -> FloatArray:
     """``max s^2 e^{-c s}`` over ``[s0, s1]`` (increasing up to ``s = 2 / c``)."""
     if c <= 0.0:
@@ -188,6 +192,30 @@ def band_certificate(
     length = np.asarray(h, dtype=np.float64)
     j0 = np.asarray(jerk0, dtype=np.float64)
     s = np.asarray(snap, dtype=np.float64)
+    # The last answer is kept (frozen): the planner certifies a grid profile when it
+    # finds it and again as its result.
+    key: tuple[object, ...] = (length.tobytes(), j0.tobytes(), s.tobytes())
+    key += (low, high, damping_ratio, bound, points, rtol)
+    if _LAST and _LAST[0][0] == key:
+        return _LAST[0][1]
+    cert = _certify(length, j0, s, low, high, damping_ratio, bound, points, rtol)
+    cert.excess.flags.writeable = False
+    _LAST[:] = [(key, cert)]
+    return cert
+
+
+def _certify(
+    length: FloatArray,
+    j0: FloatArray,
+    s: FloatArray,
+    low: float,
+    high: float,
+    damping_ratio: float,
+    bound: float,
+    points: int,
+    rtol: float,
+) -> BandCertificate:
+    """:func:`band_certificate` (uncached)."""
     xi = float(damping_ratio)
     root = math.sqrt(1.0 - xi * xi)
     m2 = curvature_bound(length, j0, s, xi * low)

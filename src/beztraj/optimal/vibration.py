@@ -42,14 +42,9 @@ from numpy.typing import NDArray
 
 from beztraj.modes import Mode
 from beztraj.optimal.band import band_certificate
+from beztraj.optimal.grid_search import grid_feasible, minimal_grid_duration
 from beztraj.optimal.highs import WarmStart
-from beztraj.optimal.lp import (
-    GridProfile,
-    ModeRows,
-    grid_feasible,
-    grid_lp,
-    minimal_grid_duration,
-)
+from beztraj.optimal.lp import GridProfile, ModeRows, grid_lp
 from beztraj.optimal.recovery import (
     EQUALITY_RTOL,
     Structure,
@@ -301,9 +296,7 @@ def _grid_solution(
     upper: float,
     duration: float | None,
 ) -> tuple[Profile | None, GridProfile, list[ModeRows], WarmStart] | None:
-    """Step 2: the LP (bisected unless ``duration``), its grid profile made exact.
-
-    Also returns the last LP's basis, where the structure LP starts.
+    """Step 2: the LP (bisected unless ``duration``), its grid profile made exact, its basis.
 
     A band is certified over the whole band; when that fails, the worst frequencies
     of the dense set join the LP and the bisection resumes above the last
@@ -354,10 +347,7 @@ def _switch_time_solution(
     duration: float | None,
     warm: WarmStart | None = None,
 ) -> Profile | None:
-    """Step 3: the structure of the LP near its optimum, exact switch times (with exchange).
-
-    The structure LP starts from ``warm`` (the duration search's last basis).
-    """
+    """Step 3: the LP's structure near its optimum (from ``warm``), exact switch times."""
     a_max = limits[1]
     control_limit = limits[-1]
     if duration is None:
