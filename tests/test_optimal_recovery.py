@@ -165,3 +165,26 @@ def test_table4_nominal_plan_is_the_kkt_optimum():
     # The sequential LP alone stopped at 0.9269054929 s; the local optimum of the same
     # structure is 0.9269034707 s.
     assert sol.segments.duration <= 0.92690348
+
+
+@pytest.mark.parametrize("order", [3, 4])
+def test_batched_jacobians_equal_single_evaluations(order):
+    """SwitchProgram.jacobians (the curvature's batch) is, bit for bit, the stack of
+    single evaluations; a nominal mode, a band and a fixed duration included."""
+    h, j0, _ = seven_segment(0.8, 1.24, 6.0, 80.0)
+    keep = h > 0.0
+    h, j0 = h[keep], j0[keep]
+    limits = (1.24, 6.0, 80.0) if order == 3 else (1.24, 6.0, 80.0, 5287.0)
+    levels = j0 / 80.0 if order == 3 else np.repeat(np.sign(j0), 2) * np.tile([1.0, -1.0], h.size)
+    if order == 4:
+        h = np.repeat(h / 2.0, 2)
+    rows = _mode_rows([Mode(150.8, 0.03), Mode(90.0, 0.02, 0.1)], 6.0, 5)
+    program = SwitchProgram(levels, order, limits, 0.8, tuple(rows), 6.0, float(np.sum(h)), 1.0)
+    rng = np.random.default_rng(3)
+    x0 = h / np.sum(h)
+    xs = x0 * (1.0 + 0.05 * rng.normal(size=(6, x0.size)))
+    xs[2, 1] = 0.0  # a dead segment
+    batch = program.jacobians(xs)
+    for x, jac in zip(xs, batch, strict=True):
+        single = np.concatenate([program.equality_jacobian(x), program.inequality_jacobian(x)])
+        assert np.array_equal(jac, single)

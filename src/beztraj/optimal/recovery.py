@@ -524,16 +524,17 @@ def _curvature(problem: SwitchProgram, x: FloatArray) -> FloatArray:
     """Second derivatives of every constraint at ``x``, shape (m_e + m_i, n, n).
 
     Differences of the exact Jacobians (equalities, then inequalities) along each
-    live coordinate, step :data:`_KKT_FD_STEP`; zero for the dead ones. Entry
-    ``[i, :, k]`` is ``d grad c_i / d x_k``.
+    live coordinate, step :data:`_KKT_FD_STEP`, evaluated together; zero for the dead
+    ones. Entry ``[i, :, k]`` is ``d grad c_i / d x_k``.
     """
-    base = np.concatenate([problem.equality_jacobian(x), problem.inequality_jacobian(x)])
-    out = np.zeros((base.shape[0], x.size, x.size))
-    for k in np.nonzero(x > 0.0)[0]:
-        moved = x.copy()
-        moved[k] += _KKT_FD_STEP
-        jac = np.concatenate([problem.equality_jacobian(moved), problem.inequality_jacobian(moved)])
-        out[:, :, k] = (jac - base) / _KKT_FD_STEP
+    live = np.nonzero(x > 0.0)[0]
+    moved = np.repeat(x[None, :], live.size + 1, axis=0)
+    moved[1 + np.arange(live.size), live] += _KKT_FD_STEP
+    jac = np.concatenate(
+        [problem.jacobians(part) for part in np.array_split(moved, 1 + x.size // 32)]
+    )
+    out = np.zeros((jac.shape[1], x.size, x.size))
+    out[:, :, live] = np.moveaxis((jac[1:] - jac[0]) / _KKT_FD_STEP, 0, -1)
     return out
 
 

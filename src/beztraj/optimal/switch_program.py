@@ -110,30 +110,48 @@ class SwitchProgram:
         self._update(x)
         return self._ineq[1]
 
+    def jacobians(self, xs: FloatArray) -> FloatArray:
+        """The equalities' and inequalities' Jacobians at each row of ``xs``, stacked.
+
+        Shape (k, m_e + m_i, n) for ``xs`` of shape (k, n): one vectorized evaluation
+        (the constraints' second derivatives difference ``k = n`` of them).
+        """
+        (_, eq_jac), (_, in_jac) = self._evaluate(np.atleast_2d(np.asarray(xs, dtype=np.float64)))
+        out: FloatArray = np.concatenate([eq_jac, in_jac], axis=-2)
+        return out
+
     def _update(self, x: FloatArray) -> None:
         key = np.asarray(x, dtype=np.float64).tobytes()
         if key == self._key:
             return
         self._key = key
+        eq, ineq = self._evaluate(np.asarray(x, dtype=np.float64)[None, :])
+        self._eq = (eq[0][0], eq[1][0])
+        self._ineq = (ineq[0][0], ineq[1][0])
+
+    def _evaluate(
+        self, xs: FloatArray
+    ) -> tuple[tuple[FloatArray, FloatArray], tuple[FloatArray, FloatArray]]:
+        """Values (k, m) and Jacobians (k, m, n) of the equalities and inequalities at ``xs``."""
         order = self.order
-        h, j0, snap = self.segments(np.asarray(x, dtype=np.float64))
-        n = h.size
+        h, j0, snap = self.segments(xs)  # (k, n) each
+        k_pts, n = h.shape
         p, v, a, j = knot_states(h, j0, snap)
         t = knot_times(h)
         ctrl = self.levels * self.control_limit
-        states = np.stack([p, v, a, j][:order])  # (order, n + 1)
+        states = np.stack([p, v, a, j][:order], axis=1)  # (k, order, n + 1)
         # D_f(i): rate of x^(f) at the end of segment i.
-        rates = np.empty((order, n))
-        rates[: order - 1] = states[1:, 1:]
-        rates[order - 1] = ctrl
-        tau = t[:, None] - t[None, 1:]  # (n + 1, n)
+        rates = np.empty((k_pts, order, n))
+        rates[:, : order - 1] = states[:, 1:, 1:]
+        rates[:, order - 1] = ctrl
+        tau = t[:, :, None] - t[:, None, 1:]  # (k, n + 1, n)
         later = np.arange(n)[None, :] < np.arange(n + 1)[:, None]
         tau = np.where(later, tau, 0.0)
-        d_states = np.zeros((order, n + 1, n))
+        d_states = np.zeros((k_pts, order, n + 1, n))
         for e in range(order):
             for f in range(e, order):
-                d_states[e] += rates[f][None, :] * tau ** (f - e) / math.factorial(f - e)
-            d_states[e] *= later
+                d_states[:, e] += rates[:, f, None, :] * tau ** (f - e) / math.factorial(f - e)
+            d_states[:, e] *= later
         d_states *= self.scale_t
         # Equalities: end state, nominal modes, duration.
         eq_vals: list[FloatArray] = []
@@ -141,25 +159,25 @@ class SwitchProgram:
         scales = (self.distance, *self.limits[: order - 1])
         for e in range(order):
             target = 1.0 if e == 0 else 0.0
-            eq_vals.append(np.array([states[e, -1] / scales[e] - target]))
-            eq_jacs.append(d_states[e, -1][None, :] / scales[e])
+            eq_vals.append(states[:, e, -1:] / scales[e] - target)
+            eq_jacs.append(d_states[:, e, -1][:, None, :] / scales[e])
         # Inequalities: knots and interior extrema, as 1 - (x / X)^2 >= 0.
         in_vals: list[FloatArray] = []
         in_jacs: list[FloatArray] = []
         for e in range(1, order):
             limit = self.limits[e - 1]
-            in_vals.append(1.0 - (states[e] / limit) ** 2)
-            in_jacs.append(-2.0 * states[e][:, None] / limit**2 * d_states[e])
+            in_vals.append(1.0 - (states[:, e] / limit) ** 2)
+            in_jacs.append(-2.0 * states[:, e, :, None] / limit**2 * d_states[:, e])
+        diagonal = np.arange(n)
         for d, tau_star in self._interior(states, ctrl, h):
             val, grad = self._taylor(d, tau_star, states, d_states, ctrl)
             # A root beyond the segment is clipped to its end: the knot value, which
             # also moves with the segment's own length.
             at_end = (tau_star >= h) & (h > 0.0)
-            k = np.nonzero(at_end)[0]
-            grad[k, k] += rates[d, k] * self.scale_t
+            grad[:, diagonal, diagonal] += np.where(at_end, rates[:, d] * self.scale_t, 0.0)
             limit = self.limits[d - 1]
             in_vals.append(1.0 - (val / limit) ** 2)
-            in_jacs.append(-2.0 * val[:, None] / limit**2 * grad)
+            in_jacs.append(-2.0 * val[..., None] / limit**2 * grad)
         for c in self.constraints:
             z, dz = self._modal(c.poles, h, j0, snap, t, states, rates)
             if c.bound is None:
@@ -175,12 +193,14 @@ class SwitchProgram:
                 size = np.abs(z)
                 unit = np.where(size > 0.0, np.conj(z) / np.where(size > 0.0, size, 1.0), 0.0)
                 in_vals.append(1.0 - size / radius)
-                in_jacs.append(-(unit[:, None] * dz).real / radius[:, None])
+                in_jacs.append(-(unit[..., None] * dz).real / radius[:, None])
         if self.duration is not None:
-            eq_vals.append(np.array([float(np.sum(h)) / self.duration - 1.0]))
-            eq_jacs.append(np.full((1, n), self.scale_t / self.duration))
-        self._eq = (np.concatenate(eq_vals), np.concatenate(eq_jacs, axis=0))
-        self._ineq = (np.concatenate(in_vals), np.concatenate(in_jacs, axis=0))
+            eq_vals.append(np.sum(h, axis=-1, keepdims=True) / self.duration - 1.0)
+            eq_jacs.append(np.full((k_pts, 1, n), self.scale_t / self.duration))
+        return (
+            (np.concatenate(eq_vals, axis=-1), np.concatenate(eq_jacs, axis=-2)),
+            (np.concatenate(in_vals, axis=-1), np.concatenate(in_jacs, axis=-2)),
+        )
 
     def _interior(
         self, states: FloatArray, ctrl: FloatArray, h: FloatArray
@@ -189,12 +209,12 @@ class SwitchProgram:
         order = self.order
         out = []
         if order == 3:
-            ak = states[2, :-1]
+            ak = states[:, 2, :-1]
             with np.errstate(divide="ignore", invalid="ignore"):
                 root = np.where(ctrl != 0.0, -ak / np.where(ctrl != 0.0, ctrl, 1.0), 0.0)
             out.append((1, np.clip(root, 0.0, h)))
             return out
-        ak, jk = states[2, :-1], states[3, :-1]
+        ak, jk = states[:, 2, :-1], states[:, 3, :-1]
         quad = ctrl != 0.0
         safe = np.where(quad, ctrl, 1.0)
         with np.errstate(divide="ignore", invalid="ignore"):
@@ -217,15 +237,15 @@ class SwitchProgram:
         d_states: FloatArray,
         ctrl: FloatArray,
     ) -> tuple[FloatArray, FloatArray]:
-        """x^(d) at local time ``tau`` of each segment and its gradient (fixed ``tau``)."""
+        """x^(d) at local time ``tau`` (k, n) of each segment and its gradient (fixed ``tau``)."""
         order = self.order
-        n = tau.size
-        val = np.zeros(n)
-        grad = np.zeros((n, n))
+        k_pts, n = tau.shape
+        val = np.zeros((k_pts, n))
+        grad = np.zeros((k_pts, n, n))
         for e in range(d, order):
             w = tau ** (e - d) / math.factorial(e - d)
-            val += states[e, :-1] * w
-            grad += d_states[e, :-1] * w[:, None]
+            val += states[:, e, :-1] * w
+            grad += d_states[:, e, :-1] * w[..., None]
         val += ctrl * tau ** (order - d) / math.factorial(order - d)
         return val, grad
 
@@ -239,19 +259,21 @@ class SwitchProgram:
         states: FloatArray,
         rates: FloatArray,
     ) -> tuple[ComplexArray, ComplexArray]:
-        """z(T) per pole and its gradient in ``x``; shapes (m,) and (m, n)."""
-        n = h.size
-        phi1, phi2 = phi12((lam[:, None] * h[None, :]).astype(np.complex128))
-        pieces = h * (j0 * phi1 + snap * h * phi2)
-        growth = np.exp(lam[:, None] * h[None, :])
-        rate = np.zeros((lam.size, n + 1), dtype=np.complex128)  # I_k = lambda z_k + a_k
+        """z(T) per point and pole and its gradient in ``x``; shapes (k, m) and (k, m, n)."""
+        n = h.shape[-1]
+        seg = h[:, None, :]
+        x = (lam[None, :, None] * seg).astype(np.complex128)
+        phi1, phi2 = phi12(x)
+        pieces = seg * (j0[:, None, :] * phi1 + snap[:, None, :] * seg * phi2)
+        growth = np.exp(x)
+        rate = np.zeros(x.shape[:-1] + (n + 1,), dtype=np.complex128)  # I = lambda z + a
         for k in range(n):
-            rate[:, k + 1] = growth[:, k] * rate[:, k] + pieces[:, k]
-        z = (rate[:, -1] - states[2, -1]) / lam
-        rest = t[-1] - t[1:]
-        x = lam[:, None] * rest[None, :]
+            rate[..., k + 1] = growth[..., k] * rate[..., k] + pieces[..., k]
+        z = (rate[..., -1] - states[:, 2, -1:]) / lam
+        rest = (t[:, -1:] - t[:, 1:])[:, None, :]
+        x = lam[None, :, None] * rest
         q1, q2 = phi12(x.astype(np.complex128))
-        dz = np.exp(x) * rate[:, 1:] + rates[2] * rest * q1
+        dz = np.exp(x) * rate[..., 1:] + rates[:, 2, None, :] * rest * q1
         if self.order == 4:
-            dz = dz + rates[3] * rest**2 * q2
+            dz = dz + rates[:, 3, None, :] * rest**2 * q2
         return z, dz * self.scale_t
