@@ -42,7 +42,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from beztraj.optimal.highs import WarmStart, solve_lp
+from beztraj.optimal.highs import solve_lp
 from beztraj.optimal.lp import GridProfile, ModeRows
 from beztraj.optimal.residual import modal_end_state
 from beztraj.optimal.segments import knot_states
@@ -350,18 +350,18 @@ def _sequential_lp(
 ) -> tuple[FloatArray, float, int]:
     """Sequential linear programming with a trust region and an exact L1 penalty.
 
-    Each step solves, with HiGHS, the linearized problem in the step ``d``: minimize
-    ``sum(d) + mu (|e| + g-)`` subject to ``E + J_E d = e``, ``G + J_G d >= -g-``,
-    ``|d| <= radius``, ``x + d >= 0`` (rows that cannot become active inside the trust
-    region are left out). A step is accepted when the merit ``sum(x) + mu * violation``
-    falls by at least a tenth of the predicted decrease (a rejected step is first corrected
-    by one least-norm Newton step onto the equalities, which removes most of the curvature
-    error); the radius doubles after a step that gets three quarters of the predicted
-    decrease and shrinks after a bad one (each LP starts from the basis of the last one on
-    the same rows). It stops when the predicted decrease is below ``1e-7`` relative (HiGHS's
+    Each step solves, with HiGHS, the linearized problem in the step ``d``:
+    minimize ``sum(d) + mu (|e| + g-)`` subject to ``E + J_E d = e``,
+    ``G + J_G d >= -g-``, ``|d| <= radius``, ``x + d >= 0`` (rows that cannot become
+    active inside the trust region are left out). A step is accepted when the merit
+    ``sum(x) + mu * violation`` falls by at least a tenth of the predicted decrease
+    (a rejected step is first corrected by one least-norm Newton step onto the
+    equalities, which removes most of the curvature error); the radius doubles after
+    a step that gets three quarters of the predicted decrease and shrinks after a bad
+    one. It stops when the predicted decrease is below ``1e-7`` relative (HiGHS's
     tolerance makes smaller steps noise) or the radius below ``1e-7``. The optimum of a
-    time-optimal structure is a vertex (as many active constraints as segments), where these
-    steps converge fast; the Newton polish then finishes the active set.
+    time-optimal structure is a vertex (as many active constraints as segments), where
+    these steps converge fast; the Newton polish then finishes the active set.
 
     ``radius``, ``iterations`` and ``stop`` (the relative predicted decrease) let a
     run that stopped early resume on the same path: it returns the iterate, the
@@ -371,7 +371,6 @@ def _sequential_lp(
     n = x0.size
     weight = 1.0 if minimize_time else 0.0
     x = np.maximum(x0, 0.0)
-    warm = WarmStart()  # each step's LP starts from the last one's basis (same rows)
     merit = weight * float(np.sum(x)) + _SLP_PENALTY * _violation(problem, x)
     while iterations > 0:
         iterations -= 1
@@ -383,11 +382,12 @@ def _sequential_lp(
         # Variables: d (n), e+ (m_e), e- (m_e), g- (m_i).
         cost = np.concatenate([np.full(n, weight), np.full(2 * m_e + m_i, _SLP_PENALTY)])
         # Dense: the program is small, and building sparse blocks costs more than it saves.
-        a_eq = np.hstack([je, -np.eye(m_e), np.eye(m_e), np.zeros((m_e, m_i))])
+        eye_e = np.eye(m_e)
+        a_eq = np.hstack([je, -eye_e, eye_e, np.zeros((m_e, m_i))])
         a_ub = np.hstack([-jg, np.zeros((m_i, 2 * m_e)), -np.eye(m_i)])
         lower = np.concatenate([np.maximum(-radius, -x), np.zeros(2 * m_e + m_i)])
         upper = np.concatenate([np.full(n, radius), np.full(2 * m_e + m_i, np.inf)])
-        res = solve_lp(cost, a_ub, g, a_eq, -e, lower, upper, warm, ("slp", near.tobytes()))
+        res = solve_lp(cost, a_ub if m_i else None, g if m_i else None, a_eq, -e, lower, upper)
         if res is None:
             radius *= 0.25
             if radius < _SLP_MIN_RADIUS:
@@ -523,9 +523,9 @@ def _kkt_point(problem: SwitchProgram, x: FloatArray) -> FloatArray | None:
 def _curvature(problem: SwitchProgram, x: FloatArray) -> FloatArray:
     """Second derivatives of every constraint at ``x``, shape (m_e + m_i, n, n).
 
-    Differences of the exact Jacobians (equalities, then inequalities) along each live
-    coordinate, step :data:`_KKT_FD_STEP`, in one batch; zero for the dead ones.
-    Entry ``[i, :, k]`` is ``d grad c_i / d x_k``.
+    Differences of the exact Jacobians (equalities, then inequalities) along each
+    live coordinate, step :data:`_KKT_FD_STEP`, evaluated together; zero for the dead
+    ones. Entry ``[i, :, k]`` is ``d grad c_i / d x_k``.
     """
     live = np.nonzero(x > 0.0)[0]
     moved = np.repeat(x[None, :], live.size + 1, axis=0)
