@@ -179,6 +179,15 @@ def solve_lp(
     Returns
     -------
     LPSolution or None
+
+    Examples
+    --------
+    Minimize ``x0 + x1`` with ``x0 + 2 x1 = 2`` and ``0 <= x <= 10``:
+
+    >>> sol = solve_lp(np.ones(2), None, None, np.array([[1.0, 2.0]]), np.array([2.0]),
+    ...                np.zeros(2), np.full(2, 10.0))
+    >>> sol.x.round(12).tolist(), round(sol.fun, 12)
+    ([0.0, 1.0], 1.0)
     """
     n = cost.size
     bub = np.zeros(0) if b_ub is None else np.asarray(b_ub, dtype=np.float64)
