@@ -252,3 +252,30 @@ def test_stacked_shapers_stay_exact():
         last = now
         p, v, a, _ = knot_states(*profile)
         assert abs(p[-1] - 0.5) <= 1e-12 and abs(v[-1]) <= 1e-12 and abs(a[-1]) <= 1e-11
+
+
+@pytest.mark.parametrize("uniform", [True, False])
+@pytest.mark.parametrize("with_snap", [True, False])
+def test_modal_end_state_matches_the_direct_sum(uniform, with_snap):
+    """The closed form's recurrence (a batch, one length or many, with and without snap)
+    against the direct sum of its pieces, each with its own exponential."""
+    from beztraj.modal import phi12
+    from beztraj.optimal.residual import modal_end_state, poles
+    from beztraj.optimal.segments import knot_states, knot_times
+
+    rng = np.random.default_rng(5)
+    shape = (3, 40)
+    h = np.full(shape, 0.02) if uniform else rng.uniform(0.0, 0.04, shape)
+    j0 = rng.uniform(-80.0, 80.0, shape)
+    s = rng.uniform(-4000.0, 4000.0, shape) if with_snap else np.zeros(shape)
+    lam = poles(np.linspace(120.0, 180.0, 7), 0.03)
+    got = modal_end_state(h, j0, s, lam)
+    t = knot_times(h)
+    a_end = knot_states(h, j0, s)[2][..., -1]
+    x = lam[:, None, None] * h[None]  # (m, batch, n)
+    phi1, phi2 = phi12(x.astype(np.complex128))
+    decay = np.exp(lam[:, None, None] * (t[None, :, -1:] - t[None, :, 1:]))
+    integral = np.sum(decay * h * (j0 * phi1 + s * h * phi2), axis=-1)  # (m, batch)
+    want = ((integral - a_end) / lam[:, None]).T
+    scale = np.max(np.abs(want))
+    assert np.max(np.abs(got - want)) <= 1e-12 * scale

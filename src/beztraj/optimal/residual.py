@@ -103,11 +103,18 @@ def modal_end_state(
         return out
 
     phi1, phi2, growth = gather(phi1_u), gather(phi2_u), gather(growth_u)
-    pieces = seg * (j0[..., None, :] * phi1 + s[..., None, :] * seg * phi2)
-    # I_{k+1} = e^{lambda h_k} I_k + piece_k: the integral of e^{lambda (t - tau)} j.
-    total = np.zeros(pieces.shape[:-1], dtype=np.complex128)
+    jerk, ramp = j0[..., None, :], s[..., None, :]
+    ramps = bool(np.any(s))  # else the snap terms are zeros
+    # I_{k+1} = e^{lambda h_k} I_k + piece_k: the integral of e^{lambda (t - tau)} j,
+    # piece_k = h_k (j0_k phi_1 + s_k h_k phi_2) formed in the loop (the array of all
+    # pieces, frequencies x segments, cost five times the loop on a 200-interval grid).
+    total = np.zeros(np.broadcast_shapes(seg.shape[:-1], phi1.shape[:-1]), dtype=np.complex128)
     for k in range(length.shape[-1]):
-        total = growth[..., min(k, growth.shape[-1] - 1)] * total + pieces[..., k]
+        c = min(k, growth.shape[-1] - 1)
+        piece = jerk[..., k] * phi1[..., c]
+        if ramps:
+            piece = piece + ramp[..., k] * seg[..., k] * phi2[..., c]
+        total = growth[..., c] * total + seg[..., k] * piece
     out: ComplexArray = (total - acc[..., -1:]) / lam
     return out
 
