@@ -45,7 +45,8 @@ def test_solve_lp_matches_linprog(seed: int) -> None:
         method="highs",
     )
     assert ref.status == 0
-    for a_in, e_in in ((a_ub, a_eq), (sp.csr_array(a_ub), sp.csr_array(a_eq))):
+    stacked = sp.csc_array(np.vstack([a_ub, a_eq]))  # solve_lp's stacked form
+    for a_in, e_in in ((a_ub, a_eq), (sp.csr_array(a_ub), sp.csr_array(a_eq)), (stacked, None)):
         got = solve_lp(cost, a_in, b_ub, e_in, b_eq, lo, hi)
         assert got is not None
         assert got.fun == pytest.approx(ref.fun, rel=_OBJ_RTOL, abs=1e-12)

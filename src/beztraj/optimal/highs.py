@@ -165,7 +165,9 @@ def solve_lp(
     cost : ndarray, shape (n,)
         ``c``.
     a_ub, a_eq : array_like or sparse array, shape (m_ub, n), (m_eq, n), or None
-        Constraint matrices (dense or scipy.sparse).
+        Constraint matrices (dense or scipy.sparse). Stacked form: ``a_eq`` None
+        with ``b_eq`` given, and ``a_ub`` both blocks, shape (m_ub + m_eq, n), the
+        inequality rows first (one sparse conversion instead of three).
     b_ub, b_eq : ndarray, shape (m_ub,), (m_eq,), or None
         Right-hand sides (``None`` with a ``None`` matrix).
     lower, upper : ndarray, shape (n,)
@@ -193,7 +195,9 @@ def solve_lp(
     bub = np.zeros(0) if b_ub is None else np.asarray(b_ub, dtype=np.float64)
     beq = np.zeros(0) if b_eq is None else np.asarray(b_eq, dtype=np.float64)
     blocks = [m for m, b in ((a_ub, bub), (a_eq, beq)) if b.size]
-    if not blocks:
+    if a_eq is None and beq.size:  # the stacked form
+        a = sp.csc_array(a_ub)
+    elif not blocks:
         a = sp.csc_array((0, n))
     elif any(sp.issparse(m) for m in blocks):
         a = sp.vstack(blocks, format="csc")

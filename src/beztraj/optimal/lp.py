@@ -301,7 +301,6 @@ def grid_lp(
         eq_rows = np.concatenate([eq_rows, *dense_rows])
         eq_cols = np.concatenate([eq_cols, *dense_cols])
         eq_vals = np.concatenate([eq_vals, *dense_vals])
-    a_eq = sp.csr_array((eq_vals, (eq_rows, eq_cols)), shape=(n_eq, n_var))
     cost = np.zeros(n_var)
     if objective == "time":
         # The sum of the knot positions: step i counts at the n - i knots after it.
@@ -315,7 +314,10 @@ def grid_lp(
         # time of |u| <= t as 2 n rows). Their sum is |u| at the optimum.
         cost[ctrl0 + idx] = 1.0 / n
         cost[n_base + n_aux + idx] = 1.0 / n
-        a_eq = sp.hstack([a_eq[:, : n_base + n_aux], -a_eq[:, ctrl0 : ctrl0 + n]]).tocsr()
+        part = (eq_cols >= ctrl0) & (eq_cols < ctrl0 + n)
+        eq_rows = np.concatenate([eq_rows, eq_rows[part]])
+        eq_cols = np.concatenate([eq_cols, eq_cols[part] - ctrl0 + n_base + n_aux])
+        eq_vals = np.concatenate([eq_vals, -eq_vals[part]])
     elif objective == "velocity":
         w = n_var - 1
         cost[w] = 1.0
@@ -355,14 +357,12 @@ def grid_lp(
     if objective == "effort":
         lower[ctrl0 : ctrl0 + n] = 0.0
         lower[n_base + n_aux :], upper[n_base + n_aux :] = 0.0, 1.0
-    a_ub = None
-    ub = None
-    if ub_parts:
-        r_all = np.concatenate([p[0] for p in ub_parts]).astype(np.intp)
-        c_all = np.concatenate([p[1] for p in ub_parts]).astype(np.intp)
-        v_all = np.concatenate([p[2] for p in ub_parts])
-        a_ub = sp.csr_array((v_all, (r_all, c_all)), shape=(n_ub, n_var))
-        ub = np.concatenate(b_ub)
+    # One matrix, the inequality rows first (solve_lp's stacked form).
+    r_all = np.concatenate([*(p[0] for p in ub_parts), eq_rows + n_ub]).astype(np.intp)
+    c_all = np.concatenate([*(p[1] for p in ub_parts), eq_cols]).astype(np.intp)
+    v_all = np.concatenate([*(p[2] for p in ub_parts), eq_vals])
+    matrix = sp.csc_array((v_all, (r_all, c_all)), shape=(n_ub + n_eq, n_var))
+    ub = np.concatenate(b_ub) if b_ub else np.zeros(0)
     # The model's layout: which variables and rows mean what (the warm start's key).
     sizes = tuple((c.bound is not None, c.poles.size) for c in constraints)
     layout = (objective, order, n, relax_nominal, sizes)
@@ -370,7 +370,7 @@ def grid_lp(
         _extend_warm(warm, layout, row, (n_var, n_ub + n_eq))
         if objective == "effort" and not band:
             _effort_warm(warm, layout, n_state, (n_var, n_ub + n_eq))
-    result = solve_lp(cost, a_ub, ub, a_eq, np.concatenate(b_eq), lower, upper, warm, layout)
+    result = solve_lp(cost, matrix, ub, None, np.concatenate(b_eq), lower, upper, warm, layout)
     if result is None:
         return None
     control = np.asarray(result.x[ctrl0 : ctrl0 + n], dtype=np.float64)
