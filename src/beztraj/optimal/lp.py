@@ -207,17 +207,19 @@ def grid_lp(
     b_ub: list[FloatArray] = []
     n_ub = 0
     aux = n_base
-    extra_eq = []  # dense mode rows: (column indices, values)
+    # Dense mode rows, blocks of (columns (c,), values (r, c), aux column per row or -1).
+    extra_eq: list[tuple[NDArray[np.intp], FloatArray, NDArray[np.intp]]] = []
+    theta = 2.0 * np.pi * np.arange(POLYGON_SIDES) / POLYGON_SIDES
+    inscribed = math.cos(math.pi / POLYGON_SIDES)
     for c in constraints:
         lam = c.poles
+        q = lam.size
         x = lam * dt
         phi1, phi2 = phi12(x.astype(np.complex128))
         decay = np.exp(lam[:, None] * dt * (n - 1 - idx)[None, :])
         if order == 3:
-            coef_cols = ctrl0 + idx
-            coef = decay * (dt * phi1)[:, None] * scale[3]
-            col_all = coef_cols
-            coef_all = coef
+            col_all = ctrl0 + idx
+            coef_all = decay * (dt * phi1)[:, None] * scale[3]
         else:
             col_all = np.concatenate([state(3)[:-1], ctrl0 + idx])
             coef_all = np.concatenate(
@@ -228,75 +230,74 @@ def grid_lp(
                 axis=1,
             )
         if c.bound is None:
-            for part in (coef_all.real, coef_all.imag):
-                for k in range(lam.size):
-                    values = part[k] / np.max(np.abs(part[k]))
-                    if not relax_nominal:
-                        extra_eq.append((col_all, values, -1))
-                        continue
-                    # row - aux = 0 and |aux| <= rho.
-                    extra_eq.append((col_all, values, aux))
-                    r_idx = n_ub + np.arange(2)
-                    ub_parts.append(
-                        (
-                            np.r_[r_idx, r_idx].astype(np.float64),
-                            np.array([aux, aux, rho, rho], dtype=np.float64),
-                            np.array([1.0, -1.0, -1.0, -1.0]),
-                        )
-                    )
-                    b_ub.append(np.zeros(2))
-                    n_ub += 2
-                    aux += 1
+            # Real parts' rows, then imaginary parts', each normalized to a largest 1.
+            parts = np.concatenate([coef_all.real, coef_all.imag])
+            values = parts / np.max(np.abs(parts), axis=1, keepdims=True)
+            if not relax_nominal:
+                extra_eq.append((col_all, values, np.full(2 * q, -1)))
+                continue
+            # row - aux = 0 and |aux| <= rho.
+            auxes = aux + np.arange(2 * q)
+            extra_eq.append((col_all, values, auxes))
+            r_idx = n_ub + np.arange(4 * q).reshape(2 * q, 2)
+            ub_parts.append(
+                (
+                    np.concatenate([r_idx.ravel(), r_idx.ravel()]).astype(np.float64),
+                    np.concatenate([np.repeat(auxes, 2), np.full(4 * q, rho)]).astype(np.float64),
+                    np.concatenate([np.tile([1.0, -1.0], 2 * q), np.full(4 * q, -1.0)]),
+                )
+            )
+            b_ub.append(np.zeros(4 * q))
+            n_ub += 4 * q
+            aux += 2 * q
         else:
-            # |lambda z| <= bound * omega_d * |lambda|, with a margin for HiGHS.
+            # |lambda z| <= bound * omega_d * |lambda|, with a margin for HiGHS; the rows
+            # of each frequency's real and imaginary part in turn.
             radius = c.bound * (1.0 - BAND_MARGIN) * np.abs(lam) * lam.imag
-            for k in range(lam.size):
-                for part, shift in ((coef_all.real, 0), (coef_all.imag, 1)):
-                    extra_eq.append((col_all, part[k] / radius[k], aux + 2 * k + shift))
-            theta = 2.0 * np.pi * np.arange(POLYGON_SIDES) / POLYGON_SIDES
-            inscribed = math.cos(math.pi / POLYGON_SIDES)
-            for k in range(lam.size):
-                r_idx = n_ub + np.arange(POLYGON_SIDES)
+            values = np.empty((2 * q, col_all.size))
+            values[0::2] = coef_all.real / radius[:, None]
+            values[1::2] = coef_all.imag / radius[:, None]
+            extra_eq.append((col_all, values, aux + np.arange(2 * q)))
+            # The 16-gon of frequency k: rows n_ub + 16 k + i, on its aux pair.
+            r_idx = n_ub + np.arange(POLYGON_SIDES * q)
+            pair = aux + 2 * np.repeat(np.arange(q), POLYGON_SIDES)
+            ub_parts.append(
+                (
+                    np.concatenate([r_idx, r_idx]).astype(np.float64),
+                    np.concatenate([pair, pair + 1]).astype(np.float64),
+                    np.concatenate([np.tile(np.cos(theta), q), np.tile(np.sin(theta), q)]),
+                )
+            )
+            if phase1:
+                # cos x + sin y - cos(pi / 16) rho <= 0: the polygon scaled by rho.
                 ub_parts.append(
                     (
-                        np.concatenate([r_idx, r_idx]).astype(np.float64),
-                        np.concatenate(
-                            [
-                                np.full(POLYGON_SIDES, aux + 2 * k),
-                                np.full(POLYGON_SIDES, aux + 2 * k + 1),
-                            ]
-                        ).astype(np.float64),
-                        np.concatenate([np.cos(theta), np.sin(theta)]),
+                        r_idx.astype(np.float64),
+                        np.full(r_idx.size, rho, dtype=np.float64),
+                        np.full(r_idx.size, -inscribed),
                     )
                 )
-                if phase1:
-                    # cos x + sin y - cos(pi / 16) rho <= 0: the polygon scaled by rho.
-                    ub_parts.append(
-                        (
-                            r_idx.astype(np.float64),
-                            np.full(POLYGON_SIDES, rho, dtype=np.float64),
-                            np.full(POLYGON_SIDES, -inscribed),
-                        )
-                    )
-                    b_ub.append(np.zeros(POLYGON_SIDES))
-                else:
-                    b_ub.append(np.full(POLYGON_SIDES, inscribed))
-                n_ub += POLYGON_SIDES
-            aux += 2 * lam.size
+                b_ub.append(np.zeros(r_idx.size))
+            else:
+                b_ub.append(np.full(r_idx.size, inscribed))
+            n_ub += r_idx.size
+            aux += 2 * q
     dense_rows = []
     dense_cols = []
     dense_vals = []
-    for k, (col, values, aux_col) in enumerate(extra_eq):
-        r_k = row + k
-        dense_rows.append(np.full(col.size, r_k))
-        dense_cols.append(col)
-        dense_vals.append(values)
-        if aux_col >= 0:
-            dense_rows.append(np.array([r_k]))
-            dense_cols.append(np.array([aux_col]))
-            dense_vals.append(np.array([-1.0]))
-    n_eq = row + len(extra_eq)
-    b_eq.append(np.zeros(len(extra_eq)))
+    n_extra = 0
+    for col, values, aux_cols in extra_eq:
+        r_block = row + n_extra + np.arange(values.shape[0])
+        dense_rows.append(np.repeat(r_block, col.size))
+        dense_cols.append(np.tile(col, values.shape[0]))
+        dense_vals.append(values.ravel())
+        has = aux_cols >= 0
+        dense_rows.append(r_block[has])
+        dense_cols.append(aux_cols[has])
+        dense_vals.append(np.full(int(np.sum(has)), -1.0))
+        n_extra += values.shape[0]
+    n_eq = row + n_extra
+    b_eq.append(np.zeros(n_extra))
     if dense_rows:
         eq_rows = np.concatenate([eq_rows, *dense_rows])
         eq_cols = np.concatenate([eq_cols, *dense_cols])
