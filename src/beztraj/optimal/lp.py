@@ -239,10 +239,10 @@ def grid_lp(
             # row - aux = 0 and |aux| <= rho.
             auxes = aux + np.arange(2 * q)
             extra_eq.append((col_all, values, auxes))
-            r_idx = n_ub + np.arange(4 * q).reshape(2 * q, 2)
+            pairs = n_ub + np.arange(4 * q)  # two rows per aux
             ub_parts.append(
                 (
-                    np.concatenate([r_idx.ravel(), r_idx.ravel()]).astype(np.float64),
+                    np.concatenate([pairs, pairs]).astype(np.float64),
                     np.concatenate([np.repeat(auxes, 2), np.full(4 * q, rho)]).astype(np.float64),
                     np.concatenate([np.tile([1.0, -1.0], 2 * q), np.full(4 * q, -1.0)]),
                 )
