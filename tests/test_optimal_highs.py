@@ -110,3 +110,22 @@ def test_warm_start_across_layouts() -> None:
     effort = [float(np.sum(np.abs(g.control))) for g in (cold, hot)]
     assert effort[1] == pytest.approx(effort[0], rel=0.0, abs=_GRID_ATOL * LP_INTERVALS)
     assert warm.key is not None and warm.key[0] == "effort"
+
+
+def test_fallback_without_the_direct_binding(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Without scipy's private HiGHS module the same optima come from linprog."""
+    import beztraj.optimal.highs as highs
+
+    cost, a_ub, b_ub, a_eq, b_eq, lo, hi = _random_lp(np.random.default_rng(7))
+    direct = solve_lp(cost, a_ub, b_ub, a_eq, b_eq, lo, hi)
+    distance, limits = 0.8, (1.24, 6.0, 80.0)
+    rows = _mode_rows([Mode(150.8, 0.03, 0.1)], limits[1], BAND_POINTS)
+    grid = grid_lp(distance, limits, rows, 0.9401, LP_INTERVALS, "excess", WarmStart())
+    monkeypatch.setattr(highs, "_highs", None)
+    fallback = solve_lp(cost, a_ub, b_ub, a_eq, b_eq, lo, hi, WarmStart())
+    assert direct is not None and fallback is not None
+    assert fallback.fun == pytest.approx(direct.fun, rel=_OBJ_RTOL, abs=1e-12)
+    warm = WarmStart()
+    slow = grid_lp(distance, limits, rows, 0.9401, LP_INTERVALS, "excess", warm)
+    assert grid is not None and slow is not None and warm.basis is None
+    assert slow.excess == pytest.approx(grid.excess, rel=0.0, abs=_GRID_ATOL)

@@ -203,7 +203,7 @@ def solve_lp(
         a = sp.vstack(blocks, format="csc")
     else:
         a = sp.csc_array(np.vstack(blocks))
-    if _highs is None:  # pragma: no cover - depends on the scipy build
+    if _highs is None:  # another scipy (tests/test_optimal_highs.py forces this path)
         res = linprog(
             cost,
             A_ub=a[: bub.size] if bub.size else None,
