@@ -255,26 +255,21 @@ def test_a_band_lp_that_makes_the_simplex_cycle_is_capped() -> None:
         assert amplitude <= bound * (1.0 + 1e-9) + error, w
 
 
+@pytest.mark.parametrize("direct", [True, False], ids=["highs", "linprog"])
 def test_a_grid_lp_without_an_answer_leaves_the_shaped_profile(
-    monkeypatch: pytest.MonkeyPatch,
+    monkeypatch: pytest.MonkeyPatch, direct: bool
 ) -> None:
     """Both HiGHS methods at their iteration cap: the planner's shaped profile, certified."""
+    import beztraj.optimal.highs as highs
     import beztraj.optimal.lp as lp
     from beztraj.optimal.vibration import _own_solution, solve_joint_detailed
 
-    methods: list[str] = []
-    real = lp.linprog
-
-    def capped(*args: object, **kwargs: object) -> object:
-        methods.append(str(kwargs["method"]))
-        kwargs["options"] = {"maxiter": 0}
-        return real(*args, **kwargs)
-
-    monkeypatch.setattr(lp, "linprog", capped)
+    if not direct:
+        monkeypatch.setattr(highs, "_highs", None)
+    monkeypatch.setattr(lp, "ITERATIONS_PER_SIZE", 0)
     _own_solution.cache_clear()
-    with pytest.raises(lp.GridLPStalled, match=r"^grid LP at T = .* no answer in"):
+    with pytest.raises(highs.LPStalled, match=r"^LP: no answer in 0 iterations"):
         lp.grid_lp(0.8, (1.24, 6.0, 80.0), [], 1.0, 50, "none")
-    assert methods == ["highs", "highs-ipm"]
     mode = Mode(150.8, 0.03)
     solution = solve_joint_detailed(0.8, 1.24, 6.0, 80.0, None, [mode], None)
     _own_solution.cache_clear()

@@ -30,15 +30,16 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import scipy.sparse as sp
 from numpy.typing import NDArray
-from scipy.optimize import linprog
 
 from beztraj.modal import phi12
+from beztraj.optimal.highs import WarmStart, solve_lp
 
-__all__ = ["GridProfile", "ModeRows", "grid_lp", "minimal_grid_duration"]
+__all__ = ["GridProfile", "ModeRows", "grid_lp"]
 
 FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]
@@ -52,10 +53,6 @@ POLYGON_SIDES = 16
 #: moves the knots by about as much.
 KNOT_MARGIN = 1e-6
 BAND_MARGIN = 1e-5
-#: Relative steps above the lower bound where the duration search starts (most
-#: vibration constraints cost well under a percent): two phase-1 values for the first
-#: secant step.
-PROBE_FACTORS = (3e-4, 3e-3)
 #: Without a band, a grid duration is feasible when the phase-1 LP meets the nominal
 #: mode rows (normalized to a largest coefficient of 1, variables normalized by their
 #: limits) to this absolute amount: a hundredth of HiGHS's feasibility tolerance
@@ -63,29 +60,13 @@ PROBE_FACTORS = (3e-4, 3e-3)
 NOMINAL_EXCESS_TOL = 1e-9
 #: With a band, the phase-1 ``rho`` is not pushed below this (feasible anyway).
 EXCESS_FLOOR = 0.5
-#: The secant step aims this fraction of the requested relative width past its
-#: estimate of the root, to land on the side that closes the bracket.
-_AIM = 0.4
-#: Most LP solves of one duration search (a bisection of the bracket needs about 15).
-_SEARCH_SOLVES = 60
-#: Debugging aid: a list to collect ``(trial, rho, lo, hi)`` of each search step.
-_TRACE: list[tuple[float, float, float, float]] | None = None
-#: HiGHS status codes (scipy.optimize.linprog).
-_OPTIMAL = 0
-_ITERATION_LIMIT = 1
-#: Most simplex iterations of one grid LP per row and column. Solves of the planner
-#: take at most 1.7 per row and column (median 0.6; 704 LPs of Table 4 and 25 random
-#: stages); on a badly scaled one (a move of 3e-5 at a snap of 2.4e-5, a band over
-#: 4.6 s) the dual simplex was seen cycling for over a million iterations (80 s,
-#: memory growing), where HiGHS's interior point answered in 64 iterations. A solve
-#: that reaches the cap is repeated by the interior point method with the same cap;
-#: if that fails too, :class:`GridLPStalled` is raised (the planner then keeps its
-#: shaped profile). An iteration cap is deterministic, unlike a time limit.
-_ITERATIONS_PER_SIZE = 10
-
-
-class GridLPStalled(ArithmeticError):
-    """A grid LP reached its iteration cap with both HiGHS methods (no answer)."""
+#: Most simplex iterations of one grid LP per row and column (cold solves of the
+#: planner take at most 1.7, median 0.6: 704 LPs of Table 4 and 25 random stages).
+#: On a badly scaled one (a move of 3e-5 at a snap of 2.4e-5, a band over 4.6 s) the
+#: dual simplex was seen cycling for over a million iterations (80 s, memory
+#: growing), where HiGHS's interior point method answered in 64 iterations; see
+#: :func:`~beztraj.optimal.highs.solve_lp`'s ``iteration_cap``.
+ITERATIONS_PER_SIZE = 10
 
 
 @dataclass(frozen=True)
@@ -142,6 +123,7 @@ def grid_lp(
     duration: float,
     intervals: int,
     objective: str = "time",
+    warm: WarmStart | None = None,
 ) -> GridProfile | None:
     """Solve the grid LP at one duration; ``None`` when it is infeasible.
 
@@ -166,6 +148,10 @@ def grid_lp(
         :attr:`GridProfile.excess`; the band polygons scaled by ``rho``, or without a
         band ``|row| <= rho`` for each nominal mode row), feasible whenever the limits
         and the end state are; "none": feasibility only.
+    warm : WarmStart, optional
+        The basis of an earlier solve of the same layout (same ``intervals``,
+        ``objective``, limits' count and constraint sizes) to start from, updated
+        with this solve's (:mod:`beztraj.optimal.highs`).
 
     Returns
     -------
@@ -228,17 +214,19 @@ def grid_lp(
     b_ub: list[FloatArray] = []
     n_ub = 0
     aux = n_base
-    extra_eq = []  # dense mode rows: (column indices, values)
+    # Dense mode rows, blocks of (columns (c,), values (r, c), aux column per row or -1).
+    extra_eq: list[tuple[NDArray[np.intp], FloatArray, NDArray[np.intp]]] = []
+    theta = 2.0 * np.pi * np.arange(POLYGON_SIDES) / POLYGON_SIDES
+    inscribed = math.cos(math.pi / POLYGON_SIDES)
     for c in constraints:
         lam = c.poles
+        q = lam.size
         x = lam * dt
         phi1, phi2 = phi12(x.astype(np.complex128))
         decay = np.exp(lam[:, None] * dt * (n - 1 - idx)[None, :])
         if order == 3:
-            coef_cols = ctrl0 + idx
-            coef = decay * (dt * phi1)[:, None] * scale[3]
-            col_all = coef_cols
-            coef_all = coef
+            col_all = ctrl0 + idx
+            coef_all = decay * (dt * phi1)[:, None] * scale[3]
         else:
             col_all = np.concatenate([state(3)[:-1], ctrl0 + idx])
             coef_all = np.concatenate(
@@ -249,80 +237,78 @@ def grid_lp(
                 axis=1,
             )
         if c.bound is None:
-            for part in (coef_all.real, coef_all.imag):
-                for k in range(lam.size):
-                    values = part[k] / np.max(np.abs(part[k]))
-                    if not relax_nominal:
-                        extra_eq.append((col_all, values, -1))
-                        continue
-                    # row - aux = 0 and |aux| <= rho.
-                    extra_eq.append((col_all, values, aux))
-                    r_idx = n_ub + np.arange(2)
-                    ub_parts.append(
-                        (
-                            np.r_[r_idx, r_idx].astype(np.float64),
-                            np.array([aux, aux, rho, rho], dtype=np.float64),
-                            np.array([1.0, -1.0, -1.0, -1.0]),
-                        )
-                    )
-                    b_ub.append(np.zeros(2))
-                    n_ub += 2
-                    aux += 1
+            # Real parts' rows, then imaginary parts', each normalized to a largest 1.
+            parts = np.concatenate([coef_all.real, coef_all.imag])
+            values = parts / np.max(np.abs(parts), axis=1, keepdims=True)
+            if not relax_nominal:
+                extra_eq.append((col_all, values, np.full(2 * q, -1)))
+                continue
+            # row - aux = 0 and |aux| <= rho.
+            auxes = aux + np.arange(2 * q)
+            extra_eq.append((col_all, values, auxes))
+            pairs = n_ub + np.arange(4 * q)  # two rows per aux
+            ub_parts.append(
+                (
+                    np.concatenate([pairs, pairs]).astype(np.float64),
+                    np.concatenate([np.repeat(auxes, 2), np.full(4 * q, rho)]).astype(np.float64),
+                    np.concatenate([np.tile([1.0, -1.0], 2 * q), np.full(4 * q, -1.0)]),
+                )
+            )
+            b_ub.append(np.zeros(4 * q))
+            n_ub += 4 * q
+            aux += 2 * q
         else:
-            # |lambda z| <= bound * omega_d * |lambda|, with a margin for HiGHS.
+            # |lambda z| <= bound * omega_d * |lambda|, with a margin for HiGHS; the rows
+            # of each frequency's real and imaginary part in turn.
             radius = c.bound * (1.0 - BAND_MARGIN) * np.abs(lam) * lam.imag
-            for k in range(lam.size):
-                for part, shift in ((coef_all.real, 0), (coef_all.imag, 1)):
-                    extra_eq.append((col_all, part[k] / radius[k], aux + 2 * k + shift))
-            theta = 2.0 * np.pi * np.arange(POLYGON_SIDES) / POLYGON_SIDES
-            inscribed = math.cos(math.pi / POLYGON_SIDES)
-            for k in range(lam.size):
-                r_idx = n_ub + np.arange(POLYGON_SIDES)
+            values = np.empty((2 * q, col_all.size))
+            values[0::2] = coef_all.real / radius[:, None]
+            values[1::2] = coef_all.imag / radius[:, None]
+            extra_eq.append((col_all, values, aux + np.arange(2 * q)))
+            # The 16-gon of frequency k: rows n_ub + 16 k + i, on its aux pair.
+            r_idx = n_ub + np.arange(POLYGON_SIDES * q)
+            pair = aux + 2 * np.repeat(np.arange(q), POLYGON_SIDES)
+            ub_parts.append(
+                (
+                    np.concatenate([r_idx, r_idx]).astype(np.float64),
+                    np.concatenate([pair, pair + 1]).astype(np.float64),
+                    np.concatenate([np.tile(np.cos(theta), q), np.tile(np.sin(theta), q)]),
+                )
+            )
+            if phase1:
+                # cos x + sin y - cos(pi / 16) rho <= 0: the polygon scaled by rho.
                 ub_parts.append(
                     (
-                        np.concatenate([r_idx, r_idx]).astype(np.float64),
-                        np.concatenate(
-                            [
-                                np.full(POLYGON_SIDES, aux + 2 * k),
-                                np.full(POLYGON_SIDES, aux + 2 * k + 1),
-                            ]
-                        ).astype(np.float64),
-                        np.concatenate([np.cos(theta), np.sin(theta)]),
+                        r_idx.astype(np.float64),
+                        np.full(r_idx.size, rho, dtype=np.float64),
+                        np.full(r_idx.size, -inscribed),
                     )
                 )
-                if phase1:
-                    # cos x + sin y - cos(pi / 16) rho <= 0: the polygon scaled by rho.
-                    ub_parts.append(
-                        (
-                            r_idx.astype(np.float64),
-                            np.full(POLYGON_SIDES, rho, dtype=np.float64),
-                            np.full(POLYGON_SIDES, -inscribed),
-                        )
-                    )
-                    b_ub.append(np.zeros(POLYGON_SIDES))
-                else:
-                    b_ub.append(np.full(POLYGON_SIDES, inscribed))
-                n_ub += POLYGON_SIDES
-            aux += 2 * lam.size
+                b_ub.append(np.zeros(r_idx.size))
+            else:
+                b_ub.append(np.full(r_idx.size, inscribed))
+            n_ub += r_idx.size
+            aux += 2 * q
     dense_rows = []
     dense_cols = []
     dense_vals = []
-    for k, (col, values, aux_col) in enumerate(extra_eq):
-        r_k = row + k
-        dense_rows.append(np.full(col.size, r_k))
-        dense_cols.append(col)
-        dense_vals.append(values)
-        if aux_col >= 0:
-            dense_rows.append(np.array([r_k]))
-            dense_cols.append(np.array([aux_col]))
-            dense_vals.append(np.array([-1.0]))
-    n_eq = row + len(extra_eq)
-    b_eq.append(np.zeros(len(extra_eq)))
+    n_extra = 0
+    for col, values, aux_cols in extra_eq:
+        r_block = row + n_extra + np.arange(values.shape[0])
+        dense_rows.append(np.repeat(r_block, col.size))
+        dense_cols.append(np.tile(col, values.shape[0]))
+        dense_vals.append(values.ravel())
+        has = aux_cols >= 0
+        dense_rows.append(r_block[has])
+        dense_cols.append(aux_cols[has])
+        dense_vals.append(np.full(int(np.sum(has)), -1.0))
+        n_extra += values.shape[0]
+    n_eq = row + n_extra
+    b_eq.append(np.zeros(n_extra))
     if dense_rows:
         eq_rows = np.concatenate([eq_rows, *dense_rows])
         eq_cols = np.concatenate([eq_cols, *dense_cols])
         eq_vals = np.concatenate([eq_vals, *dense_vals])
-    a_eq = sp.csr_array((eq_vals, (eq_rows, eq_cols)), shape=(n_eq, n_var))
     cost = np.zeros(n_var)
     if objective == "time":
         # The sum of the knot positions: step i counts at the n - i knots after it.
@@ -336,7 +322,10 @@ def grid_lp(
         # time of |u| <= t as 2 n rows). Their sum is |u| at the optimum.
         cost[ctrl0 + idx] = 1.0 / n
         cost[n_base + n_aux + idx] = 1.0 / n
-        a_eq = sp.hstack([a_eq[:, : n_base + n_aux], -a_eq[:, ctrl0 : ctrl0 + n]]).tocsr()
+        part = (eq_cols >= ctrl0) & (eq_cols < ctrl0 + n)
+        eq_rows = np.concatenate([eq_rows, eq_rows[part]])
+        eq_cols = np.concatenate([eq_cols, eq_cols[part] - ctrl0 + n_base + n_aux])
+        eq_vals = np.concatenate([eq_vals, -eq_vals[part]])
     elif objective == "velocity":
         w = n_var - 1
         cost[w] = 1.0
@@ -376,33 +365,23 @@ def grid_lp(
     if objective == "effort":
         lower[ctrl0 : ctrl0 + n] = 0.0
         lower[n_base + n_aux :], upper[n_base + n_aux :] = 0.0, 1.0
-    a_ub = None
-    ub = None
-    if ub_parts:
-        r_all = np.concatenate([p[0] for p in ub_parts]).astype(np.intp)
-        c_all = np.concatenate([p[1] for p in ub_parts]).astype(np.intp)
-        v_all = np.concatenate([p[2] for p in ub_parts])
-        a_ub = sp.csr_array((v_all, (r_all, c_all)), shape=(n_ub, n_var))
-        ub = np.concatenate(b_ub)
+    # One matrix, the inequality rows first (solve_lp's stacked form).
+    r_all = np.concatenate([*(p[0] for p in ub_parts), eq_rows + n_ub]).astype(np.intp)
+    c_all = np.concatenate([*(p[1] for p in ub_parts), eq_cols]).astype(np.intp)
+    v_all = np.concatenate([*(p[2] for p in ub_parts), eq_vals])
+    matrix = sp.csc_array((v_all, (r_all, c_all)), shape=(n_ub + n_eq, n_var))
+    ub = np.concatenate(b_ub) if b_ub else np.zeros(0)
+    # The model's layout: which variables and rows mean what (the warm start's key).
+    sizes = tuple((c.bound is not None, c.poles.size) for c in constraints)
+    layout = (objective, order, n, relax_nominal, sizes)
+    if warm is not None:
+        _extend_warm(warm, layout, row, (n_var, n_ub + n_eq))
+        if objective == "effort" and not band:
+            _effort_warm(warm, layout, n_state, (n_var, n_ub + n_eq))
     b_eq_all = np.concatenate(b_eq)
-    bounds = np.stack([lower, upper], axis=1)
-    cap = _ITERATIONS_PER_SIZE * (n_var + n_ub + b_eq_all.size)
-    for method in ("highs", "highs-ipm"):
-        result = linprog(
-            cost,
-            A_ub=a_ub,
-            b_ub=ub,
-            A_eq=a_eq,
-            b_eq=b_eq_all,
-            bounds=bounds,
-            method=method,
-            options={"maxiter": cap},
-        )
-        if result.status != _ITERATION_LIMIT:
-            break
-    else:
-        raise GridLPStalled(f"grid LP at T = {duration!r} s: no answer in {cap} iterations")
-    if result.status != _OPTIMAL:
+    cap = ITERATIONS_PER_SIZE * (n_var + n_ub + b_eq_all.size)
+    result = solve_lp(cost, matrix, ub, None, b_eq_all, lower, upper, warm, layout, cap)
+    if result is None:
         return None
     control = np.asarray(result.x[ctrl0 : ctrl0 + n], dtype=np.float64)
     if objective == "effort":
@@ -412,107 +391,80 @@ def grid_lp(
     return GridProfile(duration=float(duration), control=control, order=order, excess=excess)
 
 
-def _secant_root(points: list[tuple[float, float]], nominal_only: bool) -> float | None:
-    """The root of the line through the two phase-1 points nearest to it (or ``None``).
+def _blocks(layout: tuple[Any, ...], rows0: int) -> list[tuple[int, int, int]]:
+    """Variables, inequality rows and equality rows of each block of a grid LP's layout.
 
-    ``points`` are ``(T, g)``: without a band ``g = rho - threshold``, where ``rho``
-    falls about linearly to zero and stays zero past the root (a kink), so only the
-    infeasible points (``g > 0``) are used; with a band ``g = log(rho)``, about
-    linear in ``T`` across the root (``rho`` falls by a factor of about 10 per 0.5 %
-    of duration on the Table 4 stage).
+    The blocks, in the order :func:`grid_lp` places them: the states and the control
+    (``rows0`` dynamics and position rows), one per constraint, the objective's.
     """
-    usable = [p for p in points if p[1] > 0.0] if nominal_only else points
-    if len(usable) < 2:
-        return None
-    (t0, g0), (t1, g1) = sorted(usable, key=lambda p: abs(p[1]))[:2]
-    if g0 == g1 or t0 == t1:
-        return None
-    return t1 - g1 * (t1 - t0) / (g1 - g0)
+    objective, order, n, relax_nominal, sizes = layout
+    out = [((order - 1) * (n + 1) + n, 0, rows0)]
+    for is_band, p in sizes:
+        if is_band:
+            out.append((2 * p, POLYGON_SIDES * p, 2 * p))
+        else:
+            out.append((2 * p, 4 * p, 2 * p) if relax_nominal else (0, 0, 2 * p))
+    n_obj = {"velocity": 1, "effort": n, "excess": 1}.get(objective, 0)
+    out.append((n_obj, 2 * (n + 1) if objective == "velocity" else 0, 0))
+    return out
 
 
-def minimal_grid_duration(
-    distance: float,
-    limits: Sequence[float],
-    constraints: Sequence[ModeRows],
-    lower: float,
-    upper: float,
-    intervals: int,
-    rtol: float,
-    start: float | None = None,
-) -> GridProfile:
-    """The smallest feasible grid duration between an infeasible ``lower`` and ``upper``.
+def _extend_warm(
+    warm: WarmStart, layout: tuple[Any, ...], rows0: int, shape: tuple[int, int]
+) -> None:
+    """Carry ``warm``'s basis to ``layout`` when that only appends constraints to its own.
 
-    A safeguarded secant search on the phase-1 value (objective ``"excess"`` of
-    :func:`grid_lp`, a function of the duration that meets its threshold at the
-    answer): each step aims just past the secant's root, on the side that closes the
-    bracket, and bisects when the step would leave the bracket or the bracket did
-    not halve. It stops, like a bisection, when the bracket is ``rtol`` (relative)
-    wide, and returns the LP's solution at its feasible end. ``upper`` must be
-    feasible in continuous time (as the shaped profile that gives it is) and is
-    stretched a little if the grid misses it. The first two trials are
-    :data:`PROBE_FACTORS` above ``start`` (default ``lower``): a duration near which
-    the answer is expected, which need not be a bound.
+    The exchange appends band frequencies: their variables and polygon rows enter
+    basic, their equality rows at their bound (as many basic entries as rows).
     """
-    nominal_only = all(c.bound is None for c in constraints)
-    threshold = NOMINAL_EXCESS_TOL if nominal_only else 1.0
-    lo, hi = lower, upper
-    best: GridProfile | None = None
-    points: list[tuple[float, float]] = []
-    base = lower if start is None else max(lower, start)
-    probes = [base * (1.0 + f) for f in PROBE_FACTORS]
-    widths = [math.inf, math.inf]  # the bracket's width before the last two steps
-    last_feasible = False
-    for _ in range(_SEARCH_SOLVES):
-        if best is not None and hi - lo <= rtol * hi:
-            return best
-        if probes:
-            trial = probes.pop(0)
-        elif best is None and len(points) == 1 and lo > base:
-            # One phase-1 value, all below the root: step up from ``start`` three
-            # times as far for the secant's second point (a bisection towards a far
-            # ``upper`` lands where ``rho`` sits at its floor and tells nothing).
-            trial = min(base + 3.0 * (lo - base), 0.5 * (lo + hi))
-        elif best is None and hi - lo <= rtol * hi:
-            # The bracket closed below ``upper`` without a feasible grid: stretch it.
-            trial = hi
-        else:
-            root = _secant_root(points, nominal_only)
-            trial = 0.5 * (lo + hi)
-            # Without a band the secant runs on the infeasible side only (``rho`` has
-            # a kink at the root), where it approaches the root monotonically: it
-            # always aims just past it, so one feasible step can close the bracket.
-            if root is not None and (nominal_only or hi - lo <= 0.5 * widths[-2]):
-                past = 1.0 + _AIM * rtol if nominal_only or not last_feasible else 1.0 - _AIM * rtol
-                aim = root * past
-                if lo < aim < hi:
-                    trial = aim
-                elif nominal_only and lo < root and aim >= hi:
-                    # The root is just below the feasible end: probe just below it,
-                    # which closes the bracket when infeasible.
-                    trial = max(hi * (1.0 - 0.9 * rtol), trial)
-            widths = [widths[-1], hi - lo]
-        if not lo < trial <= hi:
-            trial = 0.5 * (lo + hi)
-        found = grid_lp(distance, limits, constraints, trial, intervals, "excess")
-        if _TRACE is not None:
-            _TRACE.append((trial, math.nan if found is None else found.excess, lo, hi))
-        if found is None:
-            # Phase 1 failed (infeasible limits or a solver error): decide by the
-            # plain feasibility LP.
-            found = grid_lp(distance, limits, constraints, trial, intervals, "none")
-            if found is not None:
-                found = GridProfile(found.duration, found.control, found.order, 0.0)
-        elif nominal_only or found.excess > EXCESS_FLOOR * (1.0 + 1e-9):
-            g = found.excess - threshold if nominal_only else math.log(found.excess)
-            points.append((trial, g))
-        if found is not None and found.excess <= threshold:
-            hi, best, last_feasible = trial, found, True
-        else:
-            lo, last_feasible = trial, False
-            if best is None and trial >= hi:
-                if hi >= 1.5 * upper:
-                    break
-                hi = hi * (1.0 + 10.0 * rtol)
-    if best is None:
-        raise ArithmeticError("the grid LP found no feasible duration")
-    return best
+    old: tuple[Any, ...] | None = None if warm.key is None else warm.key[:-2]
+    if old is None or old == layout or old[:4] != layout[:4]:
+        return
+    if len(old) != len(layout) or layout[4][: len(old[4])] != old[4]:
+        return
+    new_blocks, old_blocks = _blocks(layout, rows0), _blocks(old, rows0)
+    # Pad the old layout with empty constraint blocks before its objective block.
+    missing = len(new_blocks) - len(old_blocks)
+    old_blocks = old_blocks[:-1] + [(0, 0, 0)] * missing + old_blocks[-1:]
+    columns: list[NDArray[np.intp]] = []
+    ub_rows: list[NDArray[np.intp]] = []
+    eq_rows: list[NDArray[np.intp]] = []
+    n_ub = sum(b[1] for b in new_blocks)
+    at = [0, 0, n_ub]  # next new variable, inequality row, equality row
+    for (c_new, u_new, e_new), (c_old, u_old, e_old) in zip(new_blocks, old_blocks, strict=True):
+        if (c_old, u_old, e_old) != (0, 0, 0) and (c_old, u_old, e_old) != (c_new, u_new, e_new):
+            return
+        if c_old or u_old or e_old:
+            columns.append(at[0] + np.arange(c_old))
+            ub_rows.append(at[1] + np.arange(u_old))
+            eq_rows.append(at[2] + np.arange(e_old))
+        at = [at[0] + c_new, at[1] + u_new, at[2] + e_new]
+    basic = np.zeros(shape[1], dtype=bool)
+    basic[:n_ub] = True
+    old_rows = np.concatenate(ub_rows + eq_rows)
+    warm.extend((*layout, *shape), np.concatenate(columns), old_rows, shape, basic)
+
+
+def _effort_warm(
+    warm: WarmStart, layout: tuple[Any, ...], n_state: int, shape: tuple[int, int]
+) -> None:
+    """Start the least-effort LP (nominal modes only) from the phase-1 LP's basis.
+
+    The phase-1 LP at a duration near: the states and the control ``u`` keep their
+    status (``u`` as its positive part ``u+``), its negative part ``u-`` enters at a
+    bound, the relaxation's variables and rows are left out (the equality rows are
+    the same, in the same order).
+    """
+    phase1 = ("excess", *layout[1:3], True, layout[4])
+    if warm.key is None or warm.key[:-2] != phase1:
+        return
+    n, old_rows = layout[2], warm.key[-1]
+    if not isinstance(old_rows, int) or old_rows < shape[1]:
+        return
+    n_ub_old = old_rows - shape[1]  # the relaxation's rows, before the equalities
+    ctrl = n_state + np.arange(n)
+    columns = np.concatenate([np.arange(n_state + n), ctrl])
+    negative = np.zeros(shape[0], dtype=bool)
+    negative[n_state + n :] = True
+    rows = n_ub_old + np.arange(shape[1])
+    warm.derive((*layout, *shape), columns, rows, negative)

@@ -29,6 +29,7 @@ from __future__ import annotations
 import bisect
 import itertools
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -38,6 +39,7 @@ from beztraj.optimal.segments import knot_states
 from beztraj.optimal.seven_segment import joint_timing, seven_segment
 
 __all__ = [
+    "base_profile",
     "cascade_jerk",
     "close_cruises",
     "close_profile",
@@ -481,3 +483,20 @@ def close_profile(
     if abs(float(knot_states(*closed)[0][-1]) - distance) >= abs(end - distance):
         return None
     return closed
+
+
+def base_profile(distance: float, limits: Sequence[float], duration: float | None) -> Profile:
+    """The 7-segment profile (``limits`` V, A, J), or with a snap S the :func:`snap_cascade`.
+
+    The shaped fallback's base, of the minimal duration or of ``duration``.
+
+    Examples
+    --------
+    >>> round(float(base_profile(0.8, (1.24, 6.0, 80.0), None)[0].sum()), 9)
+    0.926827957
+    """
+    v_max, a_max, j_max = limits[:3]
+    if len(limits) == 4:
+        return snap_cascade(distance, v_max, a_max, j_max, limits[3], duration)
+    h, j0, s = seven_segment(distance, v_max, a_max, j_max, duration)
+    return h[h > 0.0], j0[h > 0.0], s[h > 0.0]

@@ -43,7 +43,9 @@ from numpy.typing import NDArray
 
 from beztraj.modes import Mode
 from beztraj.optimal.band import band_certificate
-from beztraj.optimal.lp import GridProfile, ModeRows, grid_lp, minimal_grid_duration
+from beztraj.optimal.grid_search import grid_feasible, minimal_grid_duration
+from beztraj.optimal.highs import WarmStart
+from beztraj.optimal.lp import GridProfile, ModeRows, grid_lp
 from beztraj.optimal.recovery import (
     EQUALITY_RTOL,
     Structure,
@@ -53,12 +55,11 @@ from beztraj.optimal.recovery import (
 )
 from beztraj.optimal.residual import poles, residual_amplitude
 from beztraj.optimal.segments import Segments, certified_peaks, knot_states
-from beztraj.optimal.seven_segment import seven_segment
 from beztraj.optimal.shaped import (
+    base_profile,
     close_cruises,
     close_profile,
     convolve_impulses,
-    snap_cascade,
     zv_impulses,
 )
 
@@ -214,15 +215,6 @@ def _certified(
     return not any(x.size for x in _band_excess(profile, modes, a_max))
 
 
-def _base_profile(distance: float, limits: Sequence[float], duration: float | None) -> Profile:
-    """The 7-segment profile, or for a snap limit the moving-average cascade (no modes)."""
-    v_max, a_max, j_max = limits[:3]
-    if len(limits) == 4:
-        return snap_cascade(distance, v_max, a_max, j_max, limits[3], duration)
-    h, j0, s = seven_segment(distance, v_max, a_max, j_max, duration)
-    return h[h > 0.0], j0[h > 0.0], s[h > 0.0]
-
-
 def _shaped_fallback(
     distance: float,
     limits: Sequence[float],
@@ -239,7 +231,7 @@ def _shaped_fallback(
     for m in modes:
         if m.is_nominal:
             shapers.append(zv_impulses(m.natural_frequency, m.damping_ratio))
-    base = _base_profile(distance, limits, None)
+    base = base_profile(distance, limits, None)
     profile = _apply(base, shapers)
     for m in modes:
         if m.is_nominal:
@@ -253,7 +245,7 @@ def _shaped_fallback(
     if duration is None:
         return profile
     delay = float(sum(times[-1] for _, times in shapers))
-    base = _base_profile(distance, limits, duration - delay)
+    base = base_profile(distance, limits, duration - delay)
     return _apply(base, shapers)
 
 
@@ -292,8 +284,8 @@ def _grid_solution(
     lower: float,
     upper: float,
     duration: float | None,
-) -> tuple[Profile | None, GridProfile, list[ModeRows]] | None:
-    """Step 2: the LP (bisected unless ``duration``), its grid profile made exact.
+) -> tuple[Profile | None, GridProfile, list[ModeRows], WarmStart] | None:
+    """Step 2: the LP (bisected unless ``duration``), its grid profile made exact, its basis.
 
     A band is certified over the whole band; when that fails, the worst frequencies
     of the dense set join the LP and the bisection resumes above the last
@@ -305,11 +297,12 @@ def _grid_solution(
     # With a snap limit the search starts at the cascade's time (the 7-segment and a
     # moving average): the 7-segment's own time is far below what a snap
     # limit allows, where the grid LP is infeasible and tells the search nothing.
-    start = float(np.sum(_base_profile(distance, limits, None)[0])) if len(limits) == 4 else None
+    start = float(np.sum(base_profile(distance, limits, None)[0])) if len(limits) == 4 else None
+    warm = WarmStart()  # every LP of the search and the exchange starts from the last
     for _ in range(_EXCHANGE_ROUNDS + 1):
         if duration is None:
             grid = minimal_grid_duration(
-                distance, limits, rows, lower, upper, LP_INTERVALS, _BISECTION_RTOL, start
+                distance, limits, rows, lower, upper, LP_INTERVALS, _BISECTION_RTOL, start, warm
             )
         else:
             found = grid_lp(distance, limits, rows, duration, LP_INTERVALS, "velocity")
@@ -317,16 +310,18 @@ def _grid_solution(
                 return None
             grid = found
         if all(m.is_nominal for m in modes):
-            return None, grid, rows
+            return None, grid, rows, warm
         profile = exact_grid_profile(grid, distance, limits, rows, a_max)
         excess = _band_excess(profile, modes, a_max)
         if not any(x.size for x in excess):
-            return profile, grid, rows
+            return profile, grid, rows, warm
         rows = _add_worst(rows, profile, modes, excess, a_max)
         lower = max(lower, grid.duration * (1.0 - 2.0 * _BISECTION_RTOL))
         for step in _EXCHANGE_STEPS:
             step_up = grid.duration * (1.0 + step)
-            if step_up < upper and grid_lp(distance, limits, rows, step_up, LP_INTERVALS, "none"):
+            if step_up < upper and grid_feasible(
+                distance, limits, rows, step_up, LP_INTERVALS, warm
+            ):
                 upper = step_up
                 break
     return None
@@ -339,8 +334,9 @@ def _switch_time_solution(
     grid: GridProfile,
     rows: list[ModeRows],
     duration: float | None,
+    warm: WarmStart | None = None,
 ) -> Profile | None:
-    """Step 3: the structure of the LP near its optimum, exact switch times (with exchange)."""
+    """Step 3: the LP's structure near its optimum (from ``warm``), exact switch times."""
     a_max = limits[1]
     control_limit = limits[-1]
     if duration is None:
@@ -351,6 +347,7 @@ def _switch_time_solution(
             grid.duration * (1.0 + _STRUCTURE_SLACK),
             LP_INTERVALS,
             "effort",
+            warm,
         )
         grid = near if near is not None else grid
     structure = levels_from_grid(grid, control_limit)
@@ -475,11 +472,11 @@ def _solve(
         return JointSolution(seg, "seven-segment")
     if max_snap is None and not modes:
         return JointSolution(
-            Segments.from_arrays(*_base_profile(distance, limits, duration)), "seven-segment"
+            Segments.from_arrays(*base_profile(distance, limits, duration)), "seven-segment"
         )
     fallback = _shaped_fallback(distance, limits, modes)
     fallback_time = float(np.sum(fallback[0]))
-    lower = float(np.sum(_base_profile(distance, limits[:3], None)[0]))
+    lower = float(np.sum(base_profile(distance, limits[:3], None)[0]))
     if duration is not None:
         own = _own_solution(
             distance, max_velocity, max_acceleration, max_jerk, max_snap, tuple(modes)
@@ -521,11 +518,11 @@ def _solve(
         except (ArithmeticError, np.linalg.LinAlgError, ValueError):
             found = None
     if found is not None:
-        grid_profile, grid, rows = found
+        grid_profile, grid, rows, warm = found
         exact = None
         if RECOVER_SWITCH_TIMES and not has_band:
             try:
-                exact = _switch_time_solution(distance, limits, modes, grid, rows, duration)
+                exact = _switch_time_solution(distance, limits, modes, grid, rows, duration, warm)
             except (ArithmeticError, np.linalg.LinAlgError, ValueError):
                 exact = None
             if exact is not None and not _certified(exact, distance, limits, modes, duration):
