@@ -279,3 +279,49 @@ def test_a_grid_lp_without_an_answer_leaves_the_shaped_profile(
     assert m.duration == solution.segments.duration
     amplitude, error = modal_residual(m, 0, 150.8, 0.03)
     assert amplitude <= 1e-12 * 6.0 / 150.8**2 + error
+
+
+#: Snap-limited problems whose recovered profiles did not end at rest to 1e-12 of the
+#: limits (``--family optimal-snap --n 1000 --max-dof 3 --seed 33``, limits over
+#: 1e+-6, found once the harness integrated each profile's own end state exactly):
+#: a joint that synchronization stretched 8.5 times ended with an acceleration of
+#: 2.7e-12 of its limit, above its own peak, its end state scaled by the limits (its
+#: jerk then jumped to 0 at ``T``: a sampled jerk slope 1.4e-9 above the snap limit);
+#: and a move whose snap ramps of 5 ms bracket an acceleration plateau of 2326 s,
+#: whose recovered ramp lengths cannot resolve the end acceleration better than
+#: 1.5e-12 of the limit (the cascade it started from closes exactly).
+UNCLOSED_SNAP_CASES = [
+    (
+        [-0.2035191786474364, 127526.91370189139],
+        [-28672.10118297155, 126726.89894162561],
+        [0.009900614406668114, 10862.68118121045],
+        [967577.946952831, 127758.5696959174],
+        [4.683400988874555e-05, 1.6067059445121097e-06],
+        [7.631742313105971e-15, 3.445522979866062e-17],
+    ),
+    (
+        [917065.1580369214, -0.049250833951570865],
+        [918851.3712167442, -0.04935152681928692],
+        [4.74779323545616, 3.408519650627142e-05],
+        [0.0003299876043087506, 2829.6390069241947],
+        [0.07947227084903719, 74206.9522914069],
+        [12.862693288443163, 1293545.1406490416],
+    ),
+]
+
+
+@pytest.mark.parametrize("case", UNCLOSED_SNAP_CASES, ids=["stretched", "plateau"])
+def test_snap_limited_profiles_end_at_rest_exactly(case: tuple[list[float], ...]) -> None:
+    from oracle import exact_end_state
+
+    start, goal, v, a, j, snap = case
+    m = beztraj.plan(start, goal, v, a, j, profile="optimal", max_snap=snap)
+    scale = np.max(np.abs(np.asarray(m.position_range)), axis=0)
+    for k in range(len(start)):
+        p, vel, acc, jerk = exact_end_state(m.h[k], m.jerk0[k], m.snap[k])
+        assert abs(p - abs(goal[k] - start[k])) <= 1e-12 * scale[k], k
+        assert abs(vel) <= 1e-12 * v[k] and abs(acc) <= 1e-12 * a[k], k
+        assert abs(jerk) <= 1e-12 * j[k], k
+    t = np.linspace(0.0, m.duration, 20_001)
+    slopes = np.abs(np.diff(m.at_time(t)[3], axis=0)).max(axis=0) / (t[1] - t[0])
+    assert np.all(slopes <= np.asarray(snap) * (1.0 + 1e-9))

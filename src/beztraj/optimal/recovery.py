@@ -46,7 +46,7 @@ from beztraj.optimal.highs import solve_lp
 from beztraj.optimal.lp import GridProfile, ModeRows
 from beztraj.optimal.residual import modal_end_state
 from beztraj.optimal.segments import float_knot_states
-from beztraj.optimal.switch_program import SwitchProgram, profile_of
+from beztraj.optimal.switch_program import SwitchProgram, own_scales, profile_of
 
 __all__ = ["Structure", "exact_grid_profile", "levels_from_grid", "solve_switch_times"]
 
@@ -226,14 +226,10 @@ def exact_grid_profile(
     )  # (n, k): row i is the functional of a unit control on interval i
     target = np.zeros(basis.shape[1])
     target[0] = 1.0
-    # End v, a (and j) rows weighted by the profile's own peaks, not the limits: a joint
-    # stretched far below its limits ends at rest to rounding of its own motion (the
-    # weights move only the correction's rounding, not the least-norm step itself).
-    states = float_knot_states(*profile_of(levels, h, order, limit))
-    own = np.max(np.abs(np.stack(states[1:order])), 1)
-    scale = np.asarray(limits[: order - 1], dtype=np.float64)
+    # End v, a (and j) rows weighted by the profile's own peaks, not the limits
+    # (own_scales; the weights move only the correction's rounding, not its step).
     weight = np.ones(basis.shape[1])
-    weight[1:order] = scale / np.clip(own, scale * np.finfo(np.float64).eps, scale)
+    weight[1:order] = np.asarray(limits[: order - 1]) / own_scales(levels, h, order, limits)
     basis, target = basis * weight, target * weight
     for _ in range(2):
         free = np.abs(levels) < 1.0 - 1e-9
@@ -574,6 +570,7 @@ def solve_switch_times(
         accel_limit,
         scale_t,
         duration,
+        own_scales(structure.levels, structure.h, structure.order, limits),
     )
     x0 = structure.h / scale_t
     if duration is None and constraints:

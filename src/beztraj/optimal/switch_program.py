@@ -12,6 +12,7 @@ Newton polish of :mod:`beztraj.optimal.recovery`.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 from numpy.typing import NDArray
@@ -43,6 +44,24 @@ def profile_of(
     return h, jerk0, snap
 
 
+def own_scales(
+    levels: FloatArray, h: FloatArray, order: int, limits: Sequence[float]
+) -> FloatArray:
+    """Scales of the end ``v, a`` (and ``j``) equalities: the profile's own peaks.
+
+    Clipped to ``[eps, 1]`` times the limits, shape (order - 1,). A joint that time
+    synchronization stretches far below its limits must end at rest to rounding of
+    its own motion, not of its limits: scaled by the limits, a snap-limited joint
+    whose acceleration stayed 1e-12 of its limit ended with 2.7e-12 of the limit,
+    more than its own peak (its jerk then jumped to 0 at the end).
+    """
+    states = float_knot_states(*profile_of(levels, h, order, limits[order - 1]))
+    own = np.max(np.abs(np.stack(states[1:order])), axis=-1)
+    scale = np.asarray(limits[: order - 1], dtype=np.float64)
+    out: FloatArray = np.clip(own, scale * np.finfo(np.float64).eps, scale)
+    return out
+
+
 class SwitchProgram:
     """Constraint values and exact Jacobians of a level sequence, as functions of ``h``.
 
@@ -67,6 +86,7 @@ class SwitchProgram:
         accel_limit: float,
         scale_t: float,
         duration: float | None,
+        state_scales: FloatArray | None = None,
     ) -> None:
         self.levels = levels
         self.order = order
@@ -76,6 +96,9 @@ class SwitchProgram:
         self.accel_limit = accel_limit
         self.scale_t = scale_t
         self.duration = duration
+        # The end-state equalities' scales: distance, then v, a (j) (see own_scales).
+        ends = limits[: order - 1] if state_scales is None else tuple(state_scales.tolist())
+        self.state_scales = (distance, *ends)
         self._key = b""
         self._eq: tuple[FloatArray, FloatArray] = (np.zeros(0), np.zeros((0, 0)))
         self._ineq: tuple[FloatArray, FloatArray] = (np.zeros(0), np.zeros((0, 0)))
@@ -156,7 +179,7 @@ class SwitchProgram:
         # Equalities: end state, nominal modes, duration.
         eq_vals: list[FloatArray] = []
         eq_jacs: list[FloatArray] = []
-        scales = (self.distance, *self.limits[: order - 1])
+        scales = self.state_scales
         for e in range(order):
             target = 1.0 if e == 0 else 0.0
             eq_vals.append(states[:, e, -1:] / scales[e] - target)

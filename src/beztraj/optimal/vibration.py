@@ -197,13 +197,16 @@ def _certified(
     v_max, a_max, j_max = limits[:3]
     if abs(p[-1] - distance) > EQUALITY_RTOL * distance * 4.0:
         return False
-    if abs(v[-1]) > EQUALITY_RTOL * v_max * 4.0 or abs(a[-1]) > EQUALITY_RTOL * a_max * 4.0:
+    # At rest to EQUALITY_RTOL of the limits (the position is closed later, _closed): a
+    # recovery whose floats cannot resolve it (a snap ramp's ulp against a plateau 5e5
+    # times longer: 1.5e-12) is not certified; the cascade, which closes, is kept.
+    if abs(v[-1]) > EQUALITY_RTOL * v_max or abs(a[-1]) > EQUALITY_RTOL * a_max:
         return False
     if duration is not None and abs(float(np.sum(h)) - duration) > EQUALITY_RTOL * duration * 4.0:
         return False
     pk = certified_peaks(h, j0, s)
     peaks = [pk.velocity, pk.acceleration, pk.jerk] + ([pk.snap] if len(limits) == 4 else [])
-    if len(limits) == 4 and abs(j[-1]) > EQUALITY_RTOL * j_max * 4.0:
+    if len(limits) == 4 and abs(j[-1]) > EQUALITY_RTOL * j_max:
         return False
     if any(float(pv) > lim * (1.0 + PEAK_RTOL) for pv, lim in zip(peaks, limits, strict=True)):
         return False
