@@ -43,7 +43,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from beztraj.optimal.highs import solve_lp
-from beztraj.optimal.lp import GridProfile, ModeRows
+from beztraj.optimal.lp import ITERATIONS_PER_SIZE, GridProfile, ModeRows
 from beztraj.optimal.residual import modal_end_state
 from beztraj.optimal.segments import float_knot_states
 from beztraj.optimal.switch_program import SwitchProgram, own_scales, profile_of
@@ -379,7 +379,10 @@ def _sequential_lp(
         a_ub = np.hstack([-jg, np.zeros((m_i, 2 * m_e)), -np.eye(m_i)])
         lower = np.concatenate([np.maximum(-radius, -x), np.zeros(2 * m_e + m_i)])
         upper = np.concatenate([np.full(n, radius), np.full(2 * m_e + m_i, np.inf)])
-        res = solve_lp(cost, a_ub if m_i else None, g if m_i else None, a_eq, -e, lower, upper)
+        cap = ITERATIONS_PER_SIZE * (cost.size + m_i + e.size)  # as the grid LP's
+        res = solve_lp(
+            cost, a_ub if m_i else None, g if m_i else None, a_eq, -e, lower, upper, None, (), cap
+        )
         if res is None:
             radius *= 0.25
             if radius < _SLP_MIN_RADIUS:
