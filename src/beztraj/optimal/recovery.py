@@ -573,6 +573,7 @@ def solve_switch_times(
         accel_limit,
         scale_t,
         duration,
+        own_scales(structure.levels, structure.h, structure.order, limits),
     )
     x0 = structure.h / scale_t
     if duration is None and constraints:

@@ -47,12 +47,13 @@ def profile_of(
 def own_scales(
     levels: FloatArray, h: FloatArray, order: int, limits: Sequence[float]
 ) -> FloatArray:
-    """The profile's own peaks of ``v, a`` (and ``j``), shape (order - 1,).
+    """Scales of the end ``v, a`` (and ``j``) equalities: the profile's own peaks.
 
-    Clipped to ``[eps, 1]`` times the limits: the weights of the grid profile's end
-    rows (:func:`~beztraj.optimal.recovery.exact_grid_profile`), so that a joint that
-    time synchronization stretches far below its limits ends at rest to rounding of
-    its own motion, not of its limits.
+    Clipped to ``[eps, 1]`` times the limits, shape (order - 1,). A joint that time
+    synchronization stretches far below its limits must end at rest to rounding of
+    its own motion, not of its limits: scaled by the limits, a snap-limited joint
+    whose acceleration stayed 1e-12 of its limit ended with 2.7e-12 of the limit,
+    more than its own peak (its jerk then jumped to 0 at the end).
     """
     states = float_knot_states(*profile_of(levels, h, order, limits[order - 1]))
     own = np.max(np.abs(np.stack(states[1:order])), axis=-1)
@@ -85,6 +86,7 @@ class SwitchProgram:
         accel_limit: float,
         scale_t: float,
         duration: float | None,
+        state_scales: FloatArray | None = None,
     ) -> None:
         self.levels = levels
         self.order = order
@@ -94,6 +96,9 @@ class SwitchProgram:
         self.accel_limit = accel_limit
         self.scale_t = scale_t
         self.duration = duration
+        # The end-state equalities' scales: distance, then v, a (j) (see own_scales).
+        ends = limits[: order - 1] if state_scales is None else tuple(state_scales.tolist())
+        self.state_scales = (distance, *ends)
         self._key = b""
         self._eq: tuple[FloatArray, FloatArray] = (np.zeros(0), np.zeros((0, 0)))
         self._ineq: tuple[FloatArray, FloatArray] = (np.zeros(0), np.zeros((0, 0)))
@@ -174,7 +179,7 @@ class SwitchProgram:
         # Equalities: end state, nominal modes, duration.
         eq_vals: list[FloatArray] = []
         eq_jacs: list[FloatArray] = []
-        scales = (self.distance, *self.limits[: order - 1])
+        scales = self.state_scales
         for e in range(order):
             target = 1.0 if e == 0 else 0.0
             eq_vals.append(states[:, e, -1:] / scales[e] - target)
