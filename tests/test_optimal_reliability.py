@@ -325,3 +325,30 @@ def test_snap_limited_profiles_end_at_rest_exactly(case: tuple[list[float], ...]
     t = np.linspace(0.0, m.duration, 20_001)
     slopes = np.abs(np.diff(m.at_time(t)[3], axis=0)).max(axis=0) / (t[1] - t[0])
     assert np.all(slopes <= np.asarray(snap) * (1.0 + 1e-9))
+
+
+def test_a_joint_no_margin_re_solves_at_the_common_duration_rests_after_its_optimum() -> None:
+    """``--family optimal-snap --n 3000 --max-dof 3 --seed 35``: DurationTooShortError.
+
+    With the switch-time program's end rows scaled by the limits, joint 1's own
+    optimum (1725 s) ended with an acceleration of -1.9e-10, five times its own peak,
+    its re-solve at the common 1853.6 s was certified at no margin, and the wider
+    margins' own optima (the cascade, 2181 s) were longer: the re-solve raised. The
+    end rows are scaled by the own peaks; a margin whose own optimum is longer is
+    skipped, and the last resort is the own optimum followed by rest.
+    """
+    from oracle import exact_end_state
+
+    start = [-0.36688344593228955, 846137.6864658004]
+    goal = [-4.547104014455433, 846137.68659662]
+    v, a = [0.013304392076781095, 205.2110962046461], [468.3219878442078, 111224.48895598909]
+    j = [0.00045947362778769163, 2.1535359439150125e-05]
+    snap = [2.148667426695065e-10, 3.506632655214038e-15]
+    m = beztraj.plan(start, goal, v, a, j, profile="optimal", max_snap=snap)
+    assert m.duration == float(np.max(m.joint_durations))
+    peaks = np.stack([m.peak_velocity, m.peak_acceleration, m.peak_jerk, m.peak_snap])
+    assert np.all(peaks <= np.array([v, a, j, snap]))
+    for k in range(2):
+        p, vel, acc, jerk = exact_end_state(m.h[k], m.jerk0[k], m.snap[k])
+        assert abs(p - abs(goal[k] - start[k])) <= 1e-12 * max(abs(start[k]), abs(goal[k]))
+        assert abs(vel) <= 1e-12 * v[k] and abs(acc) <= 1e-12 * a[k] and abs(jerk) <= 1e-12 * j[k]

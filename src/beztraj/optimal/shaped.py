@@ -45,6 +45,7 @@ __all__ = [
     "close_profile",
     "convolve_impulses",
     "moving_average",
+    "padded_profile",
     "snap_cascade",
     "zv_impulses",
 ]
@@ -500,3 +501,18 @@ def base_profile(distance: float, limits: Sequence[float], duration: float | Non
         return snap_cascade(distance, v_max, a_max, j_max, limits[3], duration)
     h, j0, s = seven_segment(distance, v_max, a_max, j_max, duration)
     return h[h > 0.0], j0[h > 0.0], s[h > 0.0]
+
+
+def padded_profile(profile: Profile, duration: float) -> Profile:
+    """Rest after the profile until ``duration`` s (a mode's residual then only decays).
+
+    Examples
+    --------
+    >>> padded_profile((np.array([1.0]), np.array([1.0]), np.array([0.0])), 3.0)[0].tolist()
+    [1.0, 2.0]
+    """
+    h, j0, s = profile
+    rest = duration - float(np.sum(h))
+    if rest <= 0.0:
+        return profile
+    return np.append(h, rest), np.append(j0, 0.0), np.append(s, 0.0)

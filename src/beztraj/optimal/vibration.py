@@ -60,6 +60,7 @@ from beztraj.optimal.shaped import (
     close_cruises,
     close_profile,
     convolve_impulses,
+    padded_profile,
     zv_impulses,
 )
 
@@ -368,15 +369,6 @@ def _switch_time_solution(
     return None
 
 
-def _padded(profile: Profile, duration: float) -> Profile:
-    """Rest after the profile until ``duration`` (the residual then only decays)."""
-    h, j0, s = profile
-    rest = duration - float(np.sum(h))
-    if rest <= 0.0:
-        return profile
-    return np.append(h, rest), np.append(j0, 0.0), np.append(s, 0.0)
-
-
 @functools.lru_cache(maxsize=_OWN_CACHE_SIZE)
 def _own_solution(
     distance: float,
@@ -431,7 +423,10 @@ def solve_joint_detailed(
         if duration is None:
             solution = _own_solution(distance, v, a, j, snap, tuple(modes))
         else:
-            solution = _solve(distance, v, a, j, snap, modes, duration)
+            try:
+                solution = _solve(distance, v, a, j, snap, modes, duration)
+            except DurationTooShortError:  # this margin's own optimum is longer
+                continue
         solution = _closed(solution, distance)
         seg = solution.segments
         pk = certified_peaks(seg.h, seg.jerk0, seg.snap)
@@ -444,6 +439,11 @@ def solve_joint_detailed(
         if not over:
             return solution
         excess = over[0]
+    if duration is not None:
+        # No margin re-solved it at ``duration`` (seen once): its own optimum, then rest.
+        own = solve_joint(distance, max_velocity, max_acceleration, max_jerk, max_snap, modes)
+        profile = padded_profile((own.h, own.jerk0, own.snap), duration)
+        return JointSolution(Segments.from_arrays(*profile), "padded")
     raise ArithmeticError(f"solve_joint: certified peak {excess}")
 
 
@@ -552,7 +552,7 @@ def _solve(
         shaped = close_cruises(*_shaped_fallback(distance, limits, modes, duration))
         if _certified(shaped, distance, limits, modes, duration):
             return JointSolution(Segments.from_arrays(*shaped), "shaped")
-    padded = _padded((own.segments.h, own.segments.jerk0, own.segments.snap), duration)
+    padded = padded_profile((own.segments.h, own.segments.jerk0, own.segments.snap), duration)
     return JointSolution(Segments.from_arrays(*padded), "padded")
 
 
