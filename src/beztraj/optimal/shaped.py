@@ -34,6 +34,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+from scipy.optimize import minimize_scalar
 
 from beztraj.optimal.segments import knot_states
 from beztraj.optimal.seven_segment import joint_timing, seven_segment
@@ -234,9 +235,8 @@ def moving_average(h: ArrayLike, jerk0: ArrayLike, length: float) -> Profile:
 #: spans below the smallest stationary point of the cascade's duration.
 _CASCADE_GRID_PER_DECADE = 8
 _CASCADE_GRID_MARGIN_DECADES = 1.0
-#: Golden-section steps that refine the best grid point (the bracket shrinks by
-#: 0.618 per step: 60 steps reach the float resolution of ``log g``).
-_CASCADE_GOLDEN_STEPS = 60
+#: Tolerance in ``log g`` of the bounded search that refines the best grid point.
+_CASCADE_XATOL = 1e-12
 #: The moving average's snap ``g / (g / S)`` may round a few ulps above ``S``; the
 #: solver plans against limits ``1 - 1e-10`` below the given ones.
 _SNAP_RTOL = 1e-12
@@ -270,7 +270,8 @@ def cascade_jerk(
     of 101 s). The minimum over ``g`` is found on a logarithmic grid from below the
     duration's stationary points (``sqrt(A S)`` with an acceleration plateau,
     ``(S sqrt(V) / 2)^(2/3)`` with a cruise, ``(4 S^3 D / 27)^(1/4)`` with neither)
-    up to ``J``, then refined by golden sections; ``J`` itself is always a candidate.
+    up to ``J``, then refined by Brent's bounded search (scipy); ``J`` itself is always
+    a candidate.
 
     Returns
     -------
@@ -302,22 +303,15 @@ def cascade_jerk(
     times = [duration(x) for x in grid]
     best = min(range(count), key=times.__getitem__)
     best_log, best_time = grid[best], times[best]
+    # Brent's bounded search between the best grid point's neighbours (the duration
+    # jumps where the plateau falls below L, so the grid's best is kept if better).
     left, right = grid[max(best - 1, 0)], grid[min(best + 1, count - 1)]
-    ratio = (math.sqrt(5.0) - 1.0) / 2.0
-    x1, x2 = right - ratio * (right - left), left + ratio * (right - left)
-    f1, f2 = duration(x1), duration(x2)
-    for _ in range(_CASCADE_GOLDEN_STEPS):
-        for x, f in ((x1, f1), (x2, f2)):
-            if f < best_time:
-                best_log, best_time = x, f
-        if f1 <= f2:
-            right, x2, f2 = x2, x1, f1
-            x1 = right - ratio * (right - left)
-            f1 = duration(x1)
-        else:
-            left, x1, f1 = x1, x2, f2
-            x2 = left + ratio * (right - left)
-            f2 = duration(x2)
+    if right > left:
+        found = minimize_scalar(
+            duration, bounds=(left, right), method="bounded", options={"xatol": _CASCADE_XATOL}
+        )
+        if float(found.fun) < best_time:
+            best_log, best_time = float(found.x), float(found.fun)
     return j if best_log >= high else min(math.exp(best_log), j)
 
 
@@ -368,9 +362,10 @@ def snap_cascade(
     g = cascade_jerk(d, v, a, max_jerk, s)
     h, j0, _ = seven_segment(d, v, a, g)
     keep = h > 0.0
-    profile = moving_average(h[keep], j0[keep], g / s)
-    if float(np.max(np.abs(profile[2]))) > s * (1.0 + _SNAP_RTOL):
-        profile = moving_average(h[keep], j0[keep], 2.0 * g / s)
+    length = _cascade_timing(d, v, a, g, s)[1]
+    profile = moving_average(h[keep], j0[keep], length)
+    if float(np.max(np.abs(profile[2]))) > s * (1.0 + _SNAP_RTOL):  # pragma: no cover
+        profile = moving_average(h[keep], j0[keep], 2.0 * g / s)  # rounding of t_a vs L
     if duration is not None:
         own = float(np.sum(profile[0]))
         if duration < own:
