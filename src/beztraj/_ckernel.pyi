@@ -88,3 +88,25 @@ class ExactSolver:
         grid_np: int,
     ) -> None: ...
     def solve(self, distance: _F, v: _F, a: _F, j: _F, out: _F, lo: int, hi: int) -> int: ...
+
+class SwitchProgram:
+    @property
+    def n_eq(self) -> int: ...
+    @property
+    def n_in(self) -> int: ...
+    def __init__(
+        self,
+        order: int,
+        levels: _F,
+        control_limit: float,
+        limits: _F,
+        state_scales: _F,
+        scale_t: float,
+        duration: float,
+        accel_limit: float,
+        constraint_sizes: NDArray[np.intc],
+        pole_re: _F,
+        pole_im: _F,
+        bounds: _F,
+    ) -> None: ...
+    def evaluate(self, x: _F, eq: _F, eq_jac: _F, in_: _F, in_jac: _F) -> None: ...

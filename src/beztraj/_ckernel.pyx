@@ -86,6 +86,24 @@ cdef extern from "bz_kernel.h" nogil:
                        double fatol, int maxiter, double *best)
     int bz_solve_joint(const bz_context *ctx, double distance, double v, double a, double j,
                        double *out)
+    ctypedef struct bz_switch_program:
+        int order
+        int n
+        const double *levels
+        double control_limit
+        const double *limits
+        const double *state_scales
+        double scale_t
+        double duration
+        double accel_limit
+        int n_constraints
+        const int *constraint_sizes
+        const double *pole_re
+        const double *pole_im
+        const double *bounds
+    void bz_switch_sizes(const bz_switch_program *prog, int *m_eq, int *m_in)
+    int bz_switch_evaluate(const bz_switch_program *prog, const double *x, double *eq,
+                           double *eq_jac, double *in_, double *in_jac)
 
 
 cdef double _objective(void *joint, const double *x) noexcept nogil:
@@ -419,3 +437,50 @@ cdef int _acquire(object obj, Py_buffer *buf, bint writable) except -1:
         PyBuffer_Release(buf)
         raise ValueError("solve: arrays must be C-contiguous float64")
     return 0
+
+
+cdef class SwitchProgram:
+    """A level sequence's switch-time program (``bz_switch.c``): rows at many points."""
+
+    cdef bz_switch_program prog
+    cdef object _keep
+    cdef readonly int n_eq, n_in
+
+    def __init__(self, int order, const double[::1] levels, double control_limit,
+                 const double[::1] limits, const double[::1] state_scales, double scale_t,
+                 double duration, double accel_limit, const int[::1] constraint_sizes,
+                 const double[::1] pole_re, const double[::1] pole_im,
+                 const double[::1] bounds):
+        cdef int m_eq = 0, m_in = 0
+        self._keep = (levels, limits, state_scales, constraint_sizes, pole_re, pole_im,
+                      bounds)
+        self.prog.order = order
+        self.prog.n = levels.shape[0]
+        self.prog.levels = &levels[0]
+        self.prog.control_limit = control_limit
+        self.prog.limits = &limits[0]
+        self.prog.state_scales = &state_scales[0]
+        self.prog.scale_t = scale_t
+        self.prog.duration = duration
+        self.prog.accel_limit = accel_limit
+        self.prog.n_constraints = constraint_sizes.shape[0]
+        self.prog.constraint_sizes = &constraint_sizes[0] if constraint_sizes.shape[0] else NULL
+        self.prog.pole_re = &pole_re[0] if pole_re.shape[0] else NULL
+        self.prog.pole_im = &pole_im[0] if pole_im.shape[0] else NULL
+        self.prog.bounds = &bounds[0] if bounds.shape[0] else NULL
+        bz_switch_sizes(&self.prog, &m_eq, &m_in)
+        self.n_eq, self.n_in = m_eq, m_in
+
+    def evaluate(self, const double[:, ::1] x, double[:, ::1] eq, double[:, :, ::1] eq_jac,
+                 double[:, ::1] in_, double[:, :, ::1] in_jac):
+        """Rows at each point x (k, n) into eq (k, m_eq), eq_jac (k, m_eq, n), in_, in_jac."""
+        cdef Py_ssize_t k
+        cdef int status = 0
+        with nogil:
+            for k in range(x.shape[0]):
+                status = bz_switch_evaluate(&self.prog, &x[k, 0], &eq[k, 0], &eq_jac[k, 0, 0],
+                                            &in_[k, 0], &in_jac[k, 0, 0])
+                if status != 0:
+                    break
+        if status != 0:
+            raise MemoryError("bz_switch_evaluate")

@@ -182,4 +182,31 @@ typedef struct {
 int bz_solve_joint(const bz_context *ctx, double distance, double v, double a, double j,
                    double out[7]);
 
+/* The switch-time program of a bang-bang level sequence (bz_switch.c; mirrors
+ * beztraj.optimal.switch_program.SwitchProgram's rows and their order). */
+typedef struct {
+    int order;                    /* 3: jerk control; 4: snap control */
+    int n;                        /* segments */
+    const double *levels;         /* (n,): -1, 0 or +1 */
+    double control_limit;         /* U */
+    const double *limits;         /* (order,): V, A, J[, S] */
+    const double *state_scales;   /* (order,): distance, then the end v, a[, j] scales */
+    double scale_t;               /* x = h / scale_t */
+    double duration;              /* > 0: the sum(h) = duration row; else none */
+    double accel_limit;           /* a nominal mode's residual scale A */
+    int n_constraints;
+    const int *constraint_sizes;  /* (n_constraints,): poles of each */
+    const double *pole_re;        /* (sum of sizes,) */
+    const double *pole_im;
+    const double *bounds;         /* (n_constraints,): > 0 a band's bound, else nominal */
+} bz_switch_program;
+
+/* Rows of the equalities and the inequalities. */
+void bz_switch_sizes(const bz_switch_program *prog, int *m_eq, int *m_in);
+
+/* Values and Jacobians at x (n,): eq (m_eq,), eq_jac (m_eq, n), in (m_in,),
+ * in_jac (m_in, n), row-major. Returns 0, or -1 when out of memory. */
+int bz_switch_evaluate(const bz_switch_program *prog, const double *x, double *eq,
+                       double *eq_jac, double *in, double *in_jac);
+
 #endif

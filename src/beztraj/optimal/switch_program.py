@@ -6,7 +6,10 @@ functions of the scaled durations, the equalities (end state, the nominal modes'
 modal end states, optionally the total duration), the inequalities (the limits at
 the knots and at the closed-form interior extrema, a band's residual at each
 frequency of its set) and their exact Jacobians, for the sequential LP and the
-Newton polish of :mod:`beztraj.optimal.recovery`.
+Newton polish of :mod:`beztraj.optimal.recovery`. The rows are evaluated by the
+compiled kernel (``csrc/bz_switch.c``, about 4 us for a dozen segments and a mode);
+``tests/test_switch_program.py`` checks them against the exact knot states, the modal
+end state, a dense sampling of the motion and finite differences.
 """
 
 from __future__ import annotations
@@ -17,14 +20,13 @@ from collections.abc import Sequence
 import numpy as np
 from numpy.typing import NDArray
 
-from beztraj.modal import phi12
+import beztraj._ckernel as _ckernel
 from beztraj.optimal.lp import ModeRows
-from beztraj.optimal.segments import float_knot_states, knot_times
+from beztraj.optimal.segments import float_knot_states
 
 __all__ = ["SwitchProgram", "profile_of"]
 
 FloatArray = NDArray[np.float64]
-ComplexArray = NDArray[np.complex128]
 
 
 def profile_of(
@@ -99,6 +101,21 @@ class SwitchProgram:
         # The end-state equalities' scales: distance, then v, a (j) (see own_scales).
         ends = limits[: order - 1] if state_scales is None else tuple(state_scales.tolist())
         self.state_scales = (distance, *ends)
+        nominal = math.nan  # a constraint's bound slot: a band's positive bound, or this
+        self._kernel = _ckernel.SwitchProgram(
+            order,
+            np.ascontiguousarray(levels, dtype=np.float64),
+            float(limits[order - 1]),
+            np.array(limits[:order], dtype=np.float64),
+            np.array(self.state_scales, dtype=np.float64),
+            float(scale_t),
+            0.0 if duration is None else float(duration),
+            float(accel_limit),
+            np.array([c.poles.size for c in constraints], dtype=np.intc),
+            np.concatenate([np.zeros(0), *(c.poles.real for c in constraints)]),
+            np.concatenate([np.zeros(0), *(c.poles.imag for c in constraints)]),
+            np.array([nominal if c.bound is None else c.bound for c in constraints]),
+        )
         self._key = b""
         self._eq: tuple[FloatArray, FloatArray] = (np.zeros(0), np.zeros((0, 0)))
         self._ineq: tuple[FloatArray, FloatArray] = (np.zeros(0), np.zeros((0, 0)))
@@ -155,148 +172,21 @@ class SwitchProgram:
     def _evaluate(
         self, xs: FloatArray
     ) -> tuple[tuple[FloatArray, FloatArray], tuple[FloatArray, FloatArray]]:
-        """Values (k, m) and Jacobians (k, m, n) of the equalities and inequalities at ``xs``."""
-        order = self.order
-        h, j0, snap = self.segments(xs)  # (k, n) each
-        k_pts, n = h.shape
-        p, v, a, j = float_knot_states(h, j0, snap)
-        t = knot_times(h)
-        ctrl = self.levels * self.control_limit
-        states = np.stack([p, v, a, j][:order], axis=1)  # (k, order, n + 1)
-        # D_f(i): rate of x^(f) at the end of segment i.
-        rates = np.empty((k_pts, order, n))
-        rates[:, : order - 1] = states[:, 1:, 1:]
-        rates[:, order - 1] = ctrl
-        tau = t[:, :, None] - t[:, None, 1:]  # (k, n + 1, n)
-        later = np.arange(n)[None, :] < np.arange(n + 1)[:, None]
-        tau = np.where(later, tau, 0.0)
-        d_states = np.zeros((k_pts, order, n + 1, n))
-        for e in range(order):
-            for f in range(e, order):
-                d_states[:, e] += rates[:, f, None, :] * tau ** (f - e) / math.factorial(f - e)
-            d_states[:, e] *= later
-        d_states *= self.scale_t
-        # Equalities: end state, nominal modes, duration.
-        eq_vals: list[FloatArray] = []
-        eq_jacs: list[FloatArray] = []
-        scales = self.state_scales
-        for e in range(order):
-            target = 1.0 if e == 0 else 0.0
-            eq_vals.append(states[:, e, -1:] / scales[e] - target)
-            eq_jacs.append(d_states[:, e, -1][:, None, :] / scales[e])
-        # Inequalities: knots and interior extrema, as 1 - (x / X)^2 >= 0.
-        in_vals: list[FloatArray] = []
-        in_jacs: list[FloatArray] = []
-        for e in range(1, order):
-            limit = self.limits[e - 1]
-            in_vals.append(1.0 - (states[:, e] / limit) ** 2)
-            in_jacs.append(-2.0 * states[:, e, :, None] / limit**2 * d_states[:, e])
-        diagonal = np.arange(n)
-        for d, tau_star in self._interior(states, ctrl, h):
-            val, grad = self._taylor(d, tau_star, states, d_states, ctrl)
-            # A root beyond the segment is clipped to its end: the knot value, which
-            # also moves with the segment's own length.
-            at_end = (tau_star >= h) & (h > 0.0)
-            grad[:, diagonal, diagonal] += np.where(at_end, rates[:, d] * self.scale_t, 0.0)
-            limit = self.limits[d - 1]
-            in_vals.append(1.0 - (val / limit) ** 2)
-            in_jacs.append(-2.0 * val[..., None] / limit**2 * grad)
-        for c in self.constraints:
-            z, dz = self._modal(c.poles, h, j0, snap, t, states, rates)
-            if c.bound is None:
-                scale = np.abs(c.poles) ** 2 / (c.poles.imag * self.accel_limit)
-                rel, drel = z * scale, dz * scale[:, None]
-                eq_vals += [rel.real, rel.imag]
-                eq_jacs += [drel.real, drel.imag]
-            else:
-                # |z| <= bound * omega_d, as 1 - |z| / radius >= 0: convex in z, and
-                # its linearization is the supporting half-plane at z (one row per
-                # frequency), accurate far from the bound unlike a squared form.
-                radius = c.bound * c.poles.imag
-                size = np.abs(z)
-                unit = np.where(size > 0.0, np.conj(z) / np.where(size > 0.0, size, 1.0), 0.0)
-                in_vals.append(1.0 - size / radius)
-                in_jacs.append(-(unit[..., None] * dz).real / radius[:, None])
-        if self.duration is not None:
-            eq_vals.append(np.sum(h, axis=-1, keepdims=True) / self.duration - 1.0)
-            eq_jacs.append(np.full((k_pts, 1, n), self.scale_t / self.duration))
-        return (
-            (np.concatenate(eq_vals, axis=-1), np.concatenate(eq_jacs, axis=-2)),
-            (np.concatenate(in_vals, axis=-1), np.concatenate(in_jacs, axis=-2)),
-        )
+        """Values (k, m) and Jacobians (k, m, n) of the equalities and inequalities at ``xs``.
 
-    def _interior(
-        self, states: FloatArray, ctrl: FloatArray, h: FloatArray
-    ) -> list[tuple[int, FloatArray]]:
-        """(derivative order, local time clipped into each segment) of interior extrema."""
-        order = self.order
-        out = []
-        if order == 3:
-            ak = states[:, 2, :-1]
-            with np.errstate(divide="ignore", invalid="ignore"):
-                root = np.where(ctrl != 0.0, -ak / np.where(ctrl != 0.0, ctrl, 1.0), 0.0)
-            out.append((1, np.clip(root, 0.0, h)))
-            return out
-        ak, jk = states[:, 2, :-1], states[:, 3, :-1]
-        quad = ctrl != 0.0
-        safe = np.where(quad, ctrl, 1.0)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            out.append((2, np.clip(np.where(quad, -jk / safe, 0.0), 0.0, h)))
-            disc = jk * jk - 2.0 * ctrl * ak
-            root = np.sqrt(np.maximum(disc, 0.0))
-            linear = np.where(jk != 0.0, -ak / np.where(jk != 0.0, jk, 1.0), 0.0)
-            r1 = np.where(quad, (-jk + root) / safe, linear)
-            r2 = np.where(quad, (-jk - root) / safe, 0.0)
-        for r in (r1, r2):
-            r = np.where(np.isfinite(r) & (disc >= 0.0), r, 0.0)
-            out.append((1, np.clip(r, 0.0, h)))
-        return out
-
-    def _taylor(
-        self,
-        d: int,
-        tau: FloatArray,
-        states: FloatArray,
-        d_states: FloatArray,
-        ctrl: FloatArray,
-    ) -> tuple[FloatArray, FloatArray]:
-        """x^(d) at local time ``tau`` (k, n) of each segment and its gradient (fixed ``tau``)."""
-        order = self.order
-        k_pts, n = tau.shape
-        val = np.zeros((k_pts, n))
-        grad = np.zeros((k_pts, n, n))
-        for e in range(d, order):
-            w = tau ** (e - d) / math.factorial(e - d)
-            val += states[:, e, :-1] * w
-            grad += d_states[:, e, :-1] * w[..., None]
-        val += ctrl * tau ** (order - d) / math.factorial(order - d)
-        return val, grad
-
-    def _modal(
-        self,
-        lam: ComplexArray,
-        h: FloatArray,
-        j0: FloatArray,
-        snap: FloatArray,
-        t: FloatArray,
-        states: FloatArray,
-        rates: FloatArray,
-    ) -> tuple[ComplexArray, ComplexArray]:
-        """z(T) per point and pole and its gradient in ``x``; shapes (k, m) and (k, m, n)."""
-        n = h.shape[-1]
-        seg = h[:, None, :]
-        x = (lam[None, :, None] * seg).astype(np.complex128)
-        phi1, phi2 = phi12(x)
-        pieces = seg * (j0[:, None, :] * phi1 + snap[:, None, :] * seg * phi2)
-        growth = np.exp(x)
-        rate = np.zeros(x.shape[:-1] + (n + 1,), dtype=np.complex128)  # I = lambda z + a
-        for k in range(n):
-            rate[..., k + 1] = growth[..., k] * rate[..., k] + pieces[..., k]
-        z = (rate[..., -1] - states[:, 2, -1:]) / lam
-        rest = (t[:, -1:] - t[:, 1:])[:, None, :]
-        x = lam[None, :, None] * rest
-        q1, q2 = phi12(x.astype(np.complex128))
-        dz = np.exp(x) * rate[..., 1:] + rates[:, 2, None, :] * rest * q1
-        if self.order == 4:
-            dz = dz + rates[:, 3, None, :] * rest**2 * q2
-        return z, dz * self.scale_t
+        Computed by the compiled kernel (``csrc/bz_switch.c``), row for row in the
+        order of the class docstring: equalities the end state (p, v, a[, j]), each
+        nominal mode's real then imaginary rows, the duration; inequalities the
+        knots of each derivative ``v, a[, j]``, the interior extrema (order 3: ``v``
+        where ``a`` vanishes; order 4: ``a`` where ``j`` vanishes, then ``v`` at each
+        of the two roots of ``a``), each band frequency's residual.
+        """
+        xs = np.ascontiguousarray(xs, dtype=np.float64)
+        k_pts, n = xs.shape
+        kernel = self._kernel
+        eq = np.empty((k_pts, kernel.n_eq))
+        eq_jac = np.empty((k_pts, kernel.n_eq, n))
+        ineq = np.empty((k_pts, kernel.n_in))
+        in_jac = np.empty((k_pts, kernel.n_in, n))
+        kernel.evaluate(xs, eq, eq_jac, ineq, in_jac)
+        return (eq, eq_jac), (ineq, in_jac)
