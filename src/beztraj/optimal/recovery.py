@@ -250,16 +250,23 @@ def _independent_rows(
     its segment's knot) or degenerate: it is left to the check after the polish.
     """
     jg = problem.inequality_jacobian(x)[:, live]
-    taken = problem.equality_jacobian(x)[:, live]
+    equalities = problem.equality_jacobian(x)[:, live]
+    n_live = equalities.shape[1]
+    # An orthonormal basis of the rows taken (the equalities' by QR, then each chosen
+    # row's component outside it, orthogonalized twice: classical Gram-Schmidt with
+    # reorthogonalization keeps the basis orthogonal to rounding).
+    basis = np.linalg.qr(equalities.T)[0] if equalities.shape[0] else np.zeros((n_live, 0))
     chosen: list[int] = []
     for k in candidates:
-        if taken.shape[0] >= taken.shape[1]:
+        if basis.shape[1] >= n_live:
             break
         row = jg[k]
-        coef, *_ = np.linalg.lstsq(taken.T, row, rcond=None)
-        if np.linalg.norm(row - taken.T @ coef) > _INDEPENDENT_RTOL * np.linalg.norm(row):
+        rest = row - basis @ (basis.T @ row)
+        rest = rest - basis @ (basis.T @ rest)
+        size = float(np.linalg.norm(rest))
+        if size > _INDEPENDENT_RTOL * float(np.linalg.norm(row)):
             chosen.append(int(k))
-            taken = np.vstack([taken, row])
+            basis = np.column_stack([basis, rest / size])
     return np.array(chosen, dtype=np.intp)
 
 
