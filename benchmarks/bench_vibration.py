@@ -33,6 +33,7 @@ import ruckig
 from _common import machine, median_time
 
 from beztraj.modes import Mode
+from beztraj.optimal.exchange import mode_rows
 from beztraj.optimal.grid_search import minimal_grid_duration
 from beztraj.optimal.residual import residual_amplitude
 from beztraj.optimal.seven_segment import seven_segment
@@ -40,7 +41,6 @@ from beztraj.optimal.shaped import convolve_impulses, zv_impulses
 from beztraj.optimal.vibration import (
     _BISECTION_RTOL,
     LP_INTERVALS,
-    _mode_rows,
     _own_solution,
     solve_joint,
     solve_joint_detailed,
@@ -154,7 +154,7 @@ def random_stages(n: int, seed: int) -> None:
         grid = minimal_grid_duration(
             d,
             (v, a, j),
-            _mode_rows([Mode(w, xi)], a, 1),
+            mode_rows([Mode(w, xi)], a, 1),
             sum(seven[0]),
             sum(zv[0]),
             LP_INTERVALS,

@@ -8,9 +8,10 @@ import scipy.sparse as sp
 from scipy.optimize import linprog
 
 from beztraj.modes import Mode
+from beztraj.optimal.exchange import BAND_POINTS, mode_rows
 from beztraj.optimal.highs import DIRECT, WarmStart, solve_lp
 from beztraj.optimal.lp import grid_lp
-from beztraj.optimal.vibration import BAND_POINTS, LP_INTERVALS, _mode_rows
+from beztraj.optimal.vibration import LP_INTERVALS
 
 #: HiGHS's own optimality tolerance is about 1e-7 relative on these problems; two
 #: exact solvers of the same LP agree far closer on the objective (measured 1e-15).
@@ -69,7 +70,7 @@ def test_solve_lp_infeasible_and_no_rows() -> None:
 def test_warm_start_same_optimum_and_layout_key() -> None:
     """A sequence of grid LPs warm-started from each other ends where cold solves do."""
     distance, limits = 0.8, (1.24, 6.0, 80.0)
-    rows = _mode_rows([Mode(150.8, 0.03, 0.1)], limits[1], BAND_POINTS)
+    rows = mode_rows([Mode(150.8, 0.03, 0.1)], limits[1], BAND_POINTS)
     warm = WarmStart()
     for duration in (0.9395, 0.9401, 0.93993):
         cold = grid_lp(distance, limits, rows, duration, LP_INTERVALS, "excess")
@@ -78,7 +79,7 @@ def test_warm_start_same_optimum_and_layout_key() -> None:
         assert hot.excess == pytest.approx(cold.excess, rel=0.0, abs=_GRID_ATOL)
         assert warm.basis is not None or not DIRECT
     # A basis saved for another layout is not used (a nominal mode: other rows).
-    nominal = _mode_rows([Mode(150.8, 0.03)], limits[1], BAND_POINTS)
+    nominal = mode_rows([Mode(150.8, 0.03)], limits[1], BAND_POINTS)
     cold = grid_lp(distance, limits, nominal, 0.9270, LP_INTERVALS, "excess")
     hot = grid_lp(distance, limits, nominal, 0.9270, LP_INTERVALS, "excess", warm)
     assert cold is not None and hot is not None
@@ -90,8 +91,8 @@ def test_warm_start_across_layouts() -> None:
     another layout (carried over by the grid LP) and end at the cold optimum."""
     distance, limits = 0.8, (1.24, 6.0, 80.0)
     band = Mode(150.8, 0.03, 0.1)
-    rows = _mode_rows([band], limits[1], BAND_POINTS)
-    more = [*rows, _mode_rows([Mode(150.8 * 1.0995, 0.03, 0.0)], limits[1], 1)[0]]
+    rows = mode_rows([band], limits[1], BAND_POINTS)
+    more = [*rows, mode_rows([Mode(150.8 * 1.0995, 0.03, 0.0)], limits[1], 1)[0]]
     more[-1] = type(more[-1])(more[-1].poles, rows[0].bound)  # a band frequency added
     warm = WarmStart()
     assert grid_lp(distance, limits, rows, 0.9400, LP_INTERVALS, "excess", warm) is not None
@@ -101,7 +102,7 @@ def test_warm_start_across_layouts() -> None:
     assert hot.excess == pytest.approx(cold.excess, rel=0.0, abs=_GRID_ATOL)
     assert warm.key is not None and warm.key[4] == ((True, BAND_POINTS), (True, 1))
     # The least-effort structure LP from the nominal phase-1 basis.
-    nominal = _mode_rows([Mode(150.8, 0.03)], limits[1], BAND_POINTS)
+    nominal = mode_rows([Mode(150.8, 0.03)], limits[1], BAND_POINTS)
     warm = WarmStart()
     assert grid_lp(distance, limits, nominal, 0.9275, LP_INTERVALS, "excess", warm) is not None
     cold = grid_lp(distance, limits, nominal, 0.9276, LP_INTERVALS, "effort")
@@ -119,7 +120,7 @@ def test_fallback_without_the_direct_binding(monkeypatch: pytest.MonkeyPatch) ->
     cost, a_ub, b_ub, a_eq, b_eq, lo, hi = _random_lp(np.random.default_rng(7))
     direct = solve_lp(cost, a_ub, b_ub, a_eq, b_eq, lo, hi)
     distance, limits = 0.8, (1.24, 6.0, 80.0)
-    rows = _mode_rows([Mode(150.8, 0.03, 0.1)], limits[1], BAND_POINTS)
+    rows = mode_rows([Mode(150.8, 0.03, 0.1)], limits[1], BAND_POINTS)
     grid = grid_lp(distance, limits, rows, 0.9401, LP_INTERVALS, "excess", WarmStart())
     monkeypatch.setattr(highs, "_highs", None)
     fallback = solve_lp(cost, a_ub, b_ub, a_eq, b_eq, lo, hi, WarmStart())

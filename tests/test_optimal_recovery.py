@@ -17,6 +17,7 @@ import pytest
 from scipy.optimize import minimize
 
 from beztraj.modes import Mode
+from beztraj.optimal.exchange import mode_rows
 from beztraj.optimal.grid_search import minimal_grid_duration
 from beztraj.optimal.lp import NOMINAL_EXCESS_TOL, grid_lp
 from beztraj.optimal.recovery import (
@@ -36,7 +37,6 @@ from beztraj.optimal.vibration import (
     _BISECTION_RTOL,
     _STRUCTURE_SLACK,
     LP_INTERVALS,
-    _mode_rows,
     _own_solution,
     solve_joint_detailed,
 )
@@ -89,7 +89,7 @@ def test_nominal_plan_is_exact_and_near_the_grid_optimum(seed):
     grid = minimal_grid_duration(
         d,
         (v, a, j),
-        _mode_rows([Mode(w, xi)], a, 1),
+        mode_rows([Mode(w, xi)], a, 1),
         seven[0].sum(),
         zv[0].sum(),
         LP_INTERVALS,
@@ -99,7 +99,7 @@ def test_nominal_plan_is_exact_and_near_the_grid_optimum(seed):
 
 
 def test_nominal_duration_search_closes_its_bracket():
-    rows = _mode_rows([Mode(150.8, 0.03)], A, 1)
+    rows = mode_rows([Mode(150.8, 0.03)], A, 1)
     lower = seven_segment(D, V, A, J)[0].sum()
     rtol = 2e-5
     found = minimal_grid_duration(D, (V, A, J), rows, lower, 0.95, LP_INTERVALS, rtol)
@@ -111,7 +111,7 @@ def test_nominal_duration_search_closes_its_bracket():
 def _table4_program():
     """The switch-time program of Table 4's nominal plan, as the planner poses it."""
     mode = Mode(150.8, 0.03)
-    rows = _mode_rows([mode], A, 1)
+    rows = mode_rows([mode], A, 1)
     seven = seven_segment(D, V, A, J)
     zv = convolve_impulses(*seven, *zv_impulses(mode.natural_frequency, mode.damping_ratio))
     grid = minimal_grid_duration(
@@ -178,7 +178,7 @@ def test_batched_jacobians_equal_single_evaluations(order):
     levels = j0 / 80.0 if order == 3 else np.repeat(np.sign(j0), 2) * np.tile([1.0, -1.0], h.size)
     if order == 4:
         h = np.repeat(h / 2.0, 2)
-    rows = _mode_rows([Mode(150.8, 0.03), Mode(90.0, 0.02, 0.1)], 6.0, 5)
+    rows = mode_rows([Mode(150.8, 0.03), Mode(90.0, 0.02, 0.1)], 6.0, 5)
     program = SwitchProgram(levels, order, limits, 0.8, tuple(rows), 6.0, float(np.sum(h)), 1.0)
     rng = np.random.default_rng(3)
     x0 = h / np.sum(h)

@@ -12,10 +12,10 @@ import numpy as np
 import pytest
 
 from beztraj.modes import Mode
+from beztraj.optimal.exchange import mode_rows
 from beztraj.optimal.residual import modal_end_state
 from beztraj.optimal.segments import knot_states
 from beztraj.optimal.switch_program import SwitchProgram
-from beztraj.optimal.vibration import _mode_rows
 
 LIMITS = (1.24, 6.0, 80.0, 5287.0)
 DISTANCE = 0.8
@@ -32,7 +32,7 @@ def _program(seed, order, with_duration):
         levels = np.concatenate([sign * np.array([1.0, -1.0, -1.0, 1.0]) for sign in signs])
     n = levels.size
     modes = [Mode(150.8, 0.03), Mode(90.0, 0.02, 0.1)][: int(rng.integers(0, 3))]
-    rows = tuple(_mode_rows(modes, LIMITS[1], 5))
+    rows = tuple(mode_rows(modes, LIMITS[1], 5))
     x = rng.uniform(0.02, 0.2, size=n)  # (scaled by scale_t: segments of 18-180 ms)
     scale_t = 0.9
     own = rng.uniform(0.2, 1.0, size=order - 1) * np.array(LIMITS[: order - 1])
@@ -122,7 +122,7 @@ def test_jacobians_are_the_derivatives_of_the_values(seed, order):
 
 def test_rows_count_and_order_follow_the_constraints():
     levels = np.array([1.0, 0.0, -1.0])
-    rows = tuple(_mode_rows([Mode(150.8, 0.03), Mode(90.0, 0.02, 0.1)], LIMITS[1], 5))
+    rows = tuple(mode_rows([Mode(150.8, 0.03), Mode(90.0, 0.02, 0.1)], LIMITS[1], 5))
     program = SwitchProgram(levels, 3, LIMITS[:3], DISTANCE, rows, LIMITS[1], 1.0, 1.0)
     x = np.array([0.3, 0.2, 0.3])
     n_band = rows[1].poles.size

@@ -49,7 +49,7 @@ ComplexArray = NDArray[np.complex128]
 POLYGON_SIDES = 16
 #: Relative margin on the knot bounds of velocity, acceleration (and jerk) and on a
 #: band's residual bound: HiGHS meets them to about 1e-7 relative, and the exact
-#: correction of the end state (:func:`beztraj.optimal.recovery.exact_grid_profile`)
+#: correction of the end state (:func:`beztraj.optimal.grid_profile.exact_grid_profile`)
 #: moves the knots by about as much.
 KNOT_MARGIN = 1e-6
 BAND_MARGIN = 1e-5

@@ -42,18 +42,18 @@ import numpy as np
 from numpy.typing import NDArray
 
 from beztraj.modes import Mode
-from beztraj.optimal.band import band_certificate
+from beztraj.optimal.exchange import BAND_POINTS, add_worst, band_excess, mode_rows
+from beztraj.optimal.grid_profile import exact_grid_profile
 from beztraj.optimal.grid_search import grid_feasible, minimal_grid_duration
 from beztraj.optimal.highs import WarmStart
 from beztraj.optimal.lp import GridProfile, ModeRows, grid_lp
 from beztraj.optimal.recovery import (
     EQUALITY_RTOL,
     Structure,
-    exact_grid_profile,
     levels_from_grid,
     solve_switch_times,
 )
-from beztraj.optimal.residual import poles, residual_amplitude
+from beztraj.optimal.residual import residual_amplitude
 from beztraj.optimal.segments import Segments, certified_peaks, knot_states
 from beztraj.optimal.shaped import (
     base_profile,
@@ -77,20 +77,12 @@ LP_INTERVALS = 200
 _BISECTION_RTOL = 2e-5
 #: The structure LP is solved this far (relative) above the bisected duration.
 _STRUCTURE_SLACK = 1e-5
-#: Frequencies per band in the LP and the nonlinear program.
-BAND_POINTS = 41
-#: Frequencies per band where the exchange looks for the worst ones (100x denser
-#: than the program's set; spacing 5e-5 of the band for +-10 %).
-BAND_CHECK_POINTS = 4001
-#: Evenly spaced frequencies the band certificate starts from; it halves the gaps
-#: it cannot certify yet (:mod:`beztraj.optimal.band`).
-BAND_CERTIFICATE_POINTS = 1001
+#: A band's duration search starts this many half periods of its slowest mode above
+#: the lower bound (the 7-segment's time).
+_BAND_START = 0.55
 #: Rounds of adding the worst band frequencies when the dense check fails, and
 #: frequencies added per band and round.
 _EXCHANGE_ROUNDS = 4
-#: The exchange adds every local maximum of the residual over the dense set within
-#: this relative distance of the bound (or above it).
-_EXCHANGE_NEAR = 0.05
 #: After an exchange the bisection first tries these steps (relative) above the last
 #: duration, which a small residual excess needs, before the shaped upper bound.
 _EXCHANGE_STEPS = (1e-4, 1e-3)
@@ -119,8 +111,6 @@ SOLVE_MARGIN = 1e-10
 _MARGINS = (SOLVE_MARGIN, 1e-8, 1e-6, 1e-4)
 #: A solution whose end position is off by more than this (relative) is scaled to it.
 _CLOSE_RTOL = 1e-14
-#: A band's residual may exceed its bound by this relative amount (rounding only).
-_BAND_RTOL = 1e-9
 #: Most ZV shapers a band fallback stacks; each divides the band-edge residual by
 #: at least ``1 / cos(pi (1 - tau) / 2) > 1.4`` for ``tau < 0.5``.
 _MAX_ZV_STACK = 80
@@ -146,41 +136,6 @@ class JointSolution:
 
     segments: Segments
     method: str
-
-
-def _mode_rows(modes: Sequence[Mode], max_acceleration: float, points: int) -> list[ModeRows]:
-    rows = []
-    for m in modes:
-        lam = poles(m.band_frequencies(points), m.damping_ratio)
-        bound = None if m.is_nominal else m.residual_bound(max_acceleration)
-        rows.append(ModeRows(lam, bound))
-    return rows
-
-
-def _band_excess(
-    profile: Profile, modes: Sequence[Mode], max_acceleration: float
-) -> list[FloatArray]:
-    """Per band mode: frequencies where the residual is not certified below the bound.
-
-    Empty arrays when every band holds at every frequency, not only at samples
-    (:func:`beztraj.optimal.band.band_certificate`).
-    """
-    out = []
-    for m in modes:
-        if m.is_nominal:
-            continue
-        low, high = m.band
-        cert = band_certificate(
-            *profile,
-            low,
-            high,
-            m.damping_ratio,
-            m.residual_bound(max_acceleration),
-            BAND_CERTIFICATE_POINTS,
-            _BAND_RTOL,
-        )
-        out.append(cert.excess)
-    return out
 
 
 def _certified(
@@ -216,7 +171,7 @@ def _certified(
             amp = float(residual_amplitude(h, j0, s, [m.natural_frequency], m.damping_ratio)[0])
             if amp > 4.0 * EQUALITY_RTOL * a_max / m.natural_frequency**2:
                 return False
-    return not any(x.size for x in _band_excess(profile, modes, a_max))
+    return not any(x.size for x in band_excess(profile, modes, a_max))
 
 
 def _shaped_fallback(
@@ -242,7 +197,7 @@ def _shaped_fallback(
             continue
         zv = zv_impulses(m.natural_frequency, m.damping_ratio)
         for _ in range(_MAX_ZV_STACK):
-            if not _band_excess(profile, [m], a_max)[0].size:
+            if not band_excess(profile, [m], a_max)[0].size:
                 break
             shapers.append(zv)
             profile = convolve_impulses(*profile, *zv)
@@ -257,28 +212,6 @@ def _apply(profile: Profile, shapers: Sequence[tuple[FloatArray, FloatArray]]) -
     for amplitudes, times in shapers:
         profile = convolve_impulses(*profile, amplitudes, times)
     return profile
-
-
-def _add_worst(
-    rows: list[ModeRows],
-    profile: Profile,
-    modes: Sequence[Mode],
-    excess: list[FloatArray],
-    a_max: float,
-) -> list[ModeRows]:
-    """Rows for the worst violating check frequencies of each band (the exchange)."""
-    band_modes = [m for m in modes if not m.is_nominal]
-    out = list(rows)
-    for m, freqs in zip(band_modes, excess, strict=True):
-        if freqs.size:
-            dense = m.band_frequencies(BAND_CHECK_POINTS)
-            r = residual_amplitude(*profile, dense, m.damping_ratio)
-            bound = m.residual_bound(a_max)
-            peak = np.r_[False, (r[1:-1] >= r[:-2]) & (r[1:-1] >= r[2:]), False]
-            peak[[0, -1]] = [r[0] >= r[1], r[-1] >= r[-2]]
-            worst = dense[peak & (r > bound * (1.0 - _EXCHANGE_NEAR))]
-            out.append(ModeRows(poles(worst, m.damping_ratio), bound))
-    return out
 
 
 def _grid_solution(
@@ -297,11 +230,17 @@ def _grid_solution(
     the caller (``None``): it is only needed when the exact switch times fail.
     """
     a_max = limits[1]
-    rows = _mode_rows(modes, a_max, BAND_POINTS)
+    rows = mode_rows(modes, a_max, BAND_POINTS)
     # With a snap limit the search starts at the cascade's time (the 7-segment and a
     # moving average): the 7-segment's own time is far below what a snap
     # limit allows, where the grid LP is infeasible and tells the search nothing.
     start = float(np.sum(base_profile(distance, limits, None)[0])) if len(limits) == 4 else None
+    band_modes = [m for m in modes if not m.is_nominal]
+    if band_modes and duration is None:
+        # A band costs about 0.6-1.6 half periods of its slowest mode (40 random
+        # stages): the search starts just below that, not at the 7-segment's time.
+        half = max(m.damped_period for m in band_modes) / 2.0
+        start = max(start or 0.0, lower + _BAND_START * half)
     warm = WarmStart()  # every LP of the search and the exchange starts from the last
     for _ in range(_EXCHANGE_ROUNDS + 1):
         if duration is None:
@@ -316,10 +255,10 @@ def _grid_solution(
         if all(m.is_nominal for m in modes):
             return None, grid, rows, warm
         profile = exact_grid_profile(grid, distance, limits, rows, a_max)
-        excess = _band_excess(profile, modes, a_max)
+        excess = band_excess(profile, modes, a_max)
         if not any(x.size for x in excess):
             return profile, grid, rows, warm
-        rows = _add_worst(rows, profile, modes, excess, a_max)
+        rows = add_worst(rows, profile, modes, excess, a_max)
         lower = max(lower, grid.duration * (1.0 - 2.0 * _BISECTION_RTOL))
         for step in _EXCHANGE_STEPS:
             step_up = grid.duration * (1.0 + step)
@@ -359,10 +298,10 @@ def _switch_time_solution(
         return None
     for _ in range(_EXCHANGE_ROUNDS + 1):
         profile = solve_switch_times(structure, distance, limits, rows, a_max, duration)
-        excess = _band_excess(profile, modes, a_max)
+        excess = band_excess(profile, modes, a_max)
         if not any(x.size for x in excess):
             return profile
-        rows = _add_worst(rows, profile, modes, excess, a_max)
+        rows = add_worst(rows, profile, modes, excess, a_max)
         h, j0, s = profile
         levels = (s if len(limits) == 4 else j0) / control_limit
         structure = Structure(np.round(levels), h, len(limits))
