@@ -237,10 +237,11 @@ def _grid_solution(
     start = float(np.sum(base_profile(distance, limits, None)[0])) if len(limits) == 4 else None
     band_modes = [m for m in modes if not m.is_nominal]
     if band_modes and duration is None:
-        # A band costs about 0.6-1.6 half periods of its slowest mode (40 random
-        # stages): the search starts just below that, not at the 7-segment's time.
+        # A band costs about 0.6-1.6 half periods of its slowest mode over the
+        # 7-segment (40 random stages; over the cascade with a snap limit): the
+        # search starts just below that.
         half = max(m.damped_period for m in band_modes) / 2.0
-        start = max(start or 0.0, lower + _BAND_START * half)
+        start = (lower if start is None else start) + _BAND_START * half
     warm = WarmStart()  # every LP of the search and the exchange starts from the last
     for _ in range(_EXCHANGE_ROUNDS + 1):
         if duration is None:
