@@ -17,6 +17,7 @@ kernel = Extension(
         f"{CSRC}/bz_shaped.c",
         f"{CSRC}/bz_solver.c",
         f"{CSRC}/bz_switch.c",
+        f"{CSRC}/bz_seven.c",
     ],
     depends=[f"{CSRC}/bz_kernel.h", f"{CSRC}/bz_shape.h"],
     include_dirs=[CSRC],

@@ -168,20 +168,27 @@ def test_bad_input_names_the_field() -> None:
         plan_optimal(problem, modes=[3.0])  # type: ignore[list-item]
 
 
-def test_few_joint_path_agrees_with_the_array_path() -> None:
-    """The float-arithmetic single plan and the vectorized one give the same motion."""
-    from beztraj.optimal import planner
+def test_single_plans_equal_the_batch_plans() -> None:
+    """A single 7-segment plan and the batch plan of the same problems give one motion."""
+    from beztraj.optimal.batch import plan_seven_segment_batch
+    from beztraj.optimal.planner import plan_optimal
 
     rng = np.random.default_rng(21)
-    for _ in range(200):
-        problem = _random_problem(rng, int(rng.integers(1, 9)))
-        few = planner._plan_seven_segment_few(problem)
-        arrays = planner._plan_seven_segment_arrays(problem, "time")
-        assert few.duration == pytest.approx(arrays.duration, rel=1e-15)
-        np.testing.assert_allclose(few.h, arrays.h, rtol=1e-13, atol=1e-15 * few.duration)
-        np.testing.assert_array_equal(few.jerk0, arrays.jerk0)
-        np.testing.assert_allclose(few._peaks, arrays._peaks, rtol=1e-13, atol=0.0)
-        np.testing.assert_allclose(few.joint_durations, arrays.joint_durations, rtol=1e-15)
+    for n_dof in (1, 3, 8, 12):
+        problems = [_random_problem(rng, n_dof) for _ in range(25)]
+        batch = plan_seven_segment_batch(
+            *(np.stack([getattr(p, k) for p in problems]) for k in _PROBLEM_FIELDS)
+        )
+        for i, problem in enumerate(problems):
+            one, other = plan_optimal(problem), batch.motion(i)
+            assert one.duration == other.duration
+            np.testing.assert_array_equal(one.h, other.h)
+            np.testing.assert_array_equal(one.jerk0, other.jerk0)
+            np.testing.assert_array_equal(one._peaks, other._peaks)
+            np.testing.assert_array_equal(one.joint_durations, other.joint_durations)
+
+
+_PROBLEM_FIELDS = ("start", "goal", "max_velocity", "max_acceleration", "max_jerk")
 
 
 def _residual_by_simulation(motion: OptimalMotion, joint: int, mode: Mode) -> float:

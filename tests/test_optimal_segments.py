@@ -14,7 +14,6 @@ from scipy.optimize import minimize_scalar
 
 from beztraj.optimal import segments as sg
 from beztraj.optimal.seven_segment import (
-    joint_timing_of_duration,
     seven_segment,
     time_optimal_timing,
     timing_of_duration,
@@ -237,10 +236,6 @@ def test_profile_of_a_long_duration_over_wide_ranges() -> None:
     h, jerk0, rate = seven_segment(*limits, duration=target)
     _check_profile(h, jerk0, rate, limits)
     np.testing.assert_allclose(h.sum(axis=-1), target, rtol=1e-13, atol=0.0)
-    for i in range(0, n, 97):
-        one = joint_timing_of_duration(*(float(x[i]) for x in limits), float(target[i]))
-        arrays = [float(x[i]) for x in timing_of_duration(*limits, target)]
-        np.testing.assert_allclose(one, arrays, rtol=1e-13, atol=1e-15 * float(target[i]))
 
 
 def _exact_knot_states(h, jerk0, snap):

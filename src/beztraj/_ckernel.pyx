@@ -104,6 +104,13 @@ cdef extern from "bz_kernel.h" nogil:
     void bz_switch_sizes(const bz_switch_program *prog, int *m_eq, int *m_in)
     int bz_switch_evaluate(const bz_switch_program *prog, const double *x, double *eq,
                            double *eq_jac, double *in_, double *in_jac)
+    void bz_seven_segment_timing(long n, const double *distance, const double *v,
+                                 const double *a, const double *g, const double *duration,
+                                 double *out)
+    void bz_seven_segment_sync(long n_problems, int n_dof, const double *distance,
+                               const double *v, const double *a, const double *j,
+                               double *timing, double *segments, double *peaks,
+                               double *own_duration, double *duration)
 
 
 cdef double _objective(void *joint, const double *x) noexcept nogil:
@@ -484,3 +491,53 @@ cdef class SwitchProgram:
                     break
         if status != 0:
             raise MemoryError("bz_switch_evaluate")
+
+
+def seven_segment_timing(const double[::1] distance, const double[::1] v, const double[::1] a,
+                         const double[::1] g, duration, double[:, ::1] out):
+    """7-segment timings of n joints (all (n,)) into out (5, n); ``duration`` (n,) or None."""
+    cdef const double[::1] big_t
+    cdef const double *t_ptr = NULL
+    cdef long n = distance.shape[0]
+    if duration is not None:
+        big_t = duration
+        t_ptr = &big_t[0] if n else NULL
+    if n == 0:
+        return
+    with nogil:
+        bz_seven_segment_timing(n, &distance[0], &v[0], &a[0], &g[0], t_ptr, &out[0, 0])
+
+
+def seven_segment_timing_one(double distance, double v, double a, double g):
+    """The time-optimal timing of one joint: (t_j, t_a, t_c, v_p, a_p)."""
+    cdef double out[5]
+    bz_seven_segment_timing(1, &distance, &v, &a, &g, NULL, out)
+    return out[0], out[1], out[2], out[3], out[4]
+
+
+def seven_segment_sync(const double[:, ::1] distance, const double[:, ::1] v,
+                       const double[:, ::1] a, const double[:, ::1] j, double[:, ::1] timing,
+                       double[:, ::1] own_duration, double[::1] duration):
+    """Synchronized plans of (N, n_dof) joints: timing (5, N * n_dof), own_duration
+    (N, n_dof), duration (N,)."""
+    cdef long n_problems = distance.shape[0]
+    cdef int n_dof = distance.shape[1]
+    if n_problems == 0 or n_dof == 0:
+        return
+    with nogil:
+        bz_seven_segment_sync(n_problems, n_dof, &distance[0, 0], &v[0, 0], &a[0, 0], &j[0, 0],
+                              &timing[0, 0], NULL, NULL, &own_duration[0, 0], &duration[0])
+
+
+def seven_segment_plan(const double[::1] distance, const double[::1] v, const double[::1] a,
+                       const double[::1] j, double[:, :, ::1] segments, double[:, ::1] peaks,
+                       double[::1] own_duration):
+    """One synchronized plan of n joints (n,): segments (2, n, 7) (h, jerk0), peaks (4, n),
+    own (n,); returns the common duration."""
+    cdef int n_dof = distance.shape[0]
+    cdef double duration = 0.0
+    if n_dof == 0:
+        return duration
+    bz_seven_segment_sync(1, n_dof, &distance[0], &v[0], &a[0], &j[0], NULL,
+                          &segments[0, 0, 0], &peaks[0, 0], &own_duration[0], &duration)
+    return duration

@@ -209,4 +209,20 @@ void bz_switch_sizes(const bz_switch_program *prog, int *m_eq, int *m_in);
 int bz_switch_evaluate(const bz_switch_program *prog, const double *x, double *eq,
                        double *eq_jac, double *in, double *in_jac);
 
+/* The 7-segment profile (bz_seven.c; beztraj.optimal.seven_segment): timings
+ * (t_j, t_a, t_c, v_p, a_p) written as out[k * n + i]. */
+/* Time-optimal timings of n joints under (v, a) and jerk gain g; with duration
+ * (n,), not NULL, the timings of those durations (the own one where not longer). */
+void bz_seven_segment_timing(long n, const double *distance, const double *v, const double *a,
+                             const double *g, const double *duration, double *out);
+/* Time-synchronized plans of n_problems problems of n_dof joints (row-major): each
+ * joint's own duration, each problem's common duration (the largest) and every joint's
+ * profile of it, written where the pointer is not NULL: timing (5, n_problems * n_dof);
+ * segments (2, n_problems * n_dof, 7), the durations h then the jerks jerk0 of pulse,
+ * plateau, pulse, cruise and the mirror image; peaks (4, n_problems * n_dof),
+ * the certified suprema of |v|, |a|, |j| and |snap| (= 0). */
+void bz_seven_segment_sync(long n_problems, int n_dof, const double *distance, const double *v,
+                           const double *a, const double *j, double *timing, double *segments,
+                           double *peaks, double *own_duration, double *duration);
+
 #endif

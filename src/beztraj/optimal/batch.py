@@ -18,8 +18,7 @@ from beztraj.errors import InputError
 from beztraj.motion import frozen_array
 from beztraj.optimal.seven_segment import (
     segments_from_timing,
-    time_optimal_timing,
-    timing_of_duration,
+    synchronized_timing,
 )
 from beztraj.optimal.trajectory import OptimalMotion
 from beztraj.problem import make_problem
@@ -133,10 +132,8 @@ def plan_seven_segment_batch(
     """
     distance = np.abs(goal - start)
     v, a, j = max_velocity, max_acceleration, max_jerk
-    own = time_optimal_timing(distance, v, a, j)
-    joint_durations = 4.0 * own[0] + 2.0 * own[1] + own[2]
-    duration = joint_durations.max(axis=1)
-    t_j, t_a, t_c, v_p, a_p = timing_of_duration(distance, v, a, j, duration[:, None], own)
+    timing, joint_durations, duration = synchronized_timing(distance, v, a, j)
+    t_j, t_a, t_c, v_p, a_p = timing
     with np.errstate(divide="ignore", invalid="ignore"):
         factors = np.where(duration[:, None] > 0.0, joint_durations / duration[:, None], 0.0)
     return OptimalBatchResult(

@@ -32,11 +32,9 @@ from beztraj.errors import InputError
 from beztraj.modes import Mode, as_modes
 from beztraj.optimal.segments import Segments
 from beztraj.optimal.seven_segment import (
-    joint_timing,
-    joint_timing_of_duration,
     segments_from_timing,
+    synchronized_profile,
     time_optimal_timing,
-    timing_of_duration,
 )
 from beztraj.optimal.trajectory import OptimalMotion, pad_segments
 from beztraj.problem import Problem, as_limit
@@ -44,9 +42,6 @@ from beztraj.problem import Problem, as_limit
 __all__ = ["OPTIMAL_SYNC_MODES", "PROFILES", "check_profile", "joint_modes", "plan_optimal"]
 
 
-#: Up to this many joints a single 7-segment plan runs in float arithmetic (numpy's
-#: per-call overhead exceeds the arithmetic below about a dozen joints).
-_FEW_JOINTS = 8
 #: Profile families of ``plan(..., profile=...)``: the paper's Bezier (default) and
 #: this family.
 PROFILES = ("bezier", "optimal")
@@ -188,79 +183,27 @@ def _check_band_widths(problem: Problem, modes: tuple[Mode, ...]) -> None:
                 )
 
 
-def _plan_seven_segment_few(problem: Problem) -> OptimalMotion:
-    """:func:`_plan_seven_segment` with ``sync="time"`` in float arithmetic, joint by joint.
-
-    The same closed forms (:func:`~beztraj.optimal.seven_segment.joint_timing`) without
-    array overhead, for a single plan of a few joints.
-    """
-    rows = zip(
-        problem.start.tolist(),
-        problem.goal.tolist(),
-        problem.max_velocity.tolist(),
-        problem.max_acceleration.tolist(),
-        problem.max_jerk.tolist(),
-        strict=True,
-    )
-    joints = [(abs(q1 - q0), v, a, j) for q0, q1, v, a, j in rows]
-    own = [joint_timing(*joint) for joint in joints]
-    own_durations = [4.0 * x[0] + 2.0 * x[1] + x[2] for x in own]
-    duration = max(own_durations)
-    table = []
-    for (d, v, a, j), mine, own_duration in zip(joints, own, own_durations, strict=True):
-        timing = (
-            mine
-            if own_duration >= duration
-            else joint_timing_of_duration(d, v, a, j, duration, mine)
-        )
-        t_j, t_a, t_c, v_p, a_p = timing
-        jk = j if t_j > 0.0 else 0.0
-        # One row: h (7), jerk0 (7), the peaks |v|, |a|, |j|, |snap| and the own duration.
-        table.append(
-            (t_j, t_a, t_j, t_c, t_j, t_a, t_j, jk, 0.0, -jk, 0.0, -jk, 0.0, jk)
-            + (v_p, a_p, jk, 0.0, own_duration)
-        )
-    block = np.array(table) + 0.0
-    return OptimalMotion.from_trusted(
-        problem,
-        block[:, :7],
-        block[:, 7:14],
-        np.zeros((len(table), 7)),
-        block[:, 18],
-        block[:, 14:18].T,
-        duration,
-    )
-
-
 def _plan_seven_segment(problem: Problem, sync: str) -> OptimalMotion:
     """Every joint a 7-segment profile, time- or phase-synchronized (closed form)."""
-    if sync == "time" and problem.n_dof <= _FEW_JOINTS:
-        return _plan_seven_segment_few(problem)
-    return _plan_seven_segment_arrays(problem, sync)
-
-
-def _plan_seven_segment_arrays(problem: Problem, sync: str) -> OptimalMotion:
-    """:func:`_plan_seven_segment` on arrays, vectorized over joints."""
     dist = np.abs(problem.displacement)
     v, a, j = problem.max_velocity, problem.max_acceleration, problem.max_jerk
-    own = time_optimal_timing(dist, v, a, j)
-    own_durations = 4.0 * own[0] + 2.0 * own[1] + own[2]
-    if sync == "phase":
-        moving = dist > 0.0
-        if not np.any(moving):
-            return _seven_segment_motion(problem, own, j, own_durations, sync)
-        with np.errstate(divide="ignore"):
-            scale = np.where(moving, dist, 1.0)
-            limits = [float(np.min(np.where(moving, x / scale, math.inf))) for x in (v, a, j)]
-        path = time_optimal_timing(1.0, *limits)
-        timing = tuple(np.where(moving, x, 0.0) for x in (path[0], path[1], path[2])) + (
-            dist * path[3],
-            dist * path[4],
-        )
-        return _seven_segment_motion(problem, timing, dist * limits[2], own_durations, sync)
-    duration = float(own_durations.max())
-    timing = timing_of_duration(dist, v, a, j, duration, own)
-    return _seven_segment_motion(problem, timing, j, own_durations, sync, duration)
+    if sync == "time":
+        h, jerk0, peaks, own, duration = synchronized_profile(dist, v, a, j)
+        return OptimalMotion.from_trusted(problem, h, jerk0, np.zeros_like(h), own, peaks, duration)
+    own_timing = time_optimal_timing(dist, v, a, j)
+    own_durations = 4.0 * own_timing[0] + 2.0 * own_timing[1] + own_timing[2]
+    moving = dist > 0.0
+    if not np.any(moving):
+        return _seven_segment_motion(problem, own_timing, j, own_durations, sync)
+    with np.errstate(divide="ignore"):
+        scale = np.where(moving, dist, 1.0)
+        limits = [float(np.min(np.where(moving, x / scale, math.inf))) for x in (v, a, j)]
+    path = time_optimal_timing(1.0, *limits)
+    phase_timing = tuple(np.where(moving, x, 0.0) for x in (path[0], path[1], path[2])) + (
+        dist * path[3],
+        dist * path[4],
+    )
+    return _seven_segment_motion(problem, phase_timing, dist * limits[2], own_durations, sync)
 
 
 def _seven_segment_motion(
@@ -269,17 +212,14 @@ def _seven_segment_motion(
     jerk: FloatArray,
     own_durations: FloatArray,
     sync: str,
-    duration: float | None = None,
 ) -> OptimalMotion:
-    """The motion of 7-segment timings; time-synchronized to ``duration`` when given."""
+    """The phase-synchronized motion of 7-segment timings."""
     t_j, t_a, t_c = timing[0], timing[1], timing[2]
     h, jerk0, snap = segments_from_timing(t_j, t_a, t_c, jerk)
     moving = t_j > 0.0
     # The 7-segment profile's suprema in closed form: cruise velocity, plateau (or
     # pulse-top) acceleration, and the jerk of the pulses.
     peaks = np.stack([timing[3], timing[4], np.where(moving, jerk, 0.0), np.zeros_like(t_j)])
-    if duration is not None:
-        return OptimalMotion.from_trusted(problem, h, jerk0, snap, own_durations, peaks, duration)
     return OptimalMotion(problem, h, jerk0, snap, own_durations, sync=sync, peaks=peaks)
 
 

@@ -15,25 +15,26 @@ with a lower cruise velocity ``V' <= V`` chosen so that the duration is ``T``
 
 Every function broadcasts its arguments (shape ``(...)``, e.g. one entry per
 joint or per problem of a batch) and trusts them: limits finite and ``> 0``,
-distances finite and ``>= 0``.
+distances finite and ``>= 0``. The closed forms run in the compiled kernel
+(``csrc/bz_seven.c``); ``tests/test_optimal_seven_segment.py`` checks them against
+Ruckig and against exact rational arithmetic.
 """
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 from numpy.typing import ArrayLike
 
-from beztraj._compat import cbrt
+import beztraj._ckernel as _ckernel
 from beztraj._types import FloatArray
 
 __all__ = [
     "SEGMENT_COUNT",
     "joint_timing",
-    "joint_timing_of_duration",
     "seven_segment",
     "segments_from_timing",
+    "synchronized_profile",
+    "synchronized_timing",
     "time_optimal_timing",
     "timing_of_duration",
 ]
@@ -44,10 +45,13 @@ Timing = tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]
 SEGMENT_COUNT = 7
 #: Jerk sign of each segment (times ``J``); plateaus and cruise have zero jerk.
 _JERK_SIGNS = np.array([1.0, 0.0, -1.0, 0.0, -1.0, 0.0, 1.0])
-#: Newton steps that polish the closed-form cubic root of :func:`timing_of_duration`
-#: (the trigonometric formula is accurate to a few ulp away from a double root;
-#: two steps take it to rounding).
-_NEWTON_POLISH = 2
+
+
+def _flat_columns(*arrays: ArrayLike) -> tuple[tuple[int, ...], list[FloatArray]]:
+    """The arrays broadcast together, as contiguous float64 columns; and their shape."""
+    columns = np.broadcast_arrays(*(np.asarray(x, dtype=np.float64) for x in arrays))
+    shape = columns[0].shape
+    return shape, [np.ascontiguousarray(x).reshape(-1) for x in columns]
 
 
 def time_optimal_timing(
@@ -56,14 +60,14 @@ def time_optimal_timing(
     max_acceleration: ArrayLike,
     jerk_gain: ArrayLike,
 ) -> Timing:
-    r"""Phase durations of the time-optimal symmetric S-curve, vectorized.
+    r"""Phase durations of the time-optimal symmetric S-curve, vectorized (compiled).
 
     A jerk pulse raises the acceleration to ``a_p = g t_j``, where ``g`` is the
-    jerk gain (``J`` for constant jerk; :mod:`beztraj.baselines` also uses ``2J/pi``
-    for half-sine pulses of amplitude ``J``). Then ``v_p = a_p (t_j + t_a)`` and the
+    jerk gain (``J`` for constant jerk). Then ``v_p = a_p (t_j + t_a)`` and the
     acceleration phase covers ``v_p (2 t_j + t_a) / 2``. Three cases, in order: the
     velocity limit is reached (cruise ``t_c >= 0``); else the acceleration limit
-    (``D = v_p (t_j + v_p / A)``); else neither (``D = 2 g t_j^3``).
+    (``D = v_p (t_j + v_p / A)``, its stable root); else neither (``D = 2 g t_j^3``).
+    Evaluated by the compiled kernel (``csrc/bz_seven.c``).
 
     Parameters
     ----------
@@ -86,75 +90,26 @@ def time_optimal_timing(
     >>> round(float(4 * t_j + 2 * t_a + t_c), 9), float(v_p), float(a_p)
     (0.926827957, 1.24, 6.0)
     """
-    d, v, a, g = np.broadcast_arrays(
-        *(
-            np.asarray(x, dtype=np.float64)
-            for x in (distance, max_velocity, max_acceleration, jerk_gain)
-        )
-    )
-    # Velocity reached: the pulse and plateau that reach V under A and g.
-    plateau = v * g >= a * a
-    t_j1 = np.where(plateau, a / g, np.sqrt(v / g))
-    t_a1 = np.where(plateau, v / a - a / g, 0.0)
-    a_p1 = g * t_j1
-    accel_distance = v * (2.0 * t_j1 + t_a1) / 2.0
-    cruise = 2.0 * accel_distance <= d
-    with np.errstate(divide="ignore", invalid="ignore"):
-        t_c1 = (d - 2.0 * accel_distance) / v
-        # Acceleration reached, no cruise: v_p^2 / A + t_j v_p - D = 0 (stable root).
-        t_j2 = a / g
-        v_p2 = 2.0 * d / (t_j2 + np.sqrt(t_j2 * t_j2 + 4.0 * d / a))
-        t_a2 = v_p2 / a - t_j2
-    accel = ~cruise & (t_a2 >= 0.0)
-    # Neither: D = 2 g t_j^3.
-    t_j3 = np.cbrt(d / (2.0 * g))
-    t_j = np.where(cruise, t_j1, np.where(accel, t_j2, t_j3))
-    t_a = np.where(cruise, t_a1, np.where(accel, t_a2, 0.0))
-    t_c = np.where(cruise, t_c1, 0.0)
-    v_p = np.where(cruise, v, np.where(accel, v_p2, g * t_j3 * t_j3))
-    a_p = np.where(cruise, a_p1, np.where(accel, a, g * t_j3))
-    rest = d <= 0.0
-    zero = np.zeros_like(d)
-    return (
-        np.where(rest, zero, t_j),
-        np.where(rest, zero, np.maximum(t_a, 0.0)),
-        np.where(rest, zero, np.maximum(t_c, 0.0)),
-        np.where(rest, zero, v_p),
-        np.where(rest, zero, a_p),
-    )
+    shape, (d, v, a, g) = _flat_columns(distance, max_velocity, max_acceleration, jerk_gain)
+    out = np.empty((5, d.size))
+    _ckernel.seven_segment_timing(d, v, a, g, None, out)
+    t_j, t_a, t_c, v_p, a_p = (row.reshape(shape) for row in out)
+    return t_j, t_a, t_c, v_p, a_p
 
 
-def _smaller_cubic_root(b: FloatArray, d: FloatArray) -> FloatArray:
-    r"""The smaller positive root of :math:`x^3 + b x^2 + d` for ``b < 0 < d`` (when real).
+def joint_timing(
+    distance: float, max_velocity: float, max_acceleration: float, jerk_gain: float
+) -> tuple[float, float, float, float, float]:
+    """:func:`time_optimal_timing` of one joint, as floats (the same compiled closed form).
 
-    With :math:`\beta = -b` and :math:`u = 1/x` the cubic becomes
-    :math:`u^3 - (\beta/d) u + 1/d = 0`, whose *largest* root the trigonometric form
-    gives without cancellation (Viete):
-
-    .. math::
-
-        x = \frac{\sqrt{3d/\beta}}{2\cos(\varphi/3)},\qquad
-        \cos\varphi = -\frac{3}{2\beta}\sqrt{3d/\beta},
-
-    accurate from a tiny root :math:`\sqrt{d/\beta}` (a very long duration) to the
-    double root :math:`2\beta/3`; where rounding puts :math:`\cos\varphi` below
-    -1 the double root is returned. Newton steps that do not reduce the residual are
-    refused.
+    Examples
+    --------
+    >>> [round(x, 9) for x in joint_timing(0.8, 1.24, 6.0, 80.0)]
+    [0.075, 0.131666667, 0.363494624, 1.24, 6.0]
     """
-    beta = -b
-    scale = np.sqrt(3.0 * d / beta)
-    phi = np.arccos(np.clip(-1.5 * scale / beta, -1.0, 1.0))
-    root = scale / (2.0 * np.cos(phi / 3.0))
-    residual = root * root * (root - beta) + d
-    for _ in range(_NEWTON_POLISH):
-        slope = root * (3.0 * root - 2.0 * beta)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            trial = root - residual / slope
-        trial_residual = trial * trial * (trial - beta) + d
-        better = np.isfinite(trial) & (np.abs(trial_residual) < np.abs(residual))
-        root = np.where(better, trial, root)
-        residual = np.where(better, trial_residual, residual)
-    return root
+    return _ckernel.seven_segment_timing_one(
+        float(distance), float(max_velocity), float(max_acceleration), float(jerk_gain)
+    )
 
 
 def timing_of_duration(
@@ -163,9 +118,8 @@ def timing_of_duration(
     max_acceleration: ArrayLike,
     max_jerk: ArrayLike,
     duration: ArrayLike,
-    own: Timing | None = None,
 ) -> Timing:
-    r"""Phase durations of the 7-segment profile of a given duration ``T >= T_min``.
+    r"""Phase durations of the 7-segment profile of a given duration ``T >= T_min`` (compiled).
 
     The profile keeps full jerk ``J`` and lowers the cruise velocity to the ``V'``
     whose time-optimal profile under ``(V', A, J)`` lasts ``T``:
@@ -173,11 +127,16 @@ def timing_of_duration(
     - ``V' >= A^2/J`` (acceleration plateau): ``T = D/V' + V'/A + A/J``, the smaller
       root of a quadratic;
     - ``V' < A^2/J``: ``T = D/V' + 2 sqrt(V'/J)``; with ``w = sqrt(V')`` the smaller
-      positive root of :math:`w^3 - (T\sqrt J/2) w^2 + D\sqrt J/2`.
+      positive root of :math:`w^3 - (T\sqrt J/2) w^2 + D\sqrt J/2`: with
+      :math:`\beta = T\sqrt J/2` and :math:`u = 1/w`, the *largest* root of
+      :math:`u^3 - (\beta/d) u + 1/d` by Viete's trigonometric form (no
+      cancellation, from a tiny root to the double root :math:`2\beta/3`), then two
+      Newton steps that are refused when they do not reduce the residual.
 
-    The cruise fills the rest of ``T``, so the durations sum to ``T``; the end
-    position matches ``D`` to rounding. Where ``T`` is below the time-optimal
-    duration the time-optimal profile is returned.
+    ``T`` is decreasing in ``V' <= v_p``; at ``V' = A^2/J`` both forms give
+    ``D J / A^2 + 2 A / J``. The cruise fills the rest of ``T``, so the durations sum
+    to ``T``; the end position matches ``D`` to rounding. Where ``T`` is not above the
+    time-optimal duration the time-optimal profile is returned.
 
     Parameters
     ----------
@@ -187,8 +146,6 @@ def timing_of_duration(
         ``V, A, J > 0``.
     duration : array_like
         ``T``, s.
-    own : tuple of ndarray, optional
-        :func:`time_optimal_timing` of the same joints, if the caller has it.
 
     Returns
     -------
@@ -201,126 +158,103 @@ def timing_of_duration(
     >>> round(float(4 * t_j + 2 * t_a + t_c), 12), round(float(v_p), 6)
     (1.2, 0.807779)
     """
-    d, v, a, j, duration_t = np.broadcast_arrays(
-        *(
-            np.asarray(x, dtype=np.float64)
-            for x in (distance, max_velocity, max_acceleration, max_jerk, duration)
-        )
+    shape, (d, v, a, j, big_t) = _flat_columns(
+        distance, max_velocity, max_acceleration, max_jerk, duration
     )
-    if own is None:
-        own = time_optimal_timing(d, v, a, j)
-    own_duration = 4.0 * own[0] + 2.0 * own[1] + own[2]
-    slower = (duration_t > own_duration) & (d > 0.0)
-    span = duration_t - a / j
-    with np.errstate(divide="ignore", invalid="ignore"):
-        disc = np.maximum(span * span - 4.0 * d / a, 0.0)
-        v_plateau = 2.0 * d / (span + np.sqrt(disc))
-        root_j = np.sqrt(j)
-        w = _smaller_cubic_root(-duration_t * root_j / 2.0, d * root_j / 2.0)
-    # T is decreasing in V' <= v_p; at V' = A^2/J both forms give D J / A^2 + 2 A / J
-    # (a plateau is possible only if the time-optimal profile reaches A^2/J).
-    use_plateau = (own[3] >= a * a / j) & (duration_t < d * j / (a * a) + 2.0 * a / j)
-    v_new = np.where(use_plateau, v_plateau, w * w)
-    v_new = np.minimum(np.where(np.isfinite(v_new) & (v_new > 0.0), v_new, own[3]), own[3])
-    t_j = np.where(use_plateau, a / j, np.sqrt(v_new / j))
-    t_a = np.where(use_plateau, v_new / a - a / j, 0.0)
-    t_c = np.maximum(duration_t - 4.0 * t_j - 2.0 * t_a, 0.0)
-    a_p = j * t_j
-    return (
-        np.where(slower, t_j, own[0]),
-        np.where(slower, np.maximum(t_a, 0.0), own[1]),
-        np.where(slower, t_c, own[2]),
-        np.where(slower, v_new, own[3]),
-        np.where(slower, a_p, own[4]),
-    )
+    out = np.empty((5, d.size))
+    _ckernel.seven_segment_timing(d, v, a, j, big_t, out)
+    t_j, t_a, t_c, v_p, a_p = (row.reshape(shape) for row in out)
+    return t_j, t_a, t_c, v_p, a_p
 
 
-def joint_timing(
-    distance: float, max_velocity: float, max_acceleration: float, jerk_gain: float
-) -> tuple[float, float, float, float, float]:
-    """:func:`time_optimal_timing` for one joint in float arithmetic (the few-joint path).
+def synchronized_timing(
+    distance: FloatArray,
+    max_velocity: FloatArray,
+    max_acceleration: FloatArray,
+    max_jerk: FloatArray,
+) -> tuple[Timing, FloatArray, FloatArray]:
+    """Time-synchronized 7-segment timings of ``N`` problems of ``n`` joints (compiled).
 
-    The same closed form, case by case, without array overhead; it agrees with
-    the array function to an ulp (the cube root is the C library's).
+    Each joint's time-optimal duration, each problem's common duration (the largest)
+    and every joint's :func:`timing_of_duration` of it, in one pass.
+
+    Parameters
+    ----------
+    distance, max_velocity, max_acceleration, max_jerk : ndarray, shape (N, n)
+        ``|D| >= 0`` and the limits ``> 0``.
+
+    Returns
+    -------
+    timing : tuple of ndarray, shape (N, n)
+        ``t_j, t_a, t_c, v_p, a_p`` of the synchronized profiles.
+    own_durations : ndarray, shape (N, n)
+        Each joint's time-optimal duration, s.
+    durations : ndarray, shape (N,)
+        The common durations, s.
 
     Examples
     --------
-    >>> [round(x, 9) for x in joint_timing(0.8, 1.24, 6.0, 80.0)]
-    [0.075, 0.131666667, 0.363494624, 1.24, 6.0]
+    >>> timing, own, common = synchronized_timing(
+    ...     np.array([[0.8, 0.4]]), np.full((1, 2), 1.24), np.full((1, 2), 6.0),
+    ...     np.full((1, 2), 80.0))
+    >>> round(float(common[0]), 9), round(float(4 * timing[0][0, 1] + 2 * timing[1][0, 1]
+    ...     + timing[2][0, 1]), 9)
+    (0.926827957, 0.926827957)
     """
-    d, v, a, g = distance, max_velocity, max_acceleration, jerk_gain
-    if d <= 0.0:
-        return 0.0, 0.0, 0.0, 0.0, 0.0
-    if v * g >= a * a:
-        t_j, t_a = a / g, v / a - a / g
-    else:
-        t_j, t_a = math.sqrt(v / g), 0.0
-    accel_distance = v * (2.0 * t_j + t_a) / 2.0
-    if 2.0 * accel_distance <= d:
-        return t_j, max(t_a, 0.0), max((d - 2.0 * accel_distance) / v, 0.0), v, g * t_j
-    t_j = a / g
-    v_p = 2.0 * d / (t_j + math.sqrt(t_j * t_j + 4.0 * d / a))
-    t_a = v_p / a - t_j
-    if t_a >= 0.0:
-        return t_j, t_a, 0.0, v_p, a
-    t_j = cbrt(d / (2.0 * g))
-    return t_j, 0.0, 0.0, g * t_j * t_j, g * t_j
+    d, v, a, j = (
+        np.ascontiguousarray(x, dtype=np.float64)
+        for x in (distance, max_velocity, max_acceleration, max_jerk)
+    )
+    shape = d.shape
+    out = np.empty((5, d.size))
+    own = np.empty(shape)
+    common = np.empty(shape[0])
+    _ckernel.seven_segment_sync(d, v, a, j, out, own, common)
+    t_j, t_a, t_c, v_p, a_p = (row.reshape(shape) for row in out)
+    return (t_j, t_a, t_c, v_p, a_p), own, common
 
 
-def joint_timing_of_duration(
-    distance: float,
-    max_velocity: float,
-    max_acceleration: float,
-    max_jerk: float,
-    duration: float,
-    own: tuple[float, float, float, float, float] | None = None,
-) -> tuple[float, float, float, float, float]:
-    """:func:`timing_of_duration` for one joint in float arithmetic (the few-joint path).
+def synchronized_profile(
+    distance: FloatArray,
+    max_velocity: FloatArray,
+    max_acceleration: FloatArray,
+    max_jerk: FloatArray,
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, float]:
+    """One problem's time-synchronized 7-segment profiles (compiled, one pass).
+
+    :func:`synchronized_timing` of one problem, written as its segments.
+
+    Parameters
+    ----------
+    distance, max_velocity, max_acceleration, max_jerk : ndarray, shape (n,)
+        ``|D| >= 0`` and the limits ``> 0``, contiguous float64.
+
+    Returns
+    -------
+    h, jerk0 : ndarray, shape (n, 7)
+        Segment durations (s) and jerks (units/s³), as :func:`segments_from_timing`.
+    peaks : ndarray, shape (4, n)
+        Certified suprema of ``|v|, |a|, |j|, |snap|`` (closed form).
+    own_durations : ndarray, shape (n,)
+        Each joint's time-optimal duration, s.
+    duration : float
+        The common duration, s.
 
     Examples
     --------
-    >>> t_j, t_a, t_c, v_p, a_p = joint_timing_of_duration(0.8, 1.24, 6.0, 80.0, 1.2)
-    >>> round(4 * t_j + 2 * t_a + t_c, 12), round(v_p, 6)
-    (1.2, 0.807779)
+    >>> h, jerk0, peaks, own, common = synchronized_profile(
+    ...     np.array([0.8, 0.4]), np.full(2, 1.24), np.full(2, 6.0), np.full(2, 80.0))
+    >>> round(common, 9), [round(float(x), 9) for x in h.sum(axis=1)], float(peaks[0, 0])
+    (0.926827957, [0.926827957, 0.926827957], 1.24)
     """
-    d, v, a, j, big_t = distance, max_velocity, max_acceleration, max_jerk, duration
-    if own is None:
-        own = joint_timing(d, v, a, j)
-    if d <= 0.0 or big_t <= 4.0 * own[0] + 2.0 * own[1] + own[2]:
-        return own
-    use_plateau = own[3] >= a * a / j and big_t < d * j / (a * a) + 2.0 * a / j
-    if use_plateau:
-        span = big_t - a / j
-        v_new = 2.0 * d / (span + math.sqrt(max(span * span - 4.0 * d / a, 0.0)))
-    else:
-        root_j = math.sqrt(j)
-        w = _smaller_cubic_root_one(-big_t * root_j / 2.0, d * root_j / 2.0)
-        v_new = w * w
-    if not (math.isfinite(v_new) and v_new > 0.0):
-        v_new = own[3]
-    v_new = min(v_new, own[3])
-    t_j = a / j if use_plateau else math.sqrt(v_new / j)
-    t_a = v_new / a - a / j if use_plateau else 0.0
-    return t_j, max(t_a, 0.0), max(big_t - 4.0 * t_j - 2.0 * t_a, 0.0), v_new, j * t_j
-
-
-def _smaller_cubic_root_one(b: float, d: float) -> float:
-    """:func:`_smaller_cubic_root` of floats (the few-joint path)."""
-    beta = -b
-    scale = math.sqrt(3.0 * d / beta)
-    phi = math.acos(min(max(-1.5 * scale / beta, -1.0), 1.0))
-    root = scale / (2.0 * math.cos(phi / 3.0))
-    residual = root * root * (root - beta) + d
-    for _ in range(_NEWTON_POLISH):
-        slope = root * (3.0 * root - 2.0 * beta)
-        if slope == 0.0:
-            break
-        trial = root - residual / slope
-        trial_residual = trial * trial * (trial - beta) + d
-        if not (math.isfinite(trial) and abs(trial_residual) < abs(residual)):
-            break
-        root, residual = trial, trial_residual
-    return root
+    n = distance.size
+    segments = np.empty((2, n, SEGMENT_COUNT))
+    peaks = np.empty((4, n))
+    own = np.empty(n)
+    duration = _ckernel.seven_segment_plan(
+        distance, max_velocity, max_acceleration, max_jerk, segments, peaks, own
+    )
+    return segments[0], segments[1], peaks, own, duration
 
 
 def segments_from_timing(
