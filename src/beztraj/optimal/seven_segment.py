@@ -16,8 +16,8 @@ with a lower cruise velocity ``V' <= V`` chosen so that the duration is ``T``
 Every function broadcasts its arguments (shape ``(...)``, e.g. one entry per
 joint or per problem of a batch) and trusts them: limits finite and ``> 0``,
 distances finite and ``>= 0``. The closed forms run in the compiled kernel
-(``csrc/bz_seven.c``); ``tests/test_optimal_seven_segment.py`` checks them against
-Ruckig and against exact rational arithmetic.
+(``csrc/bz_seven.c``); ``tests/test_optimal_segments.py`` checks their durations
+against Ruckig's and their end states and certified peaks over twelve decades.
 """
 
 from __future__ import annotations
