@@ -164,6 +164,7 @@ def solve_lp(
     warm: WarmStart | None = None,
     layout: tuple[object, ...] = (),
     iteration_cap: int | None = None,
+    presolve: bool = True,
 ) -> LPSolution | None:
     """Solve the LP of the module docstring; ``None`` unless HiGHS reports it optimal.
 
@@ -188,6 +189,10 @@ def solve_lp(
         Most iterations of the dual simplex; a solve that reaches it is repeated by
         HiGHS's interior point method (with crossover) under the same cap. A cap is
         deterministic, unlike a time limit.
+    presolve : bool
+        HiGHS's presolve; off for small dense LPs, where it costs more than it saves
+        (about 0.2 of a 0.5 ms solve of the switch-time program's steps, the same
+        iterations and optimum).
 
     Returns
     -------
@@ -229,7 +234,8 @@ def solve_lp(
                 b_eq=beq if beq.size else None,
                 bounds=np.stack([lower, upper], axis=1),
                 method=method,
-                options={} if iteration_cap is None else {"maxiter": iteration_cap},
+                options=({} if iteration_cap is None else {"maxiter": iteration_cap})
+                | ({} if presolve else {"presolve": False}),
             )
             if res.status != _LINPROG_ITERATION_LIMIT:
                 break
@@ -240,6 +246,8 @@ def solve_lp(
         return LPSolution(np.asarray(res.x, dtype=np.float64), float(res.fun))
     for method in ("simplex", "ipm"):
         solver = _model(cost, a, bub, beq, lower, upper, iteration_cap, method)
+        if solver is not None and not presolve:
+            solver.setOptionValue("presolve", "off")
         if solver is None:
             return None
         key = (*layout, n, a.shape[0])

@@ -316,7 +316,17 @@ def _sequential_lp(
         upper = np.concatenate([np.full(n, radius), np.full(2 * m_e + m_i, np.inf)])
         cap = ITERATIONS_PER_SIZE * (cost.size + m_i + e.size)  # as the grid LP's
         res = solve_lp(
-            cost, a_ub if m_i else None, g if m_i else None, a_eq, -e, lower, upper, None, (), cap
+            cost,
+            a_ub if m_i else None,
+            g if m_i else None,
+            a_eq,
+            -e,
+            lower,
+            upper,
+            None,
+            (),
+            cap,
+            presolve=False,
         )
         if res is None:
             radius *= 0.25
