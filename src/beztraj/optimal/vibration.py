@@ -94,7 +94,8 @@ _OWN_CACHE_SIZE = 64
 #: Whether step 3 (exact switch times from the LP's structure) runs after the grid
 #: profile; its result replaces the grid profile when it is certified and faster. Not
 #: for bands: there the LP's structure is far from feasible once made bang-bang (the
-#: bound is 1e-4 of the static deflection) and the program costs seconds for 0.03 %.
+#: bound is 1e-4 of the static deflection) and the sequential LP stalls; the exact
+#: optimum would be about 0.09 % shorter on Table 4 (docs/vibration.md).
 RECOVER_SWITCH_TIMES = True
 #: Certified peaks may exceed a limit *of the solver* by this relative amount
 #: (rounding only: the recovery aims active limits at ``1 - 1e-12`` of the limit).
