@@ -238,6 +238,57 @@ def test_profile_of_a_long_duration_over_wide_ranges() -> None:
     np.testing.assert_allclose(h.sum(axis=-1), target, rtol=1e-13, atol=0.0)
 
 
+def _cruise_velocity_oracle(d, a, j, duration, top):
+    """The cruise velocity ``V' <= top`` whose 7-segment lasts ``duration``, to 1e-40.
+
+    Bisection in 50-digit decimals on the duration as a function of ``V'``
+    (``D/V' + V'/A + A/J`` with an acceleration plateau, ``D/V' + 2 sqrt(V'/J)``
+    without), decreasing up to the time-optimal peak ``top``: no closed form.
+    """
+    from decimal import Decimal, localcontext
+
+    with localcontext() as ctx:
+        ctx.prec = 50
+        dist, acc, jerk, target = (Decimal(float(x)) for x in (d, a, j, duration))
+
+        def lasts(w):
+            if w >= acc * acc / jerk:
+                return dist / w + w / acc + acc / jerk
+            return dist / w + 2 * (w / jerk).sqrt()
+
+        lo, hi = Decimal(0), Decimal(float(top))
+        for _ in range(160):
+            mid = (lo + hi) / 2
+            lo, hi = (mid, hi) if lasts(mid) > target else (lo, mid)
+        return float((lo + hi) / 2)
+
+
+def test_cruise_velocity_of_a_duration_against_an_oracle() -> None:
+    """The compiled closed forms (Viete's cubic root, the stable quadratic root) give
+    the cruise velocity of a duration to rounding, never above the time-optimal peak;
+    the end position stays exact next to the cubic's double root (a duration a few
+    ulps above the time-optimal one), where the cruise velocity itself is
+    ill-conditioned (a rounding of ``T`` moves it by about ``sqrt(eps)``)."""
+    rng = np.random.default_rng(5)
+    n = 1500
+    limits = tuple(10 ** rng.uniform(-4, 4, n) for _ in range(4))
+    own = time_optimal_timing(*limits)
+    own_duration = 4 * own[0] + 2 * own[1] + own[2]
+    near = rng.random(n) < 0.5
+    rel = np.where(near, rng.integers(1, 64, n) * 2.0**-52, 10 ** rng.uniform(-6, 0.5, n))
+    target = own_duration * (1.0 + rel)
+    timing = timing_of_duration(*limits, target)
+    assert np.all(timing[3] <= own[3])
+    for i in np.flatnonzero(~near & (target > own_duration)):
+        oracle = _cruise_velocity_oracle(
+            limits[0][i], limits[2][i], limits[3][i], target[i], own[3][i]
+        )
+        assert timing[3][i] == pytest.approx(oracle, rel=1e-13, abs=0.0)
+    h, jerk0, rate = seven_segment(*limits, duration=target)
+    end = sg.knot_states(h, jerk0, rate)[0][:, -1]
+    assert np.max(np.abs(end - limits[0]) / limits[0]) <= 2e-15
+
+
 def _exact_knot_states(h, jerk0, snap):
     """Knot p, v, a of one profile in exact rational arithmetic (the float data as given)."""
     from fractions import Fraction
@@ -308,3 +359,20 @@ def test_knot_states_are_the_exact_states_of_the_float_data(case) -> None:
         plain_error = max(plain_error, float(np.max(np.abs(f - e) / tol)))
     # The plain sums are what the check above must tell apart.
     assert plain_error > 4.0
+
+
+def test_synchronized_closed_forms_refuse_arrays_of_other_shapes() -> None:
+    """The compiled pass reads every array at the distances' shape: it checks them."""
+    from beztraj.optimal.seven_segment import synchronized_profile, synchronized_timing
+
+    d = np.full((4, 3), 0.5)
+    with pytest.raises(ValueError, match="v: shape"):
+        synchronized_timing(d, np.ones((1, 3)), np.ones((4, 3)), np.ones((4, 3)))
+    with pytest.raises(ValueError, match="v: shape"):
+        synchronized_profile(np.full(3, 0.5), np.ones(1), np.ones(3), np.ones(3))
+    import beztraj._ckernel as ckernel
+
+    with pytest.raises(ValueError, match="duration: shape"):
+        ckernel.seven_segment_timing(
+            np.ones(3), np.ones(3), np.ones(3), np.ones(3), np.ones(2), np.empty((5, 3))
+        )

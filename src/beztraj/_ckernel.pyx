@@ -4,7 +4,9 @@
 
 Every function takes C-contiguous float64 arrays the caller has validated and
 shaped (``beztraj.kernel``, ``beztraj.solvers.compiled`` do that) and writes into
-output arrays it is given; the loops run without the GIL.
+output arrays it is given; the loops over arrays run without the GIL. The optimal
+family's functions (``SwitchProgram``, ``seven_segment_*``) also check their arrays'
+shapes against each other (``ValueError``).
 """
 
 from libc.math cimport fmax, fmin
@@ -107,6 +109,8 @@ cdef extern from "bz_kernel.h" nogil:
     void bz_seven_segment_timing(long n, const double *distance, const double *v,
                                  const double *a, const double *g, const double *duration,
                                  double *out)
+    void bz_seven_segment_segments(long n, const double *t_j, const double *t_a,
+                                   const double *t_c, const double *jerk, double *segments)
     void bz_seven_segment_sync(long n_problems, int n_dof, const double *distance,
                                const double *v, const double *a, const double *j,
                                double *timing, double *segments, double *peaks,
@@ -446,12 +450,17 @@ cdef int _acquire(object obj, Py_buffer *buf, bint writable) except -1:
     return 0
 
 
+cdef _shape(str name, tuple got, tuple want):
+    if got != want:
+        raise ValueError(f"{name}: shape {got}, expected {want}")
+
+
 cdef class SwitchProgram:
     """A level sequence's switch-time program (``bz_switch.c``): rows at many points."""
 
     cdef bz_switch_program prog
     cdef object _keep
-    cdef readonly int n_eq, n_in
+    cdef readonly int n, n_eq, n_in
 
     def __init__(self, int order, const double[::1] levels, double control_limit,
                  const double[::1] limits, const double[::1] state_scales, double scale_t,
@@ -459,6 +468,20 @@ cdef class SwitchProgram:
                  const double[::1] pole_re, const double[::1] pole_im,
                  const double[::1] bounds):
         cdef int m_eq = 0, m_in = 0
+        cdef Py_ssize_t c, poles = 0
+        if order != 3 and order != 4:
+            raise ValueError(f"order: 3 or 4, got {order}")
+        if not 0 < levels.shape[0] < 1 << 20:
+            raise ValueError(f"levels: 1 to 2**20 segments, got {levels.shape[0]}")
+        _shape("limits", (limits.shape[0],), (order,))
+        _shape("state_scales", (state_scales.shape[0],), (order,))
+        for c in range(constraint_sizes.shape[0]):
+            if constraint_sizes[c] < 1:
+                raise ValueError("constraint_sizes: every constraint needs a pole")
+            poles += constraint_sizes[c]
+        _shape("pole_re", (pole_re.shape[0],), (poles,))
+        _shape("pole_im", (pole_im.shape[0],), (poles,))
+        _shape("bounds", (bounds.shape[0],), (constraint_sizes.shape[0],))
         self._keep = (levels, limits, state_scales, constraint_sizes, pole_re, pole_im,
                       bounds)
         self.prog.order = order
@@ -472,19 +495,26 @@ cdef class SwitchProgram:
         self.prog.accel_limit = accel_limit
         self.prog.n_constraints = constraint_sizes.shape[0]
         self.prog.constraint_sizes = &constraint_sizes[0] if constraint_sizes.shape[0] else NULL
-        self.prog.pole_re = &pole_re[0] if pole_re.shape[0] else NULL
-        self.prog.pole_im = &pole_im[0] if pole_im.shape[0] else NULL
+        self.prog.pole_re = &pole_re[0] if poles else NULL
+        self.prog.pole_im = &pole_im[0] if poles else NULL
         self.prog.bounds = &bounds[0] if bounds.shape[0] else NULL
         bz_switch_sizes(&self.prog, &m_eq, &m_in)
-        self.n_eq, self.n_in = m_eq, m_in
+        self.n, self.n_eq, self.n_in = self.prog.n, m_eq, m_in
 
     def evaluate(self, const double[:, ::1] x, double[:, ::1] eq, double[:, :, ::1] eq_jac,
                  double[:, ::1] in_, double[:, :, ::1] in_jac):
         """Rows at each point x (k, n) into eq (k, m_eq), eq_jac (k, m_eq, n), in_, in_jac."""
-        cdef Py_ssize_t k
+        cdef Py_ssize_t k, k_pts = x.shape[0]
         cdef int status = 0
+        _shape("x", (x.shape[0], x.shape[1]), (k_pts, self.n))
+        _shape("eq", (eq.shape[0], eq.shape[1]), (k_pts, self.n_eq))
+        _shape("eq_jac", (eq_jac.shape[0], eq_jac.shape[1], eq_jac.shape[2]),
+               (k_pts, self.n_eq, self.n))
+        _shape("in_", (in_.shape[0], in_.shape[1]), (k_pts, self.n_in))
+        _shape("in_jac", (in_jac.shape[0], in_jac.shape[1], in_jac.shape[2]),
+               (k_pts, self.n_in, self.n))
         with nogil:
-            for k in range(x.shape[0]):
+            for k in range(k_pts):
                 status = bz_switch_evaluate(&self.prog, &x[k, 0], &eq[k, 0], &eq_jac[k, 0, 0],
                                             &in_[k, 0], &in_jac[k, 0, 0])
                 if status != 0:
@@ -498,9 +528,13 @@ def seven_segment_timing(const double[::1] distance, const double[::1] v, const 
     """7-segment timings of n joints (all (n,)) into out (5, n); ``duration`` (n,) or None."""
     cdef const double[::1] big_t
     cdef const double *t_ptr = NULL
-    cdef long n = distance.shape[0]
+    cdef Py_ssize_t n = distance.shape[0]
+    for name, column in (("v", v), ("a", a), ("g", g)):
+        _shape(name, (column.shape[0],), (n,))
+    _shape("out", (out.shape[0], out.shape[1]), (5, n))
     if duration is not None:
         big_t = duration
+        _shape("duration", (big_t.shape[0],), (n,))
         t_ptr = &big_t[0] if n else NULL
     if n == 0:
         return
@@ -515,18 +549,38 @@ def seven_segment_timing_one(double distance, double v, double a, double g):
     return out[0], out[1], out[2], out[3], out[4]
 
 
+def seven_segment_segments(const double[::1] t_j, const double[::1] t_a, const double[::1] t_c,
+                           const double[::1] jerk, double[:, :, ::1] segments):
+    """The segments (2, n, 7) (h, jerk0) of n timings (n,) and jerks (n,)."""
+    cdef Py_ssize_t n = t_j.shape[0]
+    for name, column in (("t_a", t_a), ("t_c", t_c), ("jerk", jerk)):
+        _shape(name, (column.shape[0],), (n,))
+    _shape("segments", (segments.shape[0], segments.shape[1], segments.shape[2]), (2, n, 7))
+    if n == 0:
+        return
+    with nogil:
+        bz_seven_segment_segments(n, &t_j[0], &t_a[0], &t_c[0], &jerk[0], &segments[0, 0, 0])
+
+
 def seven_segment_sync(const double[:, ::1] distance, const double[:, ::1] v,
                        const double[:, ::1] a, const double[:, ::1] j, double[:, ::1] timing,
                        double[:, ::1] own_duration, double[::1] duration):
     """Synchronized plans of (N, n_dof) joints: timing (5, N * n_dof), own_duration
     (N, n_dof), duration (N,)."""
-    cdef long n_problems = distance.shape[0]
-    cdef int n_dof = distance.shape[1]
+    cdef Py_ssize_t n_problems = distance.shape[0], n_dof = distance.shape[1]
+    shape = (n_problems, n_dof)
+    for name, column in (("v", v), ("a", a), ("j", j), ("own_duration", own_duration)):
+        _shape(name, (column.shape[0], column.shape[1]), shape)
+    _shape("timing", (timing.shape[0], timing.shape[1]), (5, n_problems * n_dof))
+    _shape("duration", (duration.shape[0],), (n_problems,))
+    if n_dof >= 1 << 30:
+        raise ValueError(f"distance: at most 2**30 joints, got {n_dof}")
     if n_problems == 0 or n_dof == 0:
         return
     with nogil:
-        bz_seven_segment_sync(n_problems, n_dof, &distance[0, 0], &v[0, 0], &a[0, 0], &j[0, 0],
-                              &timing[0, 0], NULL, NULL, &own_duration[0, 0], &duration[0])
+        bz_seven_segment_sync(n_problems, <int>n_dof, &distance[0, 0], &v[0, 0], &a[0, 0],
+                              &j[0, 0], &timing[0, 0], NULL, NULL, &own_duration[0, 0],
+                              &duration[0])
 
 
 def seven_segment_plan(const double[::1] distance, const double[::1] v, const double[::1] a,
@@ -534,10 +588,17 @@ def seven_segment_plan(const double[::1] distance, const double[::1] v, const do
                        double[::1] own_duration):
     """One synchronized plan of n joints (n,): segments (2, n, 7) (h, jerk0), peaks (4, n),
     own (n,); returns the common duration."""
-    cdef int n_dof = distance.shape[0]
+    cdef Py_ssize_t n_dof = distance.shape[0]
     cdef double duration = 0.0
+    for name, column in (("v", v), ("a", a), ("j", j), ("own_duration", own_duration)):
+        _shape(name, (column.shape[0],), (n_dof,))
+    _shape("segments", (segments.shape[0], segments.shape[1], segments.shape[2]), (2, n_dof, 7))
+    _shape("peaks", (peaks.shape[0], peaks.shape[1]), (4, n_dof))
+    if n_dof >= 1 << 30:
+        raise ValueError(f"distance: at most 2**30 joints, got {n_dof}")
     if n_dof == 0:
         return duration
-    bz_seven_segment_sync(1, n_dof, &distance[0], &v[0], &a[0], &j[0], NULL,
-                          &segments[0, 0, 0], &peaks[0, 0], &own_duration[0], &duration)
+    with nogil:
+        bz_seven_segment_sync(1, <int>n_dof, &distance[0], &v[0], &a[0], &j[0], NULL,
+                              &segments[0, 0, 0], &peaks[0, 0], &own_duration[0], &duration)
     return duration

@@ -205,7 +205,7 @@ typedef struct {
 void bz_switch_sizes(const bz_switch_program *prog, int *m_eq, int *m_in);
 
 /* Values and Jacobians at x (n,): eq (m_eq,), eq_jac (m_eq, n), in (m_in,),
- * in_jac (m_in, n), row-major. Returns 0, or -1 when out of memory. */
+ * in_jac (m_in, n), row-major. Returns 0, or -1 when out of memory or n < 1. */
 int bz_switch_evaluate(const bz_switch_program *prog, const double *x, double *eq,
                        double *eq_jac, double *in, double *in_jac);
 
@@ -215,6 +215,10 @@ int bz_switch_evaluate(const bz_switch_program *prog, const double *x, double *e
  * (n,), not NULL, the timings of those durations (the own one where not longer). */
 void bz_seven_segment_timing(long n, const double *distance, const double *v, const double *a,
                              const double *g, const double *duration, double *out);
+/* The segments (2, n, 7) of n timings: h, then jerk0 = jerk (+1, 0, -1, 0, -1, 0, +1)
+ * (0 where t_j is 0), of pulse, plateau, pulse, cruise and the mirror image. */
+void bz_seven_segment_segments(long n, const double *t_j, const double *t_a, const double *t_c,
+                               const double *jerk, double *segments);
 /* Time-synchronized plans of n_problems problems of n_dof joints (row-major): each
  * joint's own duration, each problem's common duration (the largest) and every joint's
  * profile of it, written where the pointer is not NULL: timing (5, n_problems * n_dof);

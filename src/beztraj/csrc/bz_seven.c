@@ -4,14 +4,16 @@
  * A jerk pulse +g of length t_j, an acceleration plateau t_a, a pulse -g, a cruise t_c
  * and the mirror image; the duration is 4 t_j + 2 t_a + t_c. Timings are written as
  * (t_j, t_a, t_c, v_p, a_p): the phase durations (s), the peak velocity and
- * acceleration. Inputs are trusted: limits finite and > 0, distances finite, >= 0.
+ * acceleration. Inputs are trusted: limits finite and > 0, distances finite, >= 0
+ * (a NaN distance counts as no move: the callers validate it first).
  */
 #include <math.h>
 
 #include "bz_kernel.h"
 
-/* Newton steps that polish the closed-form cubic root (a few ulp away from a double
- * root; two steps take it to rounding). */
+/* Newton steps that polish the closed-form cubic root: they take its residual to
+ * rounding (on 1,500 random profiles a few ulps above the double root, the end
+ * position's worst error falls from 3.6 to 2.6 eps). */
 #define NEWTON_POLISH 2
 
 /* The time-optimal timing of one joint: three cases, in order: the velocity limit is
@@ -117,6 +119,29 @@ static void timing_of_duration(double d, double a, double j, double big_t, const
     out[4] = j * t_j;
 }
 
+/* The seven segments of one timing: durations pulse, plateau, pulse, cruise and the
+ * mirror image; jerks jerk * (+1, 0, -1, 0, -1, 0, +1), +0.0 where zero. */
+static void write_segments(double t_j, double t_a, double t_c, double jerk, double *h,
+                           double *jerk0)
+{
+    static const double signs[7] = {1.0, 0.0, -1.0, 0.0, -1.0, 0.0, 1.0};
+    const double phases[7] = {t_j, t_a, t_j, t_c, t_j, t_a, t_j};
+    for (int s = 0; s < 7; s++) {
+        h[s] = phases[s];
+        jerk0[s] = jerk * signs[s] + 0.0;
+    }
+}
+
+void bz_seven_segment_segments(long n, const double *t_j, const double *t_a, const double *t_c,
+                               const double *jerk, double *segments)
+{
+    for (long i = 0; i < n; i++) {
+        double moving_jerk = t_j[i] > 0.0 ? jerk[i] : 0.0;
+        write_segments(t_j[i], t_a[i], t_c[i], moving_jerk, segments + 7 * i,
+                       segments + 7 * (n + i));
+    }
+}
+
 void bz_seven_segment_timing(long n, const double *distance, const double *v, const double *a,
                              const double *g, const double *duration, double *out)
 {
@@ -134,7 +159,6 @@ void bz_seven_segment_sync(long n_problems, int n_dof, const double *distance, c
                            const double *a, const double *j, double *timing, double *segments,
                            double *peaks, double *own_duration, double *duration)
 {
-    static const double jerk_signs[7] = {1.0, 0.0, -1.0, 0.0, -1.0, 0.0, 1.0};
     long n = n_problems * (long)n_dof;
     double own[5], out[5];
     for (long p = 0; p < n_problems; p++) {
@@ -158,15 +182,9 @@ void bz_seven_segment_sync(long n_problems, int n_dof, const double *distance, c
                 for (int c = 0; c < 5; c++)
                     timing[c * n + i] = out[c];
             double jerk = out[0] > 0.0 ? j[i] : 0.0;
-            if (segments) {
-                /* h then jerk0 of pulse, plateau, pulse, cruise and the mirror image. */
-                double *h = segments + 7 * i, *jerk0 = segments + 7 * (n + i);
-                double phases[7] = {out[0], out[1], out[0], out[2], out[0], out[1], out[0]};
-                for (int s = 0; s < 7; s++) {
-                    h[s] = phases[s];
-                    jerk0[s] = jerk * jerk_signs[s] + 0.0;
-                }
-            }
+            if (segments)
+                write_segments(out[0], out[1], out[2], jerk, segments + 7 * i,
+                               segments + 7 * (n + i));
             if (peaks) {
                 peaks[i] = out[3];
                 peaks[n + i] = out[4];

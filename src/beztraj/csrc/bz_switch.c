@@ -21,7 +21,7 @@
 #include "bz_kernel.h"
 
 /* Below this |x| the phi-functions use their Taylor series (modal._PHI_SERIES_RADIUS);
- * terms are added until one is below 2**-60 (at |x| = 0.5, 16 terms). */
+ * terms are added until the next ones are below 2**-60 (17 at |x| = 0.5, at most 20). */
 #define PHI_SERIES_RADIUS 0.5
 #define PHI_SERIES_TERMS 20
 
@@ -111,6 +111,8 @@ static double clip(double x, double hi)
 int bz_switch_evaluate(const bz_switch_program *prog, const double *x, double *eq,
                        double *eq_jac, double *in, double *in_jac)
 {
+    if (prog->n < 1)
+        return -1;
     const int order = prog->order, n = prog->n;
     const double U = prog->control_limit, st = prog->scale_t;
     /* h, jerk0, snap (n); t (n + 1); states (order, n + 1); rates (order, n);
@@ -132,7 +134,7 @@ int bz_switch_evaluate(const bz_switch_program *prog, const double *x, double *e
     /* Segments (switch_program.profile_of) and knot states (float_knot_states). */
     double jerk = 0.0;
     for (int i = 0; i < n; i++) {
-        h[i] = fmax(x[i], 0.0) * st;
+        h[i] = (x[i] > 0.0 || isnan(x[i]) ? x[i] : 0.0) * st; /* a NaN stays visible */
         double ctrl = prog->levels[i] * U;
         if (order == 3) {
             j0[i] = ctrl;

@@ -118,8 +118,9 @@ def plan_seven_segment_batch(
 ) -> OptimalBatchResult:
     """Time-synchronized 7-segment plans of ``N`` validated problems, vectorized.
 
-    Equal, problem by problem, to ``plan_optimal(make_problem(start[i], ...))``
-    (the array path of :func:`beztraj.optimal.plan_optimal`).
+    Equal, problem by problem and to the bit, to
+    ``plan_optimal(make_problem(start[i], ...))``: both run the compiled
+    :func:`~beztraj.optimal.seven_segment.synchronized_timing` pass.
 
     Parameters
     ----------

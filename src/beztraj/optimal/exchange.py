@@ -4,7 +4,7 @@ A band enters the grid LP (:mod:`beztraj.optimal.lp`) and the switch-time progra
 (:mod:`beztraj.optimal.switch_program`) at :data:`BAND_POINTS` frequencies
 (:func:`mode_rows`). A profile is certified over the whole band
 (:func:`band_excess`, :func:`beztraj.optimal.band.band_certificate`); where it is
-not, :func:`add_worst` adds the local maxima of its residual over a set a hundred
+not, :func:`add_worst` adds the local maxima of its residual over a set about 130
 times denser (the exchange of :mod:`beztraj.optimal.vibration`).
 """
 
@@ -34,8 +34,8 @@ Profile = tuple[FloatArray, FloatArray, FloatArray]
 
 #: Frequencies per band in the LP and the nonlinear program.
 BAND_POINTS = 31
-#: Frequencies per band where the exchange looks for the worst ones (100x denser
-#: than the program's set; spacing 5e-5 of the band for +-10 %).
+#: Frequencies per band where the exchange looks for the worst ones (about 130 times
+#: denser than the program's set; spacing 5e-5 of the band for +-10 %).
 BAND_CHECK_POINTS = 4001
 #: Evenly spaced frequencies the band certificate starts from; it halves the gaps
 #: it cannot certify yet (:mod:`beztraj.optimal.band`).

@@ -180,10 +180,15 @@ def _independent_rows(
     jg = problem.inequality_jacobian(x)[:, live]
     equalities = problem.equality_jacobian(x)[:, live]
     n_live = equalities.shape[1]
-    # An orthonormal basis of the rows taken (the equalities' by QR, then each chosen
-    # row's component outside it, orthogonalized twice: classical Gram-Schmidt with
-    # reorthogonalization keeps the basis orthogonal to rounding).
-    basis = np.linalg.qr(equalities.T)[0] if equalities.shape[0] else np.zeros((n_live, 0))
+    # An orthonormal basis of the rows taken: the equalities' span by SVD (rank
+    # revealing, with least squares' cutoff: dependent equality rows add nothing), then
+    # each chosen row's component outside it, orthogonalized twice (classical
+    # Gram-Schmidt with reorthogonalization stays orthogonal to rounding).
+    basis = np.zeros((n_live, 0))
+    if equalities.size:
+        u, sv, _ = np.linalg.svd(equalities.T, full_matrices=False)
+        cutoff = np.finfo(np.float64).eps * max(equalities.shape) * float(sv[0])
+        basis = u[:, sv > cutoff]
     chosen: list[int] = []
     for k in candidates:
         if basis.shape[1] >= n_live:

@@ -13,9 +13,10 @@ one joint at rest.
 with a lower cruise velocity ``V' <= V`` chosen so that the duration is ``T``
 (full jerk, the acceleration plateau only while ``V' >= A^2/J``).
 
-Every function broadcasts its arguments (shape ``(...)``, e.g. one entry per
-joint or per problem of a batch) and trusts them: limits finite and ``> 0``,
-distances finite and ``>= 0``. The closed forms run in the compiled kernel
+Every function but the two ``synchronized_*`` ones broadcasts its arguments (shape
+``(...)``, e.g. one entry per joint or per problem of a batch); those take arrays
+of one shape (``ValueError`` otherwise). All trust the values: limits finite and
+``> 0``, distances finite and ``>= 0``. The closed forms run in the compiled kernel
 (``csrc/bz_seven.c``); ``tests/test_optimal_segments.py`` checks their durations
 against Ruckig's and their end states and certified peaks over twelve decades.
 """
@@ -43,8 +44,6 @@ Timing = tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]
 
 #: Segments of the profile: pulse, plateau, pulse, cruise, pulse, plateau, pulse.
 SEGMENT_COUNT = 7
-#: Jerk sign of each segment (times ``J``); plateaus and cruise have zero jerk.
-_JERK_SIGNS = np.array([1.0, 0.0, -1.0, 0.0, -1.0, 0.0, 1.0])
 
 
 def _flat_columns(*arrays: ArrayLike) -> tuple[tuple[int, ...], list[FloatArray]]:
@@ -181,7 +180,7 @@ def synchronized_timing(
     Parameters
     ----------
     distance, max_velocity, max_acceleration, max_jerk : ndarray, shape (N, n)
-        ``|D| >= 0`` and the limits ``> 0``.
+        ``|D| >= 0`` and the limits ``> 0``, all of one shape.
 
     Returns
     -------
@@ -227,7 +226,7 @@ def synchronized_profile(
     Parameters
     ----------
     distance, max_velocity, max_acceleration, max_jerk : ndarray, shape (n,)
-        ``|D| >= 0`` and the limits ``> 0``, contiguous float64.
+        ``|D| >= 0`` and the limits ``> 0``, float64, all of one shape.
 
     Returns
     -------
@@ -266,7 +265,8 @@ def segments_from_timing(
     -------
     h, jerk0, snap : ndarray, shape (..., 7)
         Durations ``[t_j, t_a, t_j, t_c, t_j, t_a, t_j]`` (s), jerk ``J * [1, 0, -1,
-        0, -1, 0, 1]`` (zero jerk where the move is zero) and zero snap.
+        0, -1, 0, 1]`` (zero jerk where the move is zero) and zero snap; written by
+        the compiled kernel, which writes a synchronized plan's segments the same way.
 
     Examples
     --------
@@ -274,12 +274,10 @@ def segments_from_timing(
     >>> h.tolist(), jerk0.tolist()
     ([0.1, 0.2, 0.1, 0.3, 0.1, 0.2, 0.1], [5.0, 0.0, -5.0, 0.0, -5.0, 0.0, 5.0])
     """
-    tj, ta, tc, jm = np.broadcast_arrays(
-        *(np.asarray(x, dtype=np.float64) for x in (t_j, t_a, t_c, max_jerk))
-    )
-    h = np.stack([tj, ta, tj, tc, tj, ta, tj], axis=-1)
-    moving = (tj > 0.0)[..., None]
-    jerk0 = np.where(moving, jm[..., None] * _JERK_SIGNS, 0.0) + 0.0
+    shape, (tj, ta, tc, jm) = _flat_columns(t_j, t_a, t_c, max_jerk)
+    segments = np.empty((2, tj.size, SEGMENT_COUNT))
+    _ckernel.seven_segment_segments(tj, ta, tc, jm, segments)
+    h, jerk0 = (x.reshape(shape + (SEGMENT_COUNT,)) for x in segments)
     return h, jerk0, np.zeros_like(h)
 
 

@@ -101,6 +101,10 @@ class SwitchProgram:
         # The end-state equalities' scales: distance, then v, a (j) (see own_scales).
         ends = limits[: order - 1] if state_scales is None else tuple(state_scales.tolist())
         self.state_scales = (distance, *ends)
+        if duration is not None and not duration > 0.0:
+            raise ValueError(f"duration: must be > 0 s, got {duration!r}")
+        if any(c.bound is not None and not c.bound > 0.0 for c in constraints):
+            raise ValueError("constraints: a band's bound must be > 0")
         nominal = math.nan  # a constraint's bound slot: a band's positive bound, or this
         self._kernel = _ckernel.SwitchProgram(
             order,
@@ -153,8 +157,9 @@ class SwitchProgram:
     def jacobians(self, xs: FloatArray) -> FloatArray:
         """The equalities' and inequalities' Jacobians at each row of ``xs``, stacked.
 
-        Shape (k, m_e + m_i, n) for ``xs`` of shape (k, n): one vectorized evaluation
-        (the constraints' second derivatives difference ``k = n`` of them).
+        Shape (k, m_e + m_i, n) for ``xs`` of shape (k, n): one call of the compiled
+        kernel for all points (the constraints' second derivatives difference
+        ``k = n`` of them).
         """
         (_, eq_jac), (_, in_jac) = self._evaluate(np.atleast_2d(np.asarray(xs, dtype=np.float64)))
         out: FloatArray = np.concatenate([eq_jac, in_jac], axis=-2)
@@ -174,8 +179,8 @@ class SwitchProgram:
     ) -> tuple[tuple[FloatArray, FloatArray], tuple[FloatArray, FloatArray]]:
         """Values (k, m) and Jacobians (k, m, n) of the equalities and inequalities at ``xs``.
 
-        Computed by the compiled kernel (``csrc/bz_switch.c``), row for row in the
-        order of the class docstring: equalities the end state (p, v, a[, j]), each
+        Computed by the compiled kernel (``csrc/bz_switch.c``), rows in this order:
+        equalities the end state (p, v, a[, j]), each
         nominal mode's real then imaginary rows, the duration; inequalities the
         knots of each derivative ``v, a[, j]``, the interior extrema (order 3: ``v``
         where ``a`` vanishes; order 4: ``a`` where ``j`` vanishes, then ``v`` at each

@@ -22,7 +22,7 @@ modes are given (the plain 7-segment case is closed form,
    every frequency of the band, not only at samples
    (:func:`~beztraj.optimal.band.band_certificate`: samples plus a bound on the
    residual's curvature in the frequency between them); when it fails, the worst
-   frequencies of a set a hundred times denser than the program's are added and
+   frequencies of a set about 130 times denser than the program's are added and
    the program repeated (the exchange). If anything fails, or
    the result is not faster, the shaped profile of step 1 is returned: "infeasible"
    never happens.
@@ -78,7 +78,7 @@ _BISECTION_RTOL = 2e-5
 #: The structure LP is solved this far (relative) above the bisected duration.
 _STRUCTURE_SLACK = 1e-5
 #: A band's duration search starts this many half periods of its slowest mode above
-#: the lower bound (the 7-segment's time).
+#: the 7-segment's time, or above the snap cascade's under a snap limit.
 _BAND_START = 0.55
 #: Rounds of adding the worst band frequencies when the dense check fails, and
 #: frequencies added per band and round.
