@@ -13,8 +13,8 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
-from numpy.typing import NDArray
 
+from beztraj._types import FloatArray, Profile
 from beztraj.modes import Mode
 from beztraj.optimal.band import band_certificate
 from beztraj.optimal.lp import ModeRows
@@ -29,8 +29,6 @@ __all__ = [
     "mode_rows",
 ]
 
-FloatArray = NDArray[np.float64]
-Profile = tuple[FloatArray, FloatArray, FloatArray]
 
 #: Frequencies per band in the LP and the nonlinear program.
 BAND_POINTS = 31

@@ -12,16 +12,14 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
-from numpy.typing import NDArray
 
+from beztraj._types import FloatArray
 from beztraj.optimal.lp import GridProfile, ModeRows
 from beztraj.optimal.residual import modal_end_state
 from beztraj.optimal.segments import float_knot_states
 from beztraj.optimal.switch_program import own_scales, profile_of
 
 __all__ = ["exact_grid_profile"]
-
-FloatArray = NDArray[np.float64]
 
 
 def _end_functional(

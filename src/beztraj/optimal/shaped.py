@@ -36,6 +36,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.optimize import minimize_scalar
 
+from beztraj._types import FloatArray, Profile
 from beztraj.optimal.segments import knot_states
 from beztraj.optimal.seven_segment import joint_timing, seven_segment
 
@@ -50,9 +51,6 @@ __all__ = [
     "snap_cascade",
     "zv_impulses",
 ]
-
-FloatArray = NDArray[np.float64]
-Profile = tuple[FloatArray, FloatArray, FloatArray]
 
 
 def zv_impulses(natural_frequency: float, damping_ratio: float) -> tuple[FloatArray, FloatArray]:

@@ -39,8 +39,8 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.typing import NDArray
 
+from beztraj._types import FloatArray, Profile
 from beztraj.modes import Mode
 from beztraj.optimal.exchange import BAND_POINTS, add_worst, band_excess, mode_rows
 from beztraj.optimal.grid_profile import exact_grid_profile
@@ -66,8 +66,6 @@ from beztraj.optimal.shaped import (
 
 __all__ = ["DurationTooShortError", "JointSolution", "solve_joint", "solve_joint_detailed"]
 
-FloatArray = NDArray[np.float64]
-Profile = tuple[FloatArray, FloatArray, FloatArray]
 
 #: Grid intervals of the structure LP. 200 resolves the Table 4 structure (the
 #: recovered switch times do not depend on it; only the guess does).
