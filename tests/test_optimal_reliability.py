@@ -335,7 +335,7 @@ def test_a_joint_no_margin_re_solves_at_the_common_duration_rests_after_its_opti
     its re-solve at the common 1853.6 s was certified at no margin, and the wider
     margins' own optima (the cascade, 2181 s) were longer: the re-solve raised. The
     end rows are scaled by the own peaks; a margin whose own optimum is longer is
-    skipped, and the last resort is the own optimum followed by rest.
+    skipped, and the last resort is rest followed by the own optimum.
     """
     from oracle import exact_end_state
 
@@ -348,6 +348,35 @@ def test_a_joint_no_margin_re_solves_at_the_common_duration_rests_after_its_opti
     assert m.duration == float(np.max(m.joint_durations))
     peaks = np.stack([m.peak_velocity, m.peak_acceleration, m.peak_jerk, m.peak_snap])
     assert np.all(peaks <= np.array([v, a, j, snap]))
+    for k in range(2):
+        p, vel, acc, jerk = exact_end_state(m.h[k], m.jerk0[k], m.snap[k])
+        assert abs(p - abs(goal[k] - start[k])) <= 1e-12 * max(abs(start[k]), abs(goal[k]))
+        assert abs(vel) <= 1e-12 * v[k] and abs(acc) <= 1e-12 * a[k] and abs(jerk) <= 1e-12 * j[k]
+
+
+def test_a_joint_padded_to_the_common_duration_rests_first() -> None:
+    """``--family optimal-smooth --n 150 --max-dof 3 --decades 2 --seed 54``: end error.
+
+    Joint 1's band (0.001 rad/s, +-12.5 %) cannot be met at the common 2713 s by a
+    shaped profile, so it keeps its own optimum (365 s) and rests the remaining 2348 s.
+    Resting after it carried the optimum's end acceleration of 4e-16 units/s² over the
+    rest: the joint ended 1e-9 off its goal and 9.3e-13 units/s from rest (1.5e-12 of
+    its limit). It now rests first: its end state is its own optimum's.
+    """
+    from oracle import exact_end_state
+
+    start = [0.4757126143148494, -0.42659386697000856]
+    goal = [83.86953898174998, 1.804360318020764]
+    v, a = [0.03073899611831715, 0.6235812126153177], [57.89031473355642, 0.018265067017352678]
+    j = [70.99702054414834, 0.011090281208282291]
+    snap = [262.86088778351944, 0.0006882887570160782]
+    mode = beztraj.Mode(0.001024396084803566, 0.08494281630597164, tolerance=0.1252017249624402)
+    m = beztraj.plan(start, goal, v, a, j, profile="optimal", max_snap=snap, modes=[mode])
+    assert m.joint_durations[1] < 0.2 * m.duration
+    rest = m.h[1][0]
+    assert m.jerk0[1][0] == 0.0 and rest == pytest.approx(m.duration - m.joint_durations[1])
+    q = m.at_time(np.linspace(0.0, rest, 5))[0][:, 1]
+    assert np.all(q == start[1])
     for k in range(2):
         p, vel, acc, jerk = exact_end_state(m.h[k], m.jerk0[k], m.snap[k])
         assert abs(p - abs(goal[k] - start[k])) <= 1e-12 * max(abs(start[k]), abs(goal[k]))

@@ -9,9 +9,9 @@ r"""Plan a multi-joint motion of the ``optimal`` family: the dispatch over the j
 Time synchronization (``sync="time"``) re-solves every joint at the common duration
 ``T = max_k T_k`` (not a time stretch: each joint keeps full jerk where it can).
 With modes a joint is feasible at every longer duration: the joint solver falls
-back to a shaped profile of that duration, or to its own optimum followed by rest
-(the mode is left at rest at its own end and stays so), so the slowest joint's
-duration is the common one.
+back to a shaped profile of that duration, or to rest followed by its own optimum
+(the mode is at rest until the joint moves, and ends as the own optimum leaves it),
+so the slowest joint's duration is the common one.
 ``sync="phase"`` moves all joints along one normalized profile ``s(t)``,
 ``q_k = q_{0,k} + D_k s(t)`` (a straight line in joint space), planned under the
 tightest normalized limits ``min_k limit_k / |D_k|`` (and, with modes, under every

@@ -497,15 +497,21 @@ def base_profile(distance: float, limits: Sequence[float], duration: float | Non
 
 
 def padded_profile(profile: Profile, duration: float) -> Profile:
-    """Rest after the profile until ``duration`` s (a mode's residual then only decays).
+    """Rest before the rest-to-rest profile so that it lasts ``duration`` s.
+
+    The rest comes first: the states are exactly zero there, and the profile then ends
+    with its own end state and its own residual (a mode's state is zero until it moves).
+    Resting *after* it would carry the end state's rounding over the rest: an end
+    acceleration of 4e-16 units/s² over a 2348 s rest moved a joint 1e-9 off its goal
+    (the long run's ``--family optimal-smooth --decades 2 --seed 54``).
 
     Examples
     --------
     >>> padded_profile((np.array([1.0]), np.array([1.0]), np.array([0.0])), 3.0)[0].tolist()
-    [1.0, 2.0]
+    [2.0, 1.0]
     """
     h, j0, s = profile
     rest = duration - float(np.sum(h))
     if rest <= 0.0:
         return profile
-    return np.append(h, rest), np.append(j0, 0.0), np.append(s, 0.0)
+    return np.insert(h, 0, rest), np.insert(j0, 0, 0.0), np.insert(s, 0, 0.0)

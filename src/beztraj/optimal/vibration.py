@@ -129,7 +129,7 @@ class JointSolution:
         The profile (non-negative displacement).
     method : str
         ``"exact"`` (LP structure, exact switch times), ``"shaped"`` (the fallback of
-        step 1), ``"padded"`` (a given duration reached by resting after the own
+        step 1), ``"padded"`` (a given duration reached by resting before the own
         optimum) or ``"seven-segment"`` (no snap limit, no modes).
     """
 
@@ -379,7 +379,7 @@ def solve_joint_detailed(
             return solution
         excess = over[0]
     if duration is not None:
-        # No margin re-solved it at ``duration`` (seen once): its own optimum, then rest.
+        # No margin re-solved it at ``duration`` (seen once): rest, then its own optimum.
         own = solve_joint(distance, max_velocity, max_acceleration, max_jerk, max_snap, modes)
         profile = padded_profile((own.h, own.jerk0, own.snap), duration)
         return JointSolution(Segments.from_arrays(*profile), "padded")
@@ -434,7 +434,7 @@ def _solve(
     best_time = fallback_time
     has_band = any(not m.is_nominal for m in modes)
     # A band at a given duration skips the LP: the shaped profile of that duration when
-    # it is long enough, else the own optimum followed by rest (exact and certified);
+    # it is long enough, else rest followed by the own optimum (exact and certified);
     # the LP at a fixed duration with the band's exchange costs seconds, gains no time.
     run_lp = not (has_band and duration is not None)
     if not modes and duration is None:
@@ -519,7 +519,7 @@ def solve_joint(
     duration : float, optional
         ``None``: the minimal time. Else the profile of this duration (time
         synchronization): re-solved at it when the LP finds one, else the shaped
-        profile of that duration, else the own optimum followed by rest. A duration
+        profile of that duration, else rest followed by the own optimum. A duration
         below the own minimal time returns the own optimum.
 
     Returns
