@@ -590,10 +590,16 @@ def seven_segment_plan(const double[::1] distance, const double[::1] v, const do
     own (n,); returns the common duration."""
     cdef Py_ssize_t n_dof = distance.shape[0]
     cdef double duration = 0.0
-    for name, column in (("v", v), ("a", a), ("j", j), ("own_duration", own_duration)):
-        _shape(name, (column.shape[0],), (n_dof,))
-    _shape("segments", (segments.shape[0], segments.shape[1], segments.shape[2]), (2, n_dof, 7))
-    _shape("peaks", (peaks.shape[0], peaks.shape[1]), (4, n_dof))
+    # Compared in C first (a single plan's hot path); the message only on a mismatch.
+    if (v.shape[0] != n_dof or a.shape[0] != n_dof or j.shape[0] != n_dof
+            or own_duration.shape[0] != n_dof or segments.shape[0] != 2
+            or segments.shape[1] != n_dof or segments.shape[2] != 7 or peaks.shape[0] != 4
+            or peaks.shape[1] != n_dof):
+        for name, column in (("v", v), ("a", a), ("j", j), ("own_duration", own_duration)):
+            _shape(name, (column.shape[0],), (n_dof,))
+        _shape("segments", (segments.shape[0], segments.shape[1], segments.shape[2]),
+               (2, n_dof, 7))
+        _shape("peaks", (peaks.shape[0], peaks.shape[1]), (4, n_dof))
     if n_dof >= 1 << 30:
         raise ValueError(f"distance: at most 2**30 joints, got {n_dof}")
     if n_dof == 0:
