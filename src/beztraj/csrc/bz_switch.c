@@ -199,7 +199,8 @@ int bz_switch_evaluate(const bz_switch_program *prog, const double *x, double *e
                 in_jac[(size_t)r_in * n + i] = -2.0 * s / (limit * limit) * grad[i];
         }
     }
-    /* Interior extrema (switch_program.SwitchProgram._interior's order of blocks). */
+    /* Interior extrema: order 3, v where a vanishes; order 4, a where j vanishes, then v at
+     * each of the two roots of a (the row order SwitchProgram._evaluate documents). */
     if (order == 3) {
         for (int i = 0; i < n; i++, r_in++) {
             double ctrl = prog->levels[i] * U;
