@@ -248,7 +248,11 @@ def _grid(duration: float, horizon: float, dt: float, breakpoints: FloatArray) -
 
 
 def _acceleration_on_grid(motion: Motion, joint: int, t: FloatArray) -> FloatArray:
-    """Acceleration at ``t``; at a repeated time, the left then the right limit."""
+    """Acceleration at sorted ``t``; at a repeated time, the left then the right limit.
+
+    After the motion's duration a motion rests at its goal (zero acceleration, the
+    :class:`~beztraj.motion.Motion` contract), so only the times up to it are evaluated.
+    """
     repeated_first = np.zeros(t.size, dtype=bool)
     repeated_first[:-1] = t[1:] == t[:-1]
     repeated_second = np.zeros(t.size, dtype=bool)
@@ -256,7 +260,9 @@ def _acceleration_on_grid(motion: Motion, joint: int, t: FloatArray) -> FloatArr
     query = t.copy()
     query[repeated_first] = np.nextafter(t[repeated_first], -np.inf)
     query[repeated_second] = np.nextafter(t[repeated_second], np.inf)
-    acc: FloatArray = motion.rates_unchecked(query)[1][:, joint]
+    moving = int(np.searchsorted(query, motion.duration, side="right"))
+    acc = np.zeros(t.size)
+    acc[:moving] = motion.rates_unchecked(query[:moving])[1][:, joint]
     return acc
 
 
