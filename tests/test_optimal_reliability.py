@@ -381,3 +381,51 @@ def test_a_joint_padded_to_the_common_duration_rests_first() -> None:
         p, vel, acc, jerk = exact_end_state(m.h[k], m.jerk0[k], m.snap[k])
         assert abs(p - abs(goal[k] - start[k])) <= 1e-12 * max(abs(start[k]), abs(goal[k]))
         assert abs(vel) <= 1e-12 * v[k] and abs(acc) <= 1e-12 * a[k] and abs(jerk) <= 1e-12 * j[k]
+
+
+def test_no_margin_re_solves_a_common_duration_then_the_joint_is_padded(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """The last resort of ``solve_joint_detailed`` at a given duration (never seen in runs).
+
+    Where every margin's re-solve at the duration fails, the joint rests, then runs its
+    own optimum at the given limits: exactly the duration, its goal and rest reached,
+    its residual its own optimum's, every certified peak within the given limits.
+    """
+    from oracle import exact_end_state
+
+    import beztraj.optimal.vibration as vib
+    from beztraj.optimal.segments import certified_peaks
+
+    limits = (1.24, 6.0, 80.0)
+    mode = Mode(150.8, 0.03)
+    own = vib.solve_joint(0.8, *limits, modes=[mode])
+    solve = vib._solve
+
+    def failing(*args: object, **kwargs: object) -> vib.JointSolution:
+        if args[-1] is not None:  # a given duration: as if every margin's peak were over
+            raise vib.DurationTooShortError("planted")
+        return solve(*args, **kwargs)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(vib, "_solve", failing)
+    found = vib.solve_joint_detailed(0.8, *limits, modes=[mode], duration=1.5)
+    assert found.method == "padded"
+    seg = found.segments
+    assert seg.duration == pytest.approx(1.5, rel=1e-15)
+    assert seg.jerk0[0] == 0.0 and seg.h[0] == pytest.approx(1.5 - own.duration, rel=1e-12)
+    p, vel, acc, jerk = exact_end_state(seg.h, seg.jerk0, seg.snap)
+    assert abs(p - 0.8) <= 1e-12 * 0.8
+    assert abs(vel) <= 1e-12 * limits[0] and abs(acc) <= 1e-12 * limits[1]
+    pk = certified_peaks(seg.h, seg.jerk0, seg.snap)
+    assert pk.velocity <= limits[0] and pk.acceleration <= limits[1] and pk.jerk <= limits[2]
+    motion = beztraj.plan([0.0], [0.8], *([x] for x in limits), profile="optimal", modes=[mode])
+    padded = beztraj.optimal.trajectory.OptimalMotion(
+        motion.problem,
+        seg.h[None, :],
+        seg.jerk0[None, :],
+        seg.snap[None, :],
+        [1.5],
+        modes=motion.modes,
+    )
+    amplitude, rounding = modal_residual(padded, 0, mode.natural_frequency, mode.damping_ratio)
+    assert amplitude <= 4e-12 * limits[1] / mode.natural_frequency**2 + rounding
