@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
+import beztraj
 from beztraj.modes import Mode
 from beztraj.optimal.residual import mode_end_state, residual_amplitude
 from beztraj.optimal.segments import certified_peaks, evaluate, knot_states, knot_times
@@ -195,6 +196,46 @@ def test_band_table4(band):
     # no frequency of a dense set exceeds the bound beyond rounding.
     dense = residual_amplitude(seg.h, seg.jerk0, seg.snap, mode.band_frequencies(40001), XI)
     assert dense.max() <= mode.residual_bound(A) * (1 + 1e-9)
+
+
+def test_band_table4_is_within_a_thousandth_of_an_exact_bang_bang_profile(band):
+    """The band's grid profile against a feasible bang-bang one found offline.
+
+    ``tests/data/table4_band_bang_bang.json`` (50 segments, 0.9390933 s) is checked
+    here independently: its end state in exact rationals, its peaks by dense sampling,
+    its band by the Duhamel integral of the oracle at 401 frequencies and the closed
+    form at 40001. The planner's answer may not be more than 1e-3 (relative) slower
+    (docs/vibration.md: 8.9e-4 on this stage).
+    """
+    import json
+    from pathlib import Path
+
+    from oracle import exact_end_state, modal_residual
+
+    from beztraj.optimal.trajectory import OptimalMotion
+
+    mode, sol = band
+    doc = json.loads((Path(__file__).parent / "data" / "table4_band_bang_bang.json").read_text())
+    h = np.array(doc["h"])
+    jerk = J * np.array(doc["levels"], dtype=np.float64)
+    snap = np.zeros_like(h)
+    assert np.all(h > 0.0) and set(doc["levels"]) <= {-1, 0, 1}
+    p, v, a, _ = exact_end_state(h, jerk, snap)
+    assert abs(p - D) <= 1e-12 * D and abs(v) <= 1e-12 * V and abs(a) <= 1e-12 * A
+    t = np.linspace(0.0, h.sum(), 400_001)
+    sampled = np.abs(evaluate(h, jerk, snap, t))
+    assert sampled[1].max() <= V * (1 + 1e-12) and sampled[2].max() <= A * (1 + 1e-12)
+    bound = mode.residual_bound(A)
+    dense = residual_amplitude(h, jerk, snap, mode.band_frequencies(40001), XI)
+    assert dense.max() <= bound
+    motion = beztraj.plan([0.0], [D], [V], [A], [J], profile="optimal", modes=[mode])
+    exact = OptimalMotion(
+        motion.problem, h[None, :], jerk[None, :], snap[None, :], [h.sum()], modes=motion.modes
+    )
+    for w in mode.band_frequencies(401):
+        amplitude, rounding = modal_residual(exact, 0, float(w), XI)
+        assert amplitude <= bound + rounding
+    assert sol.segments.duration <= h.sum() * (1.0 + 1e-3)
 
 
 def test_snap_limit_alone_is_no_slower_than_the_cascade():
