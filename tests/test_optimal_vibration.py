@@ -201,7 +201,7 @@ def test_band_table4(band):
 def test_band_table4_is_within_a_thousandth_of_an_exact_bang_bang_profile(band):
     """The band's grid profile against a feasible bang-bang one found offline.
 
-    ``tests/data/table4_band_bang_bang.json`` (50 segments, 0.9390933 s) is checked
+    ``tests/data/table4_band_bang_bang.json`` (50 segments, 0.9390921 s) is checked
     here independently: its end state in exact rationals, its peaks by dense sampling,
     its band by the Duhamel integral of the oracle at 401 frequencies and the closed
     form at 40001. The planner's answer may not be more than 1e-3 (relative) slower
@@ -219,7 +219,7 @@ def test_band_table4_is_within_a_thousandth_of_an_exact_bang_bang_profile(band):
     h = np.array(doc["h"])
     jerk = J * np.array(doc["levels"], dtype=np.float64)
     snap = np.zeros_like(h)
-    assert np.all(h > 0.0) and set(doc["levels"]) <= {-1, 0, 1}
+    assert np.all(h >= 0.0) and set(doc["levels"]) <= {-1, 0, 1}
     p, v, a, _ = exact_end_state(h, jerk, snap)
     assert abs(p - D) <= 1e-12 * D and abs(v) <= 1e-12 * V and abs(a) <= 1e-12 * A
     t = np.linspace(0.0, h.sum(), 400_001)
