@@ -129,10 +129,13 @@ def test_sine_jerk_peaks_equal_the_limits_they_hit(case: tuple[float, float, flo
     # A limit is "hit" when a phase of that kind exists: time-optimality means at
     # least one of v, a is reached unless the move is too short for either.
     hits = np.isclose(oracle[:2], [v, a], rtol=1e-9)
+    # Hit to rounding, never above: the shared closed form plans a few ulps inside the
+    # limits (beztraj.optimal.seven_segment.LIMIT_MARGIN).
     if hits[0]:
-        assert m.peak_velocity[0] == v
+        assert m.peak_velocity[0] == pytest.approx(v, rel=1e-14) and m.peak_velocity[0] <= v
     if hits[1]:
-        assert m.peak_acceleration[0] == pytest.approx(a, rel=1e-15)
+        assert m.peak_acceleration[0] == pytest.approx(a, rel=1e-14)
+        assert m.peak_acceleration[0] <= a
     if not hits.any():  # neither: no plateau, no cruise, D = 2 (2J/pi) t_j^3
         t_j = m.duration / 4
         assert abs(d) == pytest.approx(2 * (2 * j / math.pi) * t_j**3, rel=1e-12)

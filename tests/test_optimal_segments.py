@@ -14,6 +14,8 @@ from scipy.optimize import minimize_scalar
 
 from beztraj.optimal import segments as sg
 from beztraj.optimal.seven_segment import (
+    LIMIT_MARGIN,
+    PEAK_ROUNDING,
     seven_segment,
     time_optimal_timing,
     timing_of_duration,
@@ -24,8 +26,9 @@ from beztraj.optimal.seven_segment import (
 _STATE_RTOL = 1e-12
 #: A refined sample lies below the certified peak (it is a supremum), up to rounding.
 _PEAK_RTOL = 1e-12
-#: Certified peak vs the limit it was built for: equal up to the rounding of the closed form.
-_LIMIT_RTOL = 1e-12
+#: Certified peak vs the limit it was built for: never above it (the closed form plans
+#: a few ulps inside the limits, csrc/bz_seven.c).
+_LIMIT_RTOL = 0.0
 #: The issue's requirement against Ruckig.
 _RUCKIG_RTOL = 1e-9
 
@@ -202,7 +205,8 @@ def test_profile_of_a_given_duration() -> None:
     n = 5000
     limits = _random_limits(rng, n)
     own = time_optimal_timing(*limits)
-    own_duration = 4 * own[0] + 2 * own[1] + own[2]
+    # The own duration as the kernel sums it: in the order of the segments (the last knot).
+    own_duration = sg.knot_times(seven_segment(*limits)[0])[:, -1]
     target = own_duration * (1.0 + 10 ** rng.uniform(-13, 1.5, n))
     h, jerk0, rate = seven_segment(*limits, duration=target)
     _check_profile(h, jerk0, rate, limits)
@@ -279,11 +283,15 @@ def test_cruise_velocity_of_a_duration_against_an_oracle() -> None:
     target = own_duration * (1.0 + rel)
     timing = timing_of_duration(*limits, target)
     assert np.all(timing[3] <= own[3])
+    # The closed form plans against the acceleration limit times 1 - LIMIT_MARGIN and
+    # reports the cruise velocity times 1 + PEAK_ROUNDING (the module docstring).
     for i in np.flatnonzero(~near & (target > own_duration)):
+        a_planned = limits[2][i] * (1.0 - LIMIT_MARGIN)
         oracle = _cruise_velocity_oracle(
-            limits[0][i], limits[2][i], limits[3][i], target[i], own[3][i]
+            limits[0][i], a_planned, limits[3][i], target[i], own[3][i] / (1.0 + PEAK_ROUNDING)
         )
-        assert timing[3][i] == pytest.approx(oracle, rel=1e-13, abs=0.0)
+        reported = oracle * (1.0 + PEAK_ROUNDING)
+        assert timing[3][i] == pytest.approx(reported, rel=1e-13, abs=0.0)
     h, jerk0, rate = seven_segment(*limits, duration=target)
     end = sg.knot_states(h, jerk0, rate)[0][:, -1]
     assert np.max(np.abs(end - limits[0]) / limits[0]) <= 2e-15
@@ -376,3 +384,38 @@ def test_synchronized_closed_forms_refuse_arrays_of_other_shapes() -> None:
         ckernel.seven_segment_timing(
             np.ones(3), np.ones(3), np.ones(3), np.ones(3), np.ones(2), np.empty((5, 3))
         )
+
+
+@pytest.mark.parametrize("sync", ["time", "phase", "batch"])
+def test_reported_peaks_bound_the_exact_suprema_and_stay_within_the_limits(sync: str) -> None:
+    """The 7-segment plan's reported peaks against the exact suprema of its float segments.
+
+    ``certified_peaks`` evaluates the segments' float data in double-double arithmetic
+    (the exact motion they define, rounded once). Every reported peak must bound it,
+    lie within 32 ulps of it, and never exceed its limit (closed-form peaks once came
+    out 1-2 ulps above a limit on about 1 % of random problems).
+    """
+    import beztraj
+
+    rng = np.random.default_rng(77 + len(sync))
+    n, n_dof = 400, 3
+    start = rng.uniform(-5.0, 5.0, (n, n_dof))
+    goal = start + rng.normal(0.0, 1.0, (n, n_dof)) * 10 ** rng.uniform(-3, 1, (n, n_dof))
+    v, a, j = (10 ** rng.uniform(lo, hi, (n, n_dof)) for lo, hi in ((-2, 1), (-2, 2), (-2, 3)))
+    if sync == "batch":
+        result = beztraj.plan_batch(start, goal, v, a, j, profile="optimal")
+        motions = [result.motion(i) for i in range(n)]
+    else:
+        motions = [
+            beztraj.plan(start[i], goal[i], v[i], a[i], j[i], profile="optimal", sync=sync)
+            for i in range(n)
+        ]
+    eps = np.finfo(np.float64).eps
+    for i, m in enumerate(motions):
+        reported = (m.peak_velocity, m.peak_acceleration, m.peak_jerk)
+        for k in range(n_dof):
+            exact = sg.certified_peaks(m.h[k], m.jerk0[k], m.snap[k])
+            truth = (exact.velocity, exact.acceleration, exact.jerk)
+            for peak, sup, limit in zip(reported, truth, (v[i, k], a[i, k], j[i, k]), strict=True):
+                assert sup <= peak[k] <= limit
+                assert peak[k] - sup <= 32.0 * eps * limit

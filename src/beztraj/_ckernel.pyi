@@ -113,6 +113,9 @@ class SwitchProgram:
     ) -> None: ...
     def evaluate(self, x: _F, eq: _F, eq_jac: _F, in_: _F, in_jac: _F) -> None: ...
 
+SEVEN_LIMIT_MARGIN: float
+SEVEN_PEAK_ROUNDING: float
+
 def seven_segment_timing(
     distance: _F, v: _F, a: _F, g: _F, duration: _F | None, out: _F
 ) -> None: ...

@@ -106,6 +106,8 @@ cdef extern from "bz_kernel.h" nogil:
     void bz_switch_sizes(const bz_switch_program *prog, int *m_eq, int *m_in)
     int bz_switch_evaluate(const bz_switch_program *prog, const double *x, double *eq,
                            double *eq_jac, double *in_, double *in_jac)
+    double BZ_SEVEN_LIMIT_MARGIN
+    double BZ_SEVEN_PEAK_ROUNDING
     void bz_seven_segment_timing(long n, const double *distance, const double *v,
                                  const double *a, const double *g, const double *duration,
                                  double *out)
@@ -521,6 +523,13 @@ cdef class SwitchProgram:
                     break
         if status != 0:
             raise MemoryError("bz_switch_evaluate")
+
+
+#: The 7-segment closed form plans against the velocity and acceleration limits times
+#: ``1 - SEVEN_LIMIT_MARGIN`` and reports its peaks times ``1 + SEVEN_PEAK_ROUNDING``
+#: (csrc/bz_kernel.h).
+SEVEN_LIMIT_MARGIN = BZ_SEVEN_LIMIT_MARGIN
+SEVEN_PEAK_ROUNDING = BZ_SEVEN_PEAK_ROUNDING
 
 
 def seven_segment_timing(const double[::1] distance, const double[::1] v, const double[::1] a,

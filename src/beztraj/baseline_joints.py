@@ -80,7 +80,7 @@ def s_curve_timing(
     Examples
     --------
     >>> t_j, t_a, t_c, v_p, a_p = s_curve_timing(0.8, 1.24, 6.0, 80.0)
-    >>> round(4 * t_j + 2 * t_a + t_c, 6), v_p, a_p
+    >>> round(4 * t_j + 2 * t_a + t_c, 6), round(v_p, 12), round(a_p, 12)
     (0.926828, 1.24, 6.0)
     """
     return joint_timing(distance, max_velocity, max_acceleration, jerk_gain)

@@ -203,7 +203,7 @@ class SCurve(_SCurveFamily):
     Examples
     --------
     >>> s = SCurve([0.0], [0.8], [1.24], [6.0], [80.0])
-    >>> round(s.duration, 6), s.peak_velocity.tolist(), s.peak_jerk.tolist()
+    >>> round(s.duration, 6), s.peak_velocity.round(12).tolist(), s.peak_jerk.tolist()
     (0.926828, [1.24], [80.0])
     """
 
@@ -230,7 +230,7 @@ class SineJerkSCurve(_SCurveFamily):
     Examples
     --------
     >>> s = SineJerkSCurve([0.0], [0.8], [1.24], [6.0], [80.0])
-    >>> round(s.duration, 6), s.peak_acceleration.tolist(), s.peak_jerk.tolist()
+    >>> round(s.duration, 6), s.peak_acceleration.round(12).tolist(), s.peak_jerk.tolist()
     (0.969638, [6.0], [80.0])
     """
 

@@ -9,6 +9,8 @@
 #ifndef BZ_KERNEL_H
 #define BZ_KERNEL_H
 
+#include <float.h>
+
 /* Durations are rounded up by this factor (about 45 ulp) so that peaks recomputed
  * from them never exceed a limit through rounding alone (profile.DURATION_ROUND_UP). */
 #define BZ_DURATION_ROUND_UP (1.0 + 1e-14)
@@ -208,6 +210,17 @@ void bz_switch_sizes(const bz_switch_program *prog, int *m_eq, int *m_in);
  * in_jac (m_in, n), row-major. Returns 0, or -1 when out of memory or n < 1. */
 int bz_switch_evaluate(const bz_switch_program *prog, const double *x, double *eq,
                        double *eq_jac, double *in, double *in_jac);
+
+/* The 7-segment profile is planned against the velocity and acceleration limits times
+ * (1 - BZ_SEVEN_LIMIT_MARGIN), and the peaks it reports are its closed-form ones times
+ * (1 + BZ_SEVEN_PEAK_ROUNDING). The segments' float durations put the exact motion they
+ * define within a few ulps of the closed form (the cruise velocity g t_j (t_j + t_a)
+ * carries the rounding of t_j = a/g and t_a = v/a - a/g, about 4 eps): the reported
+ * peaks bound the motion's suprema and never exceed a limit
+ * (tests/test_optimal_segments.py checks both against the exact suprema of the float
+ * data). The duration grows by about 4e-15 (relative). */
+#define BZ_SEVEN_LIMIT_MARGIN (16.0 * DBL_EPSILON)
+#define BZ_SEVEN_PEAK_ROUNDING (8.0 * DBL_EPSILON)
 
 /* The 7-segment profile (bz_seven.c; beztraj.optimal.seven_segment): timings
  * (t_j, t_a, t_c, v_p, a_p) written as out[k * n + i]. */

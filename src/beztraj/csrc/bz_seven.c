@@ -11,6 +11,7 @@
 
 #include "bz_kernel.h"
 
+
 /* Newton steps that polish the closed-form cubic root: they take its residual to
  * rounding (on 1,500 random profiles a few ulps above the double root, the end
  * position's worst error falls from 3.6 to 2.6 eps). */
@@ -22,6 +23,8 @@
 static void own_timing(double d, double v, double a, double g, double out[5])
 {
     double t_j, t_a;
+    v *= 1.0 - BZ_SEVEN_LIMIT_MARGIN;
+    a *= 1.0 - BZ_SEVEN_LIMIT_MARGIN;
     if (!(d > 0.0)) {
         out[0] = out[1] = out[2] = out[3] = out[4] = 0.0;
         return;
@@ -60,6 +63,14 @@ static void own_timing(double d, double v, double a, double g, double out[5])
     out[4] = g * t_j;
 }
 
+/* A timing's duration, summed in the order of its segments (the knot times'
+ * running sum): a joint's own duration is its last knot, to the bit. */
+static double timing_duration(const double timing[5])
+{
+    double t_j = timing[0], t_a = timing[1];
+    return t_j + t_a + t_j + timing[2] + t_j + t_a + t_j;
+}
+
 /* The smaller positive root of x^3 + b x^2 + d for b < 0 < d: with beta = -b and
  * u = 1/x the largest root of u^3 - (beta/d) u + 1/d (Viete, no cancellation),
  * x = sqrt(3d/beta) / (2 cos(phi/3)), cos phi = -(3/(2 beta)) sqrt(3d/beta); Newton
@@ -92,11 +103,12 @@ static double smaller_cubic_root(double b, double d)
 static void timing_of_duration(double d, double a, double j, double big_t, const double own[5],
                                double out[5])
 {
-    if (!(d > 0.0) || !(big_t > 4.0 * own[0] + 2.0 * own[1] + own[2])) {
+    if (!(d > 0.0) || !(big_t > timing_duration(own))) {
         for (int k = 0; k < 5; k++)
             out[k] = own[k];
         return;
     }
+    a *= 1.0 - BZ_SEVEN_LIMIT_MARGIN;
     int use_plateau = own[3] >= a * a / j && big_t < d * j / (a * a) + 2.0 * a / j;
     double v_new;
     if (use_plateau) {
@@ -150,8 +162,11 @@ void bz_seven_segment_timing(long n, const double *distance, const double *v, co
         own_timing(distance[i], v[i], a[i], g[i], own);
         if (duration)
             timing_of_duration(distance[i], a[i], g[i], duration[i], own, timing);
-        for (int k = 0; k < 5; k++)
-            out[k * n + i] = duration ? timing[k] : own[k];
+        const double *chosen = duration ? timing : own;
+        for (int k = 0; k < 3; k++)
+            out[k * n + i] = chosen[k];
+        out[3 * n + i] = chosen[3] * (1.0 + BZ_SEVEN_PEAK_ROUNDING);
+        out[4 * n + i] = chosen[4] * (1.0 + BZ_SEVEN_PEAK_ROUNDING);
     }
 }
 
@@ -166,7 +181,7 @@ void bz_seven_segment_sync(long n_problems, int n_dof, const double *distance, c
         for (int k = 0; k < n_dof; k++) {
             long i = p * n_dof + k;
             own_timing(distance[i], v[i], a[i], j[i], own);
-            own_duration[i] = 4.0 * own[0] + 2.0 * own[1] + own[2];
+            own_duration[i] = timing_duration(own);
             common = fmax(common, own_duration[i]);
         }
         duration[p] = common;
@@ -178,6 +193,8 @@ void bz_seven_segment_sync(long n_problems, int n_dof, const double *distance, c
             else
                 for (int c = 0; c < 5; c++)
                     out[c] = own[c];
+            out[3] *= 1.0 + BZ_SEVEN_PEAK_ROUNDING;
+            out[4] *= 1.0 + BZ_SEVEN_PEAK_ROUNDING;
             if (timing)
                 for (int c = 0; c < 5; c++)
                     timing[c * n + i] = out[c];

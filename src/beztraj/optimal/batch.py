@@ -53,7 +53,7 @@ class OptimalBatchResult:
     >>> res = plan_seven_segment_batch(
     ...     np.zeros((2, 1)), [[0.8], [0.0]], np.full((2, 1), 1.24), np.full((2, 1), 6.0),
     ...     np.full((2, 1), 80.0))
-    >>> res.duration.round(9).tolist(), res.motion(0).peak_velocity.tolist()
+    >>> res.duration.round(9).tolist(), res.motion(0).peak_velocity.round(12).tolist()
     ([0.926827957, 0.0], [1.24])
     """
 

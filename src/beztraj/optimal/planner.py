@@ -160,6 +160,9 @@ def plan_optimal(
 #: certificate and its exchange need samples in proportion (Table 4's +-10 % band: 4.4;
 #: 30 take seconds; 90 took minutes and, before a cap on the samples, all memory).
 MAX_BAND_OSCILLATIONS = 40.0
+#: Relative margin on the shared jerk of a phase-synchronized 7-segment plan:
+#: ``D_k * fl(J_k / D_k)`` is within two roundings of ``J_k``.
+_PHASE_JERK_MARGIN = 4.0 * float(np.finfo(np.float64).eps)
 
 
 def _check_band_widths(problem: Problem, modes: tuple[Mode, ...]) -> None:
@@ -198,6 +201,9 @@ def _plan_seven_segment(problem: Problem, sync: str) -> OptimalMotion:
     with np.errstate(divide="ignore"):
         scale = np.where(moving, dist, 1.0)
         limits = [float(np.min(np.where(moving, x / scale, math.inf))) for x in (v, a, j)]
+    # Each joint's jerk is its distance times the shared one: rounded, it could exceed
+    # the joint's own limit by an ulp (the closed form keeps v and a below theirs).
+    limits[2] *= 1.0 - _PHASE_JERK_MARGIN
     path = time_optimal_timing(1.0, *limits)
     phase_timing = tuple(np.where(moving, x, 0.0) for x in (path[0], path[1], path[2])) + (
         dist * path[3],

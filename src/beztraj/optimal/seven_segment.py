@@ -19,6 +19,13 @@ of one shape (``ValueError`` otherwise). All trust the values: limits finite and
 ``> 0``, distances finite and ``>= 0``. The closed forms run in the compiled kernel
 (``csrc/bz_seven.c``); ``tests/test_optimal_segments.py`` checks their durations
 against Ruckig's and their end states and certified peaks over twelve decades.
+
+Rounding: the profile is planned against ``V`` and ``A`` times ``1 - LIMIT_MARGIN``
+(16 ulps) and the peak velocity and acceleration it reports are the closed form's
+times ``1 + PEAK_ROUNDING`` (8 ulps): the exact motion of the float segments stays a
+few ulps from the closed form, so the reported peaks bound its suprema and never
+exceed a limit. The duration is about 4e-15 (relative) longer than the exact
+optimum's.
 """
 
 from __future__ import annotations
@@ -29,7 +36,14 @@ from numpy.typing import ArrayLike
 import beztraj._ckernel as _ckernel
 from beztraj._types import FloatArray
 
+#: The velocity and acceleration limits are planned against times ``1 - LIMIT_MARGIN``.
+LIMIT_MARGIN: float = _ckernel.SEVEN_LIMIT_MARGIN
+#: Reported peak velocity and acceleration: the closed form's times ``1 + PEAK_ROUNDING``.
+PEAK_ROUNDING: float = _ckernel.SEVEN_PEAK_ROUNDING
+
 __all__ = [
+    "LIMIT_MARGIN",
+    "PEAK_ROUNDING",
     "SEGMENT_COUNT",
     "joint_timing",
     "seven_segment",
@@ -86,7 +100,7 @@ def time_optimal_timing(
     The Table 4 stage (0.8 m; 1.24 m/s, 6 m/s², 80 m/s³):
 
     >>> t_j, t_a, t_c, v_p, a_p = time_optimal_timing(0.8, 1.24, 6.0, 80.0)
-    >>> round(float(4 * t_j + 2 * t_a + t_c), 9), float(v_p), float(a_p)
+    >>> round(float(4 * t_j + 2 * t_a + t_c), 9), round(float(v_p), 12), round(float(a_p), 12)
     (0.926827957, 1.24, 6.0)
     """
     shape, (d, v, a, g) = _flat_columns(distance, max_velocity, max_acceleration, jerk_gain)
@@ -243,8 +257,8 @@ def synchronized_profile(
     --------
     >>> h, jerk0, peaks, own, common = synchronized_profile(
     ...     np.array([0.8, 0.4]), np.full(2, 1.24), np.full(2, 6.0), np.full(2, 80.0))
-    >>> round(common, 9), [round(float(x), 9) for x in h.sum(axis=1)], float(peaks[0, 0])
-    (0.926827957, [0.926827957, 0.926827957], 1.24)
+    >>> round(common, 9), [round(float(x), 9) for x in h.sum(axis=1)], float(peaks[0, 0]) < 1.24
+    (0.926827957, [0.926827957, 0.926827957], True)
     """
     n = distance.size
     segments = np.empty((2, n, SEGMENT_COUNT))
