@@ -66,6 +66,11 @@ def test_a_shaper_takes_its_mode_from_modes() -> None:
         ({"shaper": "zv", "modes": [beztraj.Mode(10.0), beztraj.Mode(20.0)]}, "modes"),
         ({"shaper": "zv", "modes": [beztraj.Mode(10.0, tolerance=0.1)]}, "modes[0]"),
         ({"profile": "optimal", "max_snap": [1.0, 0.0]}, "max_snap[1]"),
+        ({"profile": "optimal", "max_snap": [1.0, float("inf")]}, "max_snap[1]"),
+        ({"profile": "optimal", "max_snap": float("inf")}, "max_snap[0]"),
+        ({"profile": "optimal", "max_snap": [1e-120, 1.0]}, "max_snap[0]"),
+        ({"profile": "optimal", "max_snap": [1.0, 1e120]}, "max_snap[1]"),
+        ({"profile": "optimal", "modes": np.array([])}, "modes"),
         ({"profile": "optimal", "modes": ["10"]}, "modes"),
         ({"profile": "optimal", "sync": "none"}, "sync"),
     ],
@@ -135,7 +140,8 @@ def test_problem_file_keys(tmp_path: Path, capsys) -> None:  # type: ignore[no-u
     assert cli.main(["plan", str(toml), "--json"]) == 0
     doc = json.loads(capsys.readouterr().out)
     assert doc["max_snap"] == [5287.0]
-    assert doc["modes"] == [{"natural_frequency": 150.8, "damping_ratio": 0.03, "tolerance": 0.0}]
+    mode = {"natural_frequency": 150.8, "damping_ratio": 0.03, "tolerance": 0.0}
+    assert doc["modes"] == [{**mode, "max_residual": None, "joints": None}]
     assert doc["joints"][0]["peak_snap"] <= 5287.0 * (1 + 1e-9)
     # --mode replaces the file's modes; --profile overrides the file's.
     assert cli.main(["plan", str(toml), "--json", "--mode", "100", "--max-snap", "1e4"]) == 0
@@ -165,6 +171,24 @@ def test_problem_file_keys(tmp_path: Path, capsys) -> None:  # type: ignore[no-u
         ({**GOOD, "modes": [{"natural_frequency": 10}]}, [], "modes"),
         ({**GOOD, "modes": [{"natural_frequency": 10**400}]}, [], "modes[0]"),
         ({**GOOD, "profile": "optimal", "max_snap": 10**400}, [], "max_snap"),
+        (GOOD, ["--profile", "optimal", "--max-snap", "1e-300"], "--max-snap[0]"),
+        (GOOD, ["--profile", "optimal", "--max-snap", "1e300"], "--max-snap[0]"),
+        (GOOD, ["--profile", "optimal", "--max-snap", "1", "2", "3"], "--max-snap"),
+        ({**GOOD, "profile": "optimal", "max_snap": 1e-300}, [], "max_snap[0]"),
+        (
+            {
+                **GOOD,
+                "profile": "optimal",
+                "modes": [{"natural_frequency": 10, "joints": {"a": 1}}],
+            },
+            [],
+            "joints",
+        ),
+        (
+            {**GOOD, "profile": "optimal", "modes": [{"natural_frequency": 10, "joints": [1, 1]}]},
+            [],
+            "joints",
+        ),
     ],
 )
 def test_cli_bad_input_exits_2(tmp_path: Path, capsys, monkeypatch, doc, extra, field) -> None:  # type: ignore[no-untyped-def]
@@ -181,3 +205,46 @@ def test_cli_bad_input_exits_2(tmp_path: Path, capsys, monkeypatch, doc, extra, 
     assert field in lines[0], err
     assert "Traceback" not in err and out == ""
     assert sorted(p.name for p in tmp_path.iterdir()) == ["problem.json"]
+
+
+def test_json_names_each_modes_joints_and_bound(tmp_path: Path, capsys) -> None:  # type: ignore[no-untyped-def]
+    """A mode on one joint with its own bound reads back as such (it read as every joint's)."""
+    doc = {**GOOD, "joint_names": ["x", "y"], "profile": "optimal"}
+    doc["modes"] = [{"natural_frequency": 150.8, "joints": ["y"], "max_residual": 1e-7}]
+    assert cli.main(["plan", str(_write(tmp_path, doc)), "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["modes"][0]["joints"] == ["y"] and out["modes"][0]["max_residual"] == 1e-7
+
+
+def test_waypoints_of_the_optimal_family_report_its_keys(tmp_path: Path, capsys) -> None:  # type: ignore[no-untyped-def]
+    doc = {key: GOOD[key] for key in ("max_velocity", "max_acceleration", "max_jerk")}
+    doc |= {"waypoints": [[0.0, 0.0], [0.5, 0.1], [0.8, -0.2]], "profile": "optimal"}
+    doc |= {"max_snap": [500.0, 500.0], "modes": [{"natural_frequency": 30.0}]}
+    path = _write(tmp_path, doc)
+    assert cli.main(["plan", str(path), "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["max_snap"] == [500.0, 500.0] and out["modes"][0]["natural_frequency"] == 30.0
+    motion = beztraj.plan_waypoints(
+        doc["waypoints"],
+        *(doc[k] for k in ("max_velocity", "max_acceleration", "max_jerk")),
+        profile="optimal",
+        max_snap=[500.0, 500.0],
+        modes=[beztraj.Mode(30.0)],
+    )
+    for k, joint in enumerate(out["joints"]):
+        legs = [float(leg.peak_snap[k]) for leg in motion.segments]
+        assert joint["peak_snap"] == max(legs) <= 500.0 and joint["m_t"] is None
+    assert cli.main(["plan", str(path)]) == 0
+    assert "profile optimal" in capsys.readouterr().out.splitlines()[0]
+
+
+@pytest.mark.parametrize("joints", [(0, 0), ("x", "x"), {"x": 1}])
+def test_a_mode_refuses_repeated_or_mapped_joints(joints: object) -> None:
+    with pytest.raises(InputError, match="^joints: "):
+        beztraj.Mode(10.0, joints=joints)  # type: ignore[arg-type]
+
+
+def test_a_joint_named_twice_by_index_and_name_is_refused() -> None:
+    mode = beztraj.Mode(10.0, joints=(0, "x"))
+    with pytest.raises(InputError, match=r"^modes\[0\]\.joints: joint 'x' is given twice"):
+        beztraj.plan(*GOOD.values(), joint_names=["x", "y"], profile="optimal", modes=[mode])

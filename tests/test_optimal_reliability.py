@@ -429,3 +429,27 @@ def test_no_margin_re_solves_a_common_duration_then_the_joint_is_padded(
     )
     amplitude, rounding = modal_residual(padded, 0, mode.natural_frequency, mode.damping_ratio)
     assert amplitude <= 4e-12 * limits[1] / mode.natural_frequency**2 + rounding
+
+
+@pytest.mark.parametrize("snap", [1e-100, 1e-80, 1e-50])
+def test_a_snap_limit_far_below_the_others_still_ends_at_rest(snap: float) -> None:
+    """A snap limit out of all proportion (1e-80 against a jerk limit of 1e4).
+
+    The switch-time program's rows, scaled by the limits, all sat below rounding: it
+    returned one ramp of snap (end velocity equal to its own peak, the jerk jumping to
+    0) and the limit-relative check called it at rest. At rest is now also judged on
+    the motion's own peaks; the snap cascade is returned.
+    """
+    from oracle import exact_end_state
+
+    from beztraj.optimal.segments import certified_peaks
+
+    limits = ([10.0], [100.0], [1e4])
+    m = beztraj.plan([0.0], [1e-3], *limits, profile="optimal", max_snap=[snap])
+    h, jerk0, rate = m.h[0], m.jerk0[0], m.snap[0]
+    pk = certified_peaks(h, jerk0, rate)
+    p, v, a, j = exact_end_state(h, jerk0, rate)
+    assert abs(p - 1e-3) <= 1e-12 * 1e-3
+    assert abs(v) <= 1e-9 * pk.velocity and abs(a) <= 1e-9 * pk.acceleration
+    assert abs(j) <= 1e-9 * pk.jerk and m.jerk_is_continuous
+    assert pk.snap <= snap and pk.jerk <= 1e4

@@ -272,7 +272,7 @@ def _shaper_mode(
     modes: Iterable[Mode] | Mode | None, shaper: str | None, natural_frequency: float | None
 ) -> Mode | None:
     """The one mode a Bezier plan's shaper takes from ``modes``, or ``None`` if none is given."""
-    if modes is None or modes == ():
+    if modes is None or (type(modes) is tuple and not modes):
         return None
     given = as_modes(modes)
     if not given:
@@ -348,6 +348,6 @@ def plan_problem(
         return plan_optimal(check_problem(problem), max_snap=max_snap, modes=modes, sync=sync)
     if max_snap is not None:
         raise InputError("max_snap: only with profile 'optimal'")
-    if modes is not None and modes != () and as_modes(modes):
+    if as_modes(modes):
         raise InputError("modes: need profile='optimal' (plan_problem has no shaper)")
     return plan_bezier(problem, solver=solver, seed=seed, rng=rng, apso=apso, sync=sync)

@@ -43,7 +43,7 @@ inside the issue's 0.01 µm target, at about a tenth of a percent of extra time.
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -140,7 +140,7 @@ class Mode:
             set_(self, "max_residual", bound)
         if self.joints is not None:
             joints: object = self.joints
-            if isinstance(joints, (str, int)) or not isinstance(joints, Iterable):
+            if isinstance(joints, (str, int, Mapping)) or not isinstance(joints, Iterable):
                 raise InputError("joints: must be a sequence of joint indices or names")
             items = tuple(joints)
             for item in items:
@@ -151,7 +151,11 @@ class Mode:
                     )
             if not items:
                 raise InputError("joints: must name at least one joint (None means all)")
-            set_(self, "joints", tuple(int(i) if not isinstance(i, str) else i for i in items))
+            given = tuple(int(i) if not isinstance(i, str) else i for i in items)
+            repeated = [item for k, item in enumerate(given) if item in given[:k]]
+            if repeated:
+                raise InputError(f"joints: {repeated[0]!r} is given twice")
+            set_(self, "joints", given)
 
     @property
     def damped_frequency(self) -> float:
@@ -224,7 +228,7 @@ def as_modes(modes: object) -> tuple[Mode, ...]:
         return (modes,)
     if modes is None:
         return ()
-    if isinstance(modes, (str, bytes)) or not isinstance(modes, Iterable):
+    if isinstance(modes, (str, bytes, np.ndarray)) or not isinstance(modes, Iterable):
         raise InputError(f"modes: must be a sequence of Mode, got {type(modes).__name__}")
     out = tuple(modes)
     for item in out:

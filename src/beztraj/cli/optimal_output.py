@@ -2,9 +2,11 @@
 
 The JSON keys are those of the Bezier plan's (``duration``, ``joints`` with
 ``name``, ``duration``, ``sync_factor`` and the certified peaks), with
-``profile: "optimal"``, the planner's ``sync``, ``max_snap`` and ``modes``, and per
-joint ``peak_snap`` (``null`` when the jerk jumps) and ``m_t``/``m_p`` ``null``
-(this family has no Bezier shape).
+``profile: "optimal"``, the planner's ``sync``, ``max_snap`` and ``modes`` (each with
+its ``joints`` and ``max_residual``, :func:`planned_under`), and per joint
+``peak_snap`` (``null`` when the jerk jumps) and ``m_t``/``m_p`` ``null`` (this
+family has no Bezier shape). A waypoint motion of optimal legs has the same keys,
+its peaks the largest of its legs'.
 """
 
 from __future__ import annotations
@@ -13,7 +15,7 @@ from typing import Any
 
 from beztraj.optimal.trajectory import OptimalMotion
 
-__all__ = ["format_optimal_table", "optimal_summary"]
+__all__ = ["format_optimal_table", "optimal_summary", "planned_under"]
 
 
 def optimal_summary(motion: OptimalMotion) -> dict[str, Any]:
@@ -47,16 +49,38 @@ def optimal_summary(motion: OptimalMotion) -> dict[str, Any]:
         "profile": "optimal",
         "duration": motion.duration,
         "sync": motion.sync,
+        **planned_under(motion),
+        "joints": joints,
+    }
+
+
+def planned_under(motion: OptimalMotion) -> dict[str, Any]:
+    """``max_snap`` (per joint, or ``None``) and ``modes`` as the plan applied them.
+
+    Each mode as its ``Mode`` fields: ``natural_frequency`` (rad/s), ``damping_ratio``,
+    ``tolerance``, ``max_residual`` (``None``: the default bound) and ``joints``
+    (``None``: every joint).
+
+    Examples
+    --------
+    >>> from beztraj import Mode, plan
+    >>> m = plan([0.0, 0.0], [0.8, 0.1], [1.24] * 2, [6.0] * 2, [80.0] * 2,
+    ...          profile="optimal", modes=[Mode(150.8, 0.03, joints=(1,))])
+    >>> planned_under(m)["modes"][0]["joints"], planned_under(m)["max_snap"]
+    ([1], None)
+    """
+    return {
         "max_snap": None if motion.max_snap is None else motion.max_snap.tolist(),
         "modes": [
             {
                 "natural_frequency": mode.natural_frequency,
                 "damping_ratio": mode.damping_ratio,
                 "tolerance": mode.tolerance,
+                "max_residual": mode.max_residual,
+                "joints": None if mode.joints is None else list(mode.joints),
             }
             for mode in motion.modes
         ],
-        "joints": joints,
     }
 
 

@@ -37,7 +37,7 @@ from beztraj.optimal.seven_segment import (
     time_optimal_timing,
 )
 from beztraj.optimal.trajectory import OptimalMotion, pad_segments
-from beztraj.problem import Problem, as_limit
+from beztraj.problem import LIMIT_RANGE, Problem, as_vector
 
 __all__ = ["OPTIMAL_SYNC_MODES", "PROFILES", "check_profile", "joint_modes", "plan_optimal"]
 
@@ -70,6 +70,13 @@ def joint_modes(problem: Problem, modes: Iterable[Mode]) -> tuple[tuple[Mode, ..
                     raise InputError(
                         f"modes[{i}].joints: index {item} is out of range ({problem.n_dof} joints)"
                     )
+            indices = [names.index(x) if isinstance(x, str) else x for x in mode.joints]
+            twice = [k for j, k in enumerate(indices) if k in indices[:j]]
+            if twice:
+                raise InputError(
+                    f"modes[{i}].joints: joint {names[twice[0]]!r} is given twice (by index "
+                    "and by name)"
+                )
         for k in range(problem.n_dof):
             if mode.applies_to(k, names[k]):
                 out[k].append(mode)
@@ -138,13 +145,10 @@ def plan_optimal(
     (1.9, [1.9, 1.085767])
     """
     sync = _check_sync(sync)
-    if max_snap is None and (modes is None or modes == ()):
+    if max_snap is None and (modes is None or (type(modes) is tuple and not modes)):
         return _plan_seven_segment(problem, sync)
     n = problem.n_dof
-    snap = None
-    if max_snap is not None:
-        per_joint_snap = np.broadcast_to(max_snap, (n,)) if np.ndim(max_snap) == 0 else max_snap
-        snap = as_limit("max_snap", per_joint_snap, n)
+    snap = None if max_snap is None else _check_snap(max_snap, n)
     mode_tuple = as_modes(modes)
     per_joint = joint_modes(problem, mode_tuple)
     if snap is None and not mode_tuple:
@@ -163,6 +167,33 @@ MAX_BAND_OSCILLATIONS = 40.0
 #: Relative margin on the shared jerk of a phase-synchronized 7-segment plan:
 #: ``D_k * fl(J_k / D_k)`` is within two roundings of ``J_k``.
 _PHASE_JERK_MARGIN = 4.0 * float(np.finfo(np.float64).eps)
+
+
+def _check_snap(max_snap: ArrayLike, n: int) -> FloatArray:
+    """The snap limits, one per joint: finite, in the limits' certified range.
+
+    ``inf`` is refused (no snap limit is ``max_snap=None``): the snap-limited profile
+    is built from the limit itself.
+
+    Examples
+    --------
+    >>> _check_snap(5287.0, 2).tolist()
+    [5287.0, 5287.0]
+    >>> _check_snap([1.0, float("inf")], 2)
+    Traceback (most recent call last):
+    ...
+    beztraj.errors.InputError: max_snap[1]: must be finite, got inf
+    """
+    per_joint = np.broadcast_to(max_snap, (n,)) if np.ndim(max_snap) == 0 else max_snap
+    snap = as_vector("max_snap", per_joint, n)
+    lo, hi = LIMIT_RANGE
+    bad = np.flatnonzero((snap < lo) | (snap > hi))
+    if bad.size:
+        k = int(bad[0])
+        what = "must be > 0" if snap[k] <= 0.0 else f"must be in [{lo:g}, {hi:g}] (certified"
+        what += "" if snap[k] <= 0.0 else " numerical range)"
+        raise InputError(f"max_snap[{k}]: {what}, got {float(snap[k])!r}")
+    return snap
 
 
 def _check_band_widths(problem: Problem, modes: tuple[Mode, ...]) -> None:

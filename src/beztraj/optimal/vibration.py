@@ -108,6 +108,9 @@ SOLVE_MARGIN = 1e-10
 #: limit (the snap-limited fallback and recovery were seen 1e-9 to 1.3e-8 over on
 #: moves whose limits differ by 1e5) is solved again with a wider one.
 _MARGINS = (SOLVE_MARGIN, 1e-8, 1e-6, 1e-4)
+#: A certified profile ends at rest to this fraction of its own peaks too (rounding of
+#: the limits is far below it unless a limit is out of reach by a factor of 1e3 or more).
+_OWN_REST_RTOL = 1e-9
 #: A solution whose end position is off by more than this (relative) is scaled to it.
 _CLOSE_RTOL = 1e-14
 #: Most ZV shapers a band fallback stacks; each divides the band-edge residual by
@@ -162,6 +165,13 @@ def _certified(
     pk = certified_peaks(h, j0, s)
     peaks = [pk.velocity, pk.acceleration, pk.jerk] + ([pk.snap] if len(limits) == 4 else [])
     if len(limits) == 4 and abs(j[-1]) > EQUALITY_RTOL * j_max:
+        return False
+    # At rest on the motion's own scale too: under a snap limit 1e84 times below the
+    # jerk limit's reach, a program whose rows all sit below rounding of the limits
+    # returned one ramp of snap (its end velocity its own peak) as "at rest".
+    own_ends = [(v[-1], pk.velocity), (a[-1], pk.acceleration)]
+    own_ends += [(j[-1], pk.jerk)] if len(limits) == 4 else []
+    if any(abs(end) > _OWN_REST_RTOL * peak for end, peak in own_ends):
         return False
     if any(float(pv) > lim * (1.0 + PEAK_RTOL) for pv, lim in zip(peaks, limits, strict=True)):
         return False
