@@ -42,6 +42,9 @@ from beztraj.solvers import APSOSettings
 
 #: True peaks may exceed a limit by this relative amount (rounding of the oracle).
 LIMIT_RTOL = 1e-12
+#: The ``optimal`` families plan inside their limits (the 7-segment by 16 ulps, the
+#: others by ``SOLVE_MARGIN``): their reported peaks and dense samples never exceed one.
+OPTIMAL_LIMIT_RTOL = 0.0
 #: Reported versus oracle peak: the oracle resolves a supremum to about 1e-14.
 MATCH_RTOL = 1e-9
 #: End states: positions and derivatives at t = 0 and T.
@@ -325,7 +328,8 @@ def _check_motion(motion: Any, problem: Problem, case: Case, report: Report) -> 
         ulp = 4.0 * np.spacing(np.maximum(np.abs(low), np.abs(high)))
         if np.any(q < low - ulp) or np.any(q > high + ulp) or np.any(low > lo) or np.any(high < hi):
             report.flag("range_errors", case, problem, "outside the certified position range")
-    if np.any(peaks > limits * (1.0 + LIMIT_RTOL)):
+    slack = OPTIMAL_LIMIT_RTOL if case.family.startswith("optimal") else LIMIT_RTOL
+    if np.any(peaks > limits * (1.0 + slack)):
         report.flag("violations", case, problem, "reported peak above its limit")
     if case.shaper is not None or case.family != "bezier":
         # No Bezier shape to hand the oracle: dense samples check the certificate.
@@ -379,7 +383,8 @@ def _check_dense(
     dense = np.stack([np.abs(x).max(axis=0) for x in motion.at_time(t)[1:]])
     ratio = float(np.max(dense / limits))
     report.worst_ratio = max(report.worst_ratio, ratio)
-    if ratio > 1.0 + LIMIT_RTOL:
+    slack = OPTIMAL_LIMIT_RTOL if case.family.startswith("optimal") else LIMIT_RTOL
+    if np.any(dense > limits * (1.0 + slack)):
         report.flag("violations", case, problem, "dense sample above a limit")
     if np.any(dense > peaks * (1.0 + LIMIT_RTOL) + 1e-300):
         report.flag("mismatches", case, problem, "dense sample above the certified peak")
@@ -402,7 +407,7 @@ def _check_snap(motion: Any, case: Case, problem: Problem, report: Report) -> No
     jerk = motion.at_time(t)[3]
     slopes = np.abs(np.diff(jerk, axis=0)).max(axis=0) / (t[1] - t[0])
     peak = np.asarray(motion.peak_snap)
-    if np.any(peak > limit * (1.0 + LIMIT_RTOL)) or np.any(slopes > limit * (1.0 + 1e-9)):
+    if np.any(peak > limit * (1.0 + OPTIMAL_LIMIT_RTOL)) or np.any(slopes > limit * (1.0 + 1e-9)):
         report.flag("violations", case, problem, "snap above its limit")
     if np.any(slopes > peak * (1.0 + 1e-9) + 1e-300):
         report.flag("mismatches", case, problem, "jerk slope above the certified snap")
