@@ -453,3 +453,30 @@ def test_a_snap_limit_far_below_the_others_still_ends_at_rest(snap: float) -> No
     assert abs(v) <= 1e-9 * pk.velocity and abs(a) <= 1e-9 * pk.acceleration
     assert abs(j) <= 1e-9 * pk.jerk and m.jerk_is_continuous
     assert pk.snap <= snap and pk.jerk <= 1e4
+
+
+@pytest.mark.parametrize("options", OPTIONS[:2] + [{"modes": [Mode(150.8, 0.03, tolerance=0.1)]}])
+def test_a_goal_on_a_position_bound_is_reached(options: dict[str, object]) -> None:
+    """Bounds equal to the goals (a move to a joint limit): refused before by rounding.
+
+    The certified range put a monotone joint 1 ulp past its goal (a knot rounded, the
+    end closed to 1e-14), and the plan was refused as leaving ``max_position``.
+    """
+    start, goal = [0.0, 0.1], [0.8, -0.2]
+    limits = ([1.24, 1.0], [6.0, 5.0], [80.0, 60.0])
+    kwargs = {**options}
+    if "max_snap" in kwargs:
+        kwargs["max_snap"] = [5287.0, 5287.0]
+    m = beztraj.plan(
+        start,
+        goal,
+        *limits,
+        profile="optimal",
+        min_position=[0.0, -0.2],
+        max_position=[0.8, 0.1],
+        **kwargs,
+    )
+    assert m.position_range.tolist() == [[0.0, -0.2], [0.8, 0.1]]
+    q = m.at_time(np.linspace(0.0, m.duration, 20_001))[0]
+    assert np.all(q >= [0.0, -0.2]) and np.all(q <= [0.8, 0.1])
+    assert q[-1].tolist() == goal

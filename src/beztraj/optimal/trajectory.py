@@ -61,6 +61,11 @@ def pad_segments(
     return out[0], out[1], out[2]
 
 
+#: An excursion past the start or the goal by at most this fraction of ``|D|`` is
+#: rounding, not an overshoot (:meth:`OptimalMotion._profile_range`).
+ROUNDING_EXCURSION = 1e-13
+
+
 def _position(p: ArrayLike, start: ArrayLike, goal: ArrayLike) -> FloatArray:
     """Joint position for the profile's position ``p`` in ``[0, |D|]`` (the sign applied).
 
@@ -318,16 +323,32 @@ class OptimalMotion(Immutable, Motion):
 
         Rows: minimum, maximum over the continuous motion (the velocity's zeros
         inside a segment included, see :func:`~beztraj.optimal.segments.position_extremes`).
+        A motion that stays between its start and goal has exactly those as its range.
+        """
+        low, high = self._profile_range()
+        ends = np.stack(
+            [_position(low, self.start, self.goal), _position(high, self.start, self.goal)]
+        )
+        # The motion passes through the start and the goal exactly.
+        ends = np.concatenate([ends, [self.start, self.goal]])
+        return frozen_array([ends.min(axis=0), ends.max(axis=0)])
+
+    def _profile_range(self) -> tuple[FloatArray, FloatArray]:
+        """Each joint's position range in profile units (0 at the start, ``|D|`` at the goal).
+
+        The certified extremes, except that an excursion past the start or the goal by
+        at most :data:`ROUNDING_EXCURSION` of ``|D|`` is rounding (the end position is
+        closed to 1e-14, a knot rounded): the range is then ``[0, |D|]`` on that side,
+        and positions are evaluated clipped to it. So a goal on a position bound is
+        reached without a rounding step past it; a real overshoot is kept.
         """
         if not self._range:
             low, high = sg.position_extremes(self.h, self.jerk0, self.snap)
-            ends = np.stack(
-                [_position(low, self.start, self.goal), _position(high, self.start, self.goal)]
-            )
-            # The motion passes through the start and the goal exactly.
-            ends = np.concatenate([ends, [self.start, self.goal]])
-            self._range.append(frozen_array([ends.min(axis=0), ends.max(axis=0)]))
-        return self._range[0]
+            magnitude = np.abs(self.goal - self.start)
+            low = np.where(low >= -ROUNDING_EXCURSION * magnitude, 0.0, low)
+            high = np.where(high <= magnitude * (1.0 + ROUNDING_EXCURSION), magnitude, high)
+            self._range.append(frozen_array([low, high]))
+        return self._range[0][0], self._range[0][1]
 
     @property
     def breakpoints(self) -> FloatArray:
@@ -354,8 +375,10 @@ class OptimalMotion(Immutable, Motion):
             p, v, a = self._knots[0]
             state = sg.evaluate(self.h[k], self.jerk0[k], self.snap[k], flat, (p[k], v[k], a[k]))
             ended = flat >= min(float(np.sum(self.h[k])), self.duration)
+            low, high = self._profile_range()
+            along = np.clip(state[0], low[k], high[k])
             # After the joint's own end: the goal itself.
-            out[0, :, k] = np.where(ended, goal[k], _position(state[0], start[k], goal[k]))
+            out[0, :, k] = np.where(ended, goal[k], _position(along, start[k], goal[k]))
             out[1:, :, k] = np.where(ended, 0.0, sign * state[1:4]) + 0.0
         shape = t.shape + (self.n_dof,)
         return (
