@@ -105,9 +105,13 @@ def test_text_tables(capsys: pytest.CaptureFixture[str]) -> None:
         ("--distance", "0"),
         ("--max-jerk", "inf"),
         ("--window", "-1"),
+        ("--mass-ratio", "inf"),
+        # The optimal-band rows' +-10 % band would span 59 oscillations (at most 40).
+        ("--natural-frequency", "2000"),
     ],
 )
 def test_bad_options_exit_2(option: str, value: str, capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["vibration", option, value]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and option in err
+    assert "inf]" not in err and "modes[" not in err  # no contradictory range, no hidden field

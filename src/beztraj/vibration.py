@@ -85,7 +85,8 @@ def _finite_number(name: str, value: object, *, lower: float, upper: float = mat
         raise InputError(f"{name}: must be a number, got {type(value).__name__}")
     out = float(value)
     if not math.isfinite(out) or not lower < out <= upper:
-        raise InputError(f"{name}: must be a finite number in ({lower:g}, {upper:g}], got {out!r}")
+        where = f"> {lower:g}" if upper == math.inf else f"in ({lower:g}, {upper:g}]"
+        raise InputError(f"{name}: must be a finite number {where}, got {out!r}")
     return out
 
 

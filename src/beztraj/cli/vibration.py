@@ -24,6 +24,7 @@ from typing import Any
 from beztraj.errors import InputError
 from beztraj.modes import Mode
 from beztraj.motion import Motion
+from beztraj.optimal.planner import MAX_BAND_OSCILLATIONS
 from beztraj.paper.cases import TABLE4
 from beztraj.paper.comparison import (
     PAPER_DURATION,
@@ -131,7 +132,18 @@ def _build(args: argparse.Namespace) -> tuple[FlexibleBase, list[Motion]]:
         raise InputError(f"--window: must be <= 1000 s, got {args.window!r}")
     mode = Mode(args.natural_frequency, args.damping)  # the one validation of a mode
     base = FlexibleBase.from_mode(mode, args.mass_ratio)
-    return base, own_motions(distance, v, a, j, base)
+    try:
+        return base, own_motions(distance, v, a, j, base)
+    except InputError as err:
+        if not str(err).startswith("modes["):
+            raise
+        # The optimal-band rows' band is the command's own (+-10 %): name what sets it.
+        reason = str(err).split(": ", 1)[1].split(" over joint", 1)[0]
+        raise InputError(
+            f"--natural-frequency: the optimal-band rows cannot be planned: {reason} over the "
+            f"move at {args.natural_frequency:g} rad/s (at most {MAX_BAND_OSCILLATIONS:g}); "
+            "give a lower frequency or a shorter move"
+        ) from None
 
 
 def _table(rows: list[ResidualRow], limits: tuple[float, float, float], title: str) -> list[str]:
