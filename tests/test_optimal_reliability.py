@@ -480,3 +480,47 @@ def test_a_goal_on_a_position_bound_is_reached(options: dict[str, object]) -> No
     q = m.at_time(np.linspace(0.0, m.duration, 20_001))[0]
     assert np.all(q >= [0.0, -0.2]) and np.all(q <= [0.8, 0.1])
     assert q[-1].tolist() == goal
+
+
+@pytest.mark.parametrize("sync", ["time", "phase"])
+def test_a_joint_whose_optimum_overshoots_a_bound_takes_the_shaped_profile(sync: str) -> None:
+    """A band over a short move: the optimum passes the goal (0.0118195 > 0.0118).
+
+    With the goal on ``max_position`` the plan was refused; the joint is now planned
+    with the shaped profile, which never moves backwards, and the other joint is
+    re-solved at the new common duration. Checked independently: positions sampled,
+    the end state exact, the band by the oracle's Duhamel integral.
+    """
+    from oracle import exact_end_state
+
+    mode = Mode(46.9516, 0.0244, tolerance=0.2)
+    start, goal = [0.0, 0.3], [0.0118, 0.5]
+    limits = ([0.7235, 1.0], [1.4556, 3.0], [314.9225, 40.0])
+    if sync == "phase":  # joint 1 a scaled copy of joint 0: the shared path is joint 0's
+        goal[1] = 0.3 + 2.0 * 0.0118
+        limits = tuple([x[0], 2.0 * x[0]] for x in limits)
+    free = beztraj.plan(start, goal, *limits, profile="optimal", modes=[mode], sync=sync)
+    assert free.position_range[1, 0] > 0.0118  # the optimum overshoots
+    bounded = beztraj.plan(
+        start,
+        goal,
+        *limits,
+        profile="optimal",
+        modes=[mode],
+        sync=sync,
+        min_position=[0.0, 0.3],
+        max_position=goal,
+    )
+    assert bounded.position_range.tolist() == [[0.0, 0.3], goal]
+    t = np.linspace(0.0, bounded.duration, 40_001)
+    q, qd, qdd, qddd = bounded.at_time(t)
+    assert np.all(q >= [0.0, 0.3]) and np.all(q <= goal) and q[-1].tolist() == goal
+    for k in range(2):
+        assert np.abs(qd[:, k]).max() <= limits[0][k] and np.abs(qdd[:, k]).max() <= limits[1][k]
+        p, v, a, _ = exact_end_state(bounded.h[k], bounded.jerk0[k], bounded.snap[k])
+        assert abs(p - abs(goal[k] - start[k])) <= 1e-12 * abs(goal[k] - start[k])
+        assert abs(v) <= 1e-12 * limits[0][k] and abs(a) <= 1e-12 * limits[1][k]
+        bound = mode.residual_bound(limits[1][k])
+        for w in mode.band_frequencies(41):
+            amplitude, rounding = modal_residual(bounded, k, float(w), mode.damping_ratio)
+            assert amplitude <= bound * (1 + 1e-9) + rounding

@@ -154,11 +154,22 @@ def plan(
     if check_profile(profile) == "optimal":
         _check_optimal_options(problem, solver, rng, apso, shaper, natural_frequency, damping_ratio)
         motion = plan_optimal(problem, max_snap=max_snap, modes=modes, sync=sync)
-        if robot.min_position is not None:
-            # With modes or a snap limit the profile need not be monotone: its
-            # certified position range is checked against the bounds.
-            lowest, highest = motion.position_range
-            _check_extremes(robot, lowest, highest)
+        if robot.min_position is not None and robot.max_position is not None:
+            # With modes or a snap limit the optimum need not be monotone: a joint whose
+            # certified range leaves its bounds is planned again with the shaped profile,
+            # which never overshoots (the others re-solved at the new common duration
+            # may in turn need it); the final range is checked.
+            monotone: frozenset[int] = frozenset()
+            for _ in range(problem.n_dof):
+                lowest, highest = motion.position_range
+                outside = (lowest < robot.min_position) | (highest > robot.max_position)
+                if not outside.any():
+                    break
+                monotone |= frozenset(int(k) for k in np.flatnonzero(outside))
+                motion = plan_optimal(
+                    problem, max_snap=max_snap, modes=modes, sync=sync, monotone=monotone
+                )
+            _check_extremes(robot, *motion.position_range)
         return motion
     if max_snap is not None:
         raise InputError("max_snap: only with profile 'optimal'")

@@ -111,6 +111,7 @@ def plan_optimal(
     max_snap: ArrayLike | None = None,
     modes: Iterable[Mode] | Mode | None = (),
     sync: str = "time",
+    monotone: frozenset[int] = frozenset(),
 ) -> OptimalMotion:
     """Plan the time-optimal motion of the ``optimal`` family for a validated problem.
 
@@ -126,6 +127,11 @@ def plan_optimal(
     sync : {"time", "phase"}
         Time synchronization (each joint re-solved at the common duration) or phase
         synchronization (one normalized profile for all joints).
+    monotone : frozenset of int
+        Joints (any, for phase synchronization: the shared path) planned with the
+        shaped profile, which never moves backwards
+        (:func:`~beztraj.optimal.vibration.solve_joint_monotone`): for joints whose
+        optimum overshoots a position bound between the rest points.
 
     Returns
     -------
@@ -155,8 +161,8 @@ def plan_optimal(
         return _plan_seven_segment(problem, sync)
     _check_band_widths(problem, mode_tuple)
     if sync == "phase":
-        return _plan_solved_phase(problem, snap, per_joint, mode_tuple)
-    return _plan_solved(problem, snap, per_joint, mode_tuple)
+        return _plan_solved_phase(problem, snap, per_joint, mode_tuple, bool(monotone))
+    return _plan_solved(problem, snap, per_joint, mode_tuple, monotone)
 
 
 #: Most oscillations of the residual across a band, ``tau omega T / pi`` with ``T``
@@ -266,12 +272,14 @@ def _solve(
     snap: float | None,
     modes: tuple[Mode, ...],
     duration: float | None,
+    monotone: bool = False,
 ) -> Segments:
     # Imported here: the vibration-constrained solver needs scipy's LP, which a
     # 7-segment plan does not.
-    from beztraj.optimal.vibration import solve_joint
+    from beztraj.optimal.vibration import solve_joint, solve_joint_monotone
 
-    return solve_joint(distance, *limits, max_snap=snap, modes=modes, duration=duration)
+    solver = solve_joint_monotone if monotone else solve_joint
+    return solver(distance, *limits, max_snap=snap, modes=modes, duration=duration)
 
 
 def _plan_solved(
@@ -279,6 +287,7 @@ def _plan_solved(
     snap: FloatArray | None,
     per_joint: tuple[tuple[Mode, ...], ...],
     modes: tuple[Mode, ...],
+    monotone: frozenset[int] = frozenset(),
 ) -> OptimalMotion:
     """Each joint by the snap/vibration solver, then synchronized by re-solving."""
     dist = np.abs(problem.displacement)
@@ -296,12 +305,16 @@ def _plan_solved(
     own_durations = np.zeros(n)
     for k in range(n):
         if dist[k] > 0.0:
-            seg = _solve(float(dist[k]), limits[k], joint_snap[k], per_joint[k], None)
+            seg = _solve(
+                float(dist[k]), limits[k], joint_snap[k], per_joint[k], None, k in monotone
+            )
             own[k] = seg
             own_durations[k] = seg.duration
     duration = float(own_durations.max())
     profiles = [
-        _synchronized(own[k], float(dist[k]), limits[k], joint_snap[k], per_joint[k], duration)
+        _synchronized(
+            own[k], float(dist[k]), limits[k], joint_snap[k], per_joint[k], duration, k in monotone
+        )
         for k in range(n)
     ]
     h, jerk0, snap_rows = pad_segments([(s.h, s.jerk0, s.snap) for s in profiles])
@@ -323,6 +336,7 @@ def _plan_solved_phase(
     snap: FloatArray | None,
     per_joint: tuple[tuple[Mode, ...], ...],
     modes: tuple[Mode, ...],
+    monotone: bool = False,
 ) -> OptimalMotion:
     r"""Phase synchronization with a snap limit or modes: one normalized path ``s(t)``.
 
@@ -356,7 +370,7 @@ def _plan_solved_phase(
                 mode.residual_bound(float(problem.max_acceleration[k])) / dist[k] for k in users
             )
             path_modes.append(dataclasses.replace(mode, max_residual=bound, joints=None))
-    path = _solve(1.0, limits, path_snap, tuple(path_modes), None)
+    path = _solve(1.0, limits, path_snap, tuple(path_modes), None, monotone)
     rows = [
         (path.h, dist[k] * path.jerk0, dist[k] * path.snap) if moving[k] else ([0.0], [0.0], [0.0])
         for k in range(n)
@@ -376,10 +390,11 @@ def _synchronized(
     snap: float | None,
     modes: tuple[Mode, ...],
     duration: float,
+    monotone: bool = False,
 ) -> Segments:
     """Joint's profile lasting ``duration``: its own when it is the slowest."""
     if own is None:
         return Segments.from_arrays(np.zeros(0), np.zeros(0), np.zeros(0))
     if own.duration >= duration:
         return own
-    return _solve(distance, limits, snap, modes, duration)
+    return _solve(distance, limits, snap, modes, duration, monotone)
