@@ -524,3 +524,63 @@ def test_a_joint_whose_optimum_overshoots_a_bound_takes_the_shaped_profile(sync:
         for w in mode.band_frequencies(41):
             amplitude, rounding = modal_residual(bounded, k, float(w), mode.damping_ratio)
             assert amplitude <= bound * (1 + 1e-9) + rounding
+
+
+def test_a_monotone_joint_stretched_to_a_slower_joint_keeps_its_band() -> None:
+    """The overshooting joint is not the slowest: its shaped profile is stretched.
+
+    Stretched, the ZV stack chosen at its own duration left the band 5.3 times over
+    its bound (the stretched profile was not certified); now it is certified, else
+    the joint rests before its own shaped profile.
+    """
+    mode = Mode(61.235, 0.0625, tolerance=0.2819, joints=(0,))
+    start, goal = [0.0, 0.0], [0.0359, 0.3]
+    limits = ([1.2625, 1.0], [1.6175, 1.0], [456.86, 10.0])
+    free = beztraj.plan(start, goal, *limits, profile="optimal", modes=[mode])
+    assert free.position_range[1, 0] > goal[0]
+    m = beztraj.plan(
+        start,
+        goal,
+        *limits,
+        profile="optimal",
+        modes=[mode],
+        min_position=[0.0, 0.0],
+        max_position=goal,
+    )
+    assert m.position_range.tolist() == [start, goal] and m.joint_durations[0] < m.duration
+    bound = mode.residual_bound(limits[1][0])
+    for w in mode.band_frequencies(61):
+        amplitude, rounding = modal_residual(m, 0, float(w), mode.damping_ratio)
+        assert amplitude <= bound * (1 + 1e-9) + rounding
+
+
+def test_monotone_profile_takes_its_own_duration_back() -> None:
+    """Its own duration (closed, a few ulps below the raw sum) is not 'too short'."""
+    from beztraj.optimal.monotone import solve_joint_monotone
+
+    rng = np.random.default_rng(5)
+    for _ in range(40):
+        d = 10 ** rng.uniform(-2, 0.5)
+        v, a, j = 10 ** rng.uniform(-0.5, 0.5), 10 ** rng.uniform(0, 1), 10 ** rng.uniform(1, 2.5)
+        mode = Mode(10 ** rng.uniform(1.3, 2.3), rng.uniform(0, 0.08), tolerance=0.1)
+        own = solve_joint_monotone(d, v, a, j, modes=[mode])
+        again = solve_joint_monotone(d, v, a, j, modes=[mode], duration=own.duration)
+        assert again.duration == own.duration
+
+
+def test_a_snap_cascade_with_half_levels_gives_its_exact_structure() -> None:
+    """The cascade's moving average has segments at exactly half the snap limit.
+
+    Rounded to even they became 0: the switch-time program got a structure it could
+    not solve and the cascade (166.62 s) was kept instead of the exact 153.13 s.
+    """
+    m = beztraj.plan(
+        [0.0],
+        [53.86745700074602],
+        [0.6583507561105387],
+        [231.58718763829316],
+        [0.46390502927528965],
+        profile="optimal",
+        max_snap=5.829855669320544e-05,
+    )
+    assert m.duration < 153.2

@@ -163,9 +163,10 @@ def plan(
             for _ in range(problem.n_dof):
                 lowest, highest = motion.position_range
                 outside = (lowest < robot.min_position) | (highest > robot.max_position)
-                if not outside.any():
+                more = frozenset(int(k) for k in np.flatnonzero(outside)) - monotone
+                if not more:  # in bounds, or a monotone joint still outside (refused below)
                     break
-                monotone |= frozenset(int(k) for k in np.flatnonzero(outside))
+                monotone |= more
                 motion = plan_optimal(
                     problem, max_snap=max_snap, modes=modes, sync=sync, monotone=monotone
                 )

@@ -130,7 +130,7 @@ def plan_optimal(
     monotone : frozenset of int
         Joints (any, for phase synchronization: the shared path) planned with the
         shaped profile, which never moves backwards
-        (:func:`~beztraj.optimal.vibration.solve_joint_monotone`): for joints whose
+        (:func:`~beztraj.optimal.monotone.solve_joint_monotone`): for joints whose
         optimum overshoots a position bound between the rest points.
 
     Returns
@@ -231,7 +231,8 @@ def _plan_seven_segment(problem: Problem, sync: str) -> OptimalMotion:
         h, jerk0, peaks, own, duration = synchronized_profile(dist, v, a, j)
         return OptimalMotion.from_trusted(problem, h, jerk0, np.zeros_like(h), own, peaks, duration)
     own_timing = time_optimal_timing(dist, v, a, j)
-    own_durations = 4.0 * own_timing[0] + 2.0 * own_timing[1] + own_timing[2]
+    t_j, t_a, t_c = own_timing[:3]
+    own_durations = t_j + t_a + t_j + t_c + t_j + t_a + t_j  # in segment order, as in C
     moving = dist > 0.0
     if not np.any(moving):
         return _seven_segment_motion(problem, own_timing, j, own_durations, sync)
@@ -276,7 +277,8 @@ def _solve(
 ) -> Segments:
     # Imported here: the vibration-constrained solver needs scipy's LP, which a
     # 7-segment plan does not.
-    from beztraj.optimal.vibration import solve_joint, solve_joint_monotone
+    from beztraj.optimal.monotone import solve_joint_monotone
+    from beztraj.optimal.vibration import solve_joint
 
     solver = solve_joint_monotone if monotone else solve_joint
     return solver(distance, *limits, max_snap=snap, modes=modes, duration=duration)

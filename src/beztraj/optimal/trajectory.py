@@ -375,8 +375,11 @@ class OptimalMotion(Immutable, Motion):
             p, v, a = self._knots[0]
             state = sg.evaluate(self.h[k], self.jerk0[k], self.snap[k], flat, (p[k], v[k], a[k]))
             ended = flat >= min(float(np.sum(self.h[k])), self.duration)
-            low, high = self._profile_range()
-            along = np.clip(state[0], low[k], high[k])
+            along = state[0]
+            if np.any(along < 0.0) or np.any(along > abs(dist[k])):
+                # Only where a sample passes an end: a rounding excursion is clipped.
+                low, high = self._profile_range()
+                along = np.clip(along, low[k], high[k])
             # After the joint's own end: the goal itself.
             out[0, :, k] = np.where(ended, goal[k], _position(along, start[k], goal[k]))
             out[1:, :, k] = np.where(ended, 0.0, sign * state[1:4]) + 0.0

@@ -64,13 +64,7 @@ from beztraj.optimal.shaped import (
     zv_impulses,
 )
 
-__all__ = [
-    "DurationTooShortError",
-    "JointSolution",
-    "solve_joint",
-    "solve_joint_detailed",
-    "solve_joint_monotone",
-]
+__all__ = ["DurationTooShortError", "JointSolution", "solve_joint", "solve_joint_detailed"]
 
 
 #: Grid intervals of the structure LP. 200 resolves the Table 4 structure (the
@@ -457,7 +451,11 @@ def _solve(
         # Snap limit only: the cascade is bang-bang in the snap; its switch times are
         # the start of the exact program (a local optimum no slower than the cascade).
         h, j0, s = fallback
-        levels = np.round(s / limits[3])
+        # A moving average's segments at half the limit start full levels (rounded half
+        # away from zero: to even, the exact halves the cascade gives became 0, a
+        # structure the program cannot solve, and the slower cascade was kept).
+        ratio = s / limits[3]
+        levels = np.sign(ratio) * np.floor(np.abs(ratio) + 0.5)
         # A run of one level (a closed cruise's pulse) is one segment of the program.
         first = np.flatnonzero(np.r_[True, levels[1:] != levels[:-1]])
         structure = Structure(levels[first], np.add.reduceat(h, first), 4)
@@ -553,47 +551,3 @@ def solve_joint(
     return solve_joint_detailed(
         distance, max_velocity, max_acceleration, max_jerk, max_snap, modes, duration
     ).segments
-
-
-def solve_joint_monotone(
-    distance: float,
-    max_velocity: float,
-    max_acceleration: float,
-    max_jerk: float,
-    max_snap: float | None = None,
-    modes: Sequence[Mode] = (),
-    duration: float | None = None,
-) -> Segments:
-    """The joint's shaped profile (step 1): it never moves backwards, so never overshoots.
-
-    For a joint whose optimum leaves its position bounds between the rest points: the
-    7-segment profile (the snap cascade under a snap limit) convolved with ZV shapers
-    for its modes, a convolution with positive weights of a monotone motion. Its own
-    minimal duration, or ``duration`` (``DurationTooShortError`` below that).
-    Parameters as :func:`solve_joint`; planned against the limits times
-    ``1 - SOLVE_MARGIN`` (``ArithmeticError`` if a certified peak still exceeds one).
-
-    >>> seg = solve_joint_monotone(0.8, 1.24, 6.0, 80.0, modes=[Mode(150.8, 0.03)])
-    >>> round(seg.duration, 5), bool(seg.position_extremes()[0] == 0.0)
-    (0.94767, True)
-    """
-    given = (max_velocity, max_acceleration, max_jerk) + (() if max_snap is None else (max_snap,))
-    limits = tuple(x * (1.0 - SOLVE_MARGIN) for x in given)
-    if distance == 0.0:
-        rest = [0.0] if duration is None else [duration]
-        return Segments.from_arrays(rest, [0.0], [0.0])
-    own = _shaped_fallback(distance, limits, modes)
-    if duration is not None and duration < float(np.sum(own[0])):
-        raise DurationTooShortError(
-            f"duration {duration!r} s is below the shaped profile's {float(np.sum(own[0]))!r} s"
-        )
-    profile = own if duration is None else _shaped_fallback(distance, limits, modes, duration)
-    solution = JointSolution(Segments.from_arrays(*close_cruises(*profile)), "shaped")
-    seg = _closed(solution, distance).segments
-    pk = certified_peaks(seg.h, seg.jerk0, seg.snap)
-    if any(
-        float(x) > lim
-        for x, lim in zip((pk.velocity, pk.acceleration, pk.jerk, pk.snap), given, strict=False)
-    ):
-        raise ArithmeticError(f"solve_joint_monotone: a certified peak above a limit {given!r}")
-    return seg
