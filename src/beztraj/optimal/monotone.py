@@ -43,12 +43,12 @@ def solve_joint_monotone(
 
     For a joint whose optimum leaves its position bounds between the rest points: the
     7-segment profile (the snap cascade under a snap limit) convolved with ZV shapers
-    for its modes, a convolution with positive weights of a monotone motion; certified
-    like every result (:func:`beztraj.optimal.vibration.solve_joint`'s
-    certificate). With ``duration`` (``DurationTooShortError``
-    below the own one, by more than rounding): the shaped profile of that duration when
-    it is certified (a band is re-checked), else rest followed by the own one.
-    Parameters as :func:`~beztraj.optimal.vibration.solve_joint`; planned against the limits times
+    for its modes, a convolution with positive weights of a monotone motion, certified
+    as :func:`~beztraj.optimal.vibration.solve_joint` certifies its results. With
+    ``duration`` (``DurationTooShortError`` below the own one by more than rounding):
+    the shaped profile of that duration when it is certified (a band is re-checked),
+    else rest followed by the own one. Parameters as
+    :func:`~beztraj.optimal.vibration.solve_joint`; planned against the limits times
     ``1 - SOLVE_MARGIN``; ``ArithmeticError`` when nothing is certified.
 
     >>> seg = solve_joint_monotone(0.8, 1.24, 6.0, 80.0, modes=[Mode(150.8, 0.03)])
