@@ -8,7 +8,9 @@ command line maps it to exit code 2.
 
 from __future__ import annotations
 
-__all__ = ["InputError"]
+from collections.abc import Mapping
+
+__all__ = ["InputError", "renamed_field"]
 
 
 class InputError(ValueError):
@@ -20,3 +22,21 @@ class InputError(ValueError):
     >>> isinstance(err, ValueError)
     True
     """
+
+
+def renamed_field(err: InputError, names: Mapping[str, str]) -> InputError:
+    """The error with its field renamed (a Python field to the option that set it).
+
+    The field is the message's text before ``:`` or an index ``[``; one not in
+    ``names`` is kept.
+
+    Examples
+    --------
+    >>> str(renamed_field(InputError("max_snap[0]: must be > 0"), {"max_snap": "--max-snap"}))
+    '--max-snap[0]: must be > 0'
+    """
+    message = str(err)
+    field = message.split(":", 1)[0].split("[", 1)[0]
+    if field not in names:
+        return InputError(message)
+    return InputError(names[field] + message[len(field) :])

@@ -27,7 +27,7 @@ import numpy as np
 
 from beztraj.api import DEFAULT_SOLVER, plan
 from beztraj.cli.plan_output import CliPlan, format_table, motion_summary, trajectory_summary
-from beztraj.errors import InputError
+from beztraj.errors import InputError, renamed_field
 from beztraj.io.atomic import Content, write_files
 from beztraj.io.export import SAMPLE_SUFFIXES, check_output_path, sample_motion, samples_content
 from beztraj.io.moveit import LimitsFile, load_joint_limits, merge_limits, scaling_defaults
@@ -66,6 +66,8 @@ __all__ = [
 
 #: Input shapers the command line offers (:mod:`beztraj.shaping`).
 _SHAPERS = ("zv", "zvd")
+#: The planner's fields the command line can set, and the options that set them.
+_FIELD_OPTIONS = {"max_snap": "--max-snap", "shaper": "--shaper", "modes": "--mode"}
 
 
 def _seed(text: str) -> int:
@@ -371,21 +373,17 @@ def plan_from_args(args: argparse.Namespace) -> CliPlan:
     }
     limits = (problem.max_velocity, problem.max_acceleration, problem.max_jerk)
     motion: Motion
-    # A field the command line set is named by its option.
+    # A field the command line set is named by its option (one the file set, by its key).
     given = {"max_snap": args.max_snap is not None, "shaper": args.shaper is not None}
     given["modes"] = bool(modes)
+    options_used = {field: _FIELD_OPTIONS[field] for field, set_here in given.items() if set_here}
     try:
         if loaded.waypoints is None:
             motion = plan(problem.start, problem.goal, *limits, **options)
         else:
             motion = plan_waypoints(loaded.waypoints, *limits, **options)
     except InputError as err:
-        message = str(err)
-        field = message.split(":", 1)[0].split("[", 1)[0]
-        if given.get(field):
-            option = {"max_snap": "--max-snap", "shaper": "--shaper", "modes": "--mode"}[field]
-            raise InputError(option + message[len(field) :]) from None
-        raise
+        raise renamed_field(err, options_used) from None
     # The limits and bounds the planner applied (the same function plan() calls).
     used = robot_problem(
         problem.start,

@@ -21,7 +21,7 @@ import math
 import sys
 from typing import Any
 
-from beztraj.errors import InputError
+from beztraj.errors import InputError, renamed_field
 from beztraj.modes import Mode
 from beztraj.motion import Motion
 from beztraj.optimal.planner import MAX_BAND_OSCILLATIONS
@@ -192,11 +192,7 @@ def run(args: argparse.Namespace) -> int:
     try:
         return _run(args)
     except InputError as err:
-        message = str(err)
-        field = message.split(":", 1)[0]
-        if field in _OPTIONS:
-            message = _OPTIONS[field] + message[len(field) :]
-        raise InputError(message) from None
+        raise renamed_field(err, _OPTIONS) from None
 
 
 def _run(args: argparse.Namespace) -> int:

@@ -196,8 +196,10 @@ def _check_snap(max_snap: ArrayLike, n: int) -> FloatArray:
     bad = np.flatnonzero((snap < lo) | (snap > hi))
     if bad.size:
         k = int(bad[0])
-        what = "must be > 0" if snap[k] <= 0.0 else f"must be in [{lo:g}, {hi:g}] (certified"
-        what += "" if snap[k] <= 0.0 else " numerical range)"
+        if snap[k] <= 0.0:
+            what = "must be > 0"
+        else:
+            what = f"must be in [{lo:g}, {hi:g}] (certified numerical range)"
         raise InputError(f"max_snap[{k}]: {what}, got {float(snap[k])!r}")
     return snap
 
